@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+project(saltation LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SALTATION_NATIVE "Optimise for this machine's instruction set (-march=native)" ON)
+option(SALTATION_TESTS "Build the tests" ON)
+option(SALTATION_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SALTATION_NATIVE)
+  add_compile_options(-march=native)
+endif()
+# Release: -O3, and no -ffast-math: results must be reproducible and IEEE.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(cases)
+if(SALTATION_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SALTATION_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

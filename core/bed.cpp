@@ -1,0 +1,149 @@
+#include "bed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/hdf5.hpp"
+#include "random.hpp"
+#include "units.hpp"
+
+namespace saltation {
+
+std::size_t BedRecipe::grains_for_layers(const Box& box, double layers) {
+  const double per_layer = box.dimension == 3 ? box.length * box.width : box.length;
+  return static_cast<std::size_t>(std::llround(layers * per_layer));
+}
+
+std::string BedRecipe::key() const {
+  const Box& b = setup.box;
+  const ContactClasses& c = setup.contact;
+  std::ostringstream k;
+  k.precision(17);
+  k << "bed v1 dim=" << b.dimension << " L=" << b.length << " H=" << b.height << " W=" << b.width
+    << " N=" << grains << " sigma=" << diameter_sigma_rel << " seed=" << seed << " tau_c=" << c.contact_time
+    << " e=" << c.restitution_bed << " e_w=" << c.restitution_wall << " n_c=" << setup.steps_per_contact
+    << " g=" << setup.gravity << " skin=" << setup.neighbour_skin << " ke=" << kinetic_energy << " window=" << window;
+  return k.str();
+}
+
+Grains pour_bed(const BedRecipe& r) {
+  const Box& box = r.setup.box;
+  Random random(r.seed);
+  const double d_max = 1.0 + 3.0 * r.diameter_sigma_rel;  // diameters are cut at +-3 sigma
+  const double a = 1.05 * d_max;                           // lattice spacing: no initial overlap
+  const int nx = std::max(1, static_cast<int>(box.length / a));
+  const int nz = box.dimension == 3 ? std::max(1, static_cast<int>(box.width / a)) : 1;
+  const double ax = box.length / nx, az = box.dimension == 3 ? box.width / nz : 0.0;
+  const std::size_t per_layer = static_cast<std::size_t>(nx) * nz;
+  const std::size_t layers = (r.grains + per_layer - 1) / per_layer;
+  if ((static_cast<double>(layers) + 0.5) * a > box.height) {
+    std::ostringstream msg;
+    msg << "height_D = " << box.height << " is too low to pour " << r.grains << " grains: the loose lattice needs "
+        << (static_cast<double>(layers) + 0.5) * a << " D_mean";
+    throw std::invalid_argument(msg.str());
+  }
+  Grains g;
+  g.reserve(r.grains);
+  for (std::size_t k = 0; k < r.grains; ++k) {
+    const std::size_t layer = k / per_layer, in_layer = k % per_layer;
+    const double d = random.diameter(1.0, r.diameter_sigma_rel);
+    // A small random offset and velocity break the lattice's symmetry, so the bed packs randomly.
+    const double jitter = 0.5 * (a - d_max);
+    const double x = (static_cast<double>(in_layer % nx) + 0.5) * ax + random.uniform(-jitter, jitter);
+    const double z = box.dimension == 3
+                         ? (static_cast<double>(in_layer / nx) + 0.5) * az + random.uniform(-jitter, jitter)
+                         : 0.0;
+    const double y = (static_cast<double>(layer) + 0.5) * a;
+    const double vx = random.gaussian(0.1), vz = box.dimension == 3 ? random.gaussian(0.1) : 0.0;
+    g.add(d, x, y, z, vx, random.gaussian(0.1), vz);
+  }
+  return g;
+}
+
+Grains settle_bed(const BedRecipe& r, SettleReport& report, const std::function<void(double, double)>& progress) {
+  Simulation sim(r.setup, pour_bed(r));
+  const auto window_steps = static_cast<std::uint64_t>(std::ceil(r.window / sim.dt()));
+  const std::uint64_t samples = 20;
+  const double mean_mass = sphere_mass(1.0);
+  const double n = static_cast<double>(sim.grains().size());
+  double previous = INFINITY;
+  for (;;) {
+    double ke = 0.0;
+    for (std::uint64_t s = 0; s < samples; ++s) {
+      sim.run(window_steps / samples);
+      ke += sim.grains().kinetic_energy() / (n * mean_mass * r.setup.gravity);
+    }
+    ke /= static_cast<double>(samples);
+    if (progress) progress(sim.time(), ke);
+    const bool quiet = ke < r.kinetic_energy, stopped_falling = ke > 0.8 * previous;
+    if (quiet && (stopped_falling || ke < 1e-3 * r.kinetic_energy)) {
+      report.time = sim.time();
+      report.kinetic_energy_per_grain = ke;
+      return sim.grains();
+    }
+    if (sim.time() > r.time_limit) {
+      std::ostringstream msg;
+      msg << "the bed did not settle within " << r.time_limit << " time units: kinetic energy per grain " << ke
+          << " m g D, settled below " << r.kinetic_energy;
+      throw std::runtime_error(msg.str());
+    }
+    previous = ke;
+  }
+}
+
+namespace {
+std::string hash_name(const std::string& key, int dimension) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "bed-%dd-%016llx.h5", dimension, static_cast<unsigned long long>(h));
+  return buf;
+}
+}  // namespace
+
+Grains settled_bed(const BedRecipe& r, const std::filesystem::path& store, SettleReport& report,
+                   const std::function<void(double, double)>& progress) {
+  const std::string key = r.key();
+  const std::filesystem::path path = store / hash_name(key, r.setup.box.dimension);
+  if (std::filesystem::exists(path)) {
+    auto f = h5::open_file(path);
+    if (h5::read_attribute_string(f.id(), "recipe") == key) {
+      report.from_store = true;
+      report.time = h5::read_attribute_double(f.id(), "settle_time");
+      report.kinetic_energy_per_grain = h5::read_attribute_double(f.id(), "kinetic_energy_per_grain");
+      return read_grains(f.id());
+    }
+  }
+  Grains g = settle_bed(r, report, progress);
+  std::filesystem::create_directories(store);
+  {
+    auto f = h5::create_file(partial_path(path));
+    write_grains(f.id(), g, /*memory_order=*/false);
+    h5::write_attribute(f.id(), "recipe", key);
+    h5::write_attribute(f.id(), "settle_time", report.time);
+    h5::write_attribute(f.id(), "kinetic_energy_per_grain", report.kinetic_energy_per_grain);
+  }
+  commit_partial(path);
+  // Hand back the bed exactly as a later run reads it from the store (id order), so the first
+  // run and every later one start from the same state.
+  auto f = h5::open_file(path);
+  return read_grains(f.id());
+}
+
+double packing_fraction(const Grains& g, const Box& box, double y_low, double y_high) {
+  double filled = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (g.y[i] < y_low || g.y[i] >= y_high) continue;
+    const double r = g.radius[i];
+    filled += box.dimension == 3 ? 4.0 / 3.0 * M_PI * r * r * r : M_PI * r * r;
+  }
+  const double slab = (y_high - y_low) * box.length * (box.dimension == 3 ? box.width : 1.0);
+  return filled / slab;
+}
+
+}  // namespace saltation

@@ -1,0 +1,26 @@
+// A force that acts on each grain from outside the contacts: wind drag, lift, turbulent
+// fluctuations. A scene holds only the fields it switches on, so a field that is off is not
+// there at all and costs nothing; the call is one virtual dispatch per step, never per grain.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "box.hpp"
+#include "grains.hpp"
+
+namespace saltation {
+
+class ForceField {
+ public:
+  virtual ~ForceField() = default;
+  virtual std::string name() const = 0;
+  // Adds this field's force to g.f{x,y,z} at time t (reduced units).
+  virtual void add_forces(Grains& g, const Box& box, double time) = 0;
+  // Internal state a checkpoint must keep (a relaxing wind profile, tracer variables...), so that
+  // a resumed run continues bit for bit. Fields without memory keep nothing.
+  virtual std::vector<double> state() const { return {}; }
+  virtual void restore(const std::vector<double>& /*state*/) {}
+};
+
+}  // namespace saltation

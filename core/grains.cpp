@@ -1,0 +1,56 @@
+#include "grains.hpp"
+
+#include <numeric>
+
+#include "units.hpp"
+
+namespace saltation {
+
+namespace {
+template <class T>
+void apply_order(std::vector<T>& a, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+  scratch.resize(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = a[order[k]];
+  a.swap(scratch);
+}
+}  // namespace
+
+void Grains::reserve(std::size_t n) {
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) a->reserve(n);
+  id.reserve(n);
+}
+
+void Grains::add(double diameter, double px, double py, double pz, double ux, double uy, double uz) {
+  id.push_back(static_cast<std::uint32_t>(x.size()));
+  x.push_back(px), y.push_back(py), z.push_back(pz);
+  vx.push_back(ux), vy.push_back(uy), vz.push_back(uz);
+  fx.push_back(0.0), fy.push_back(0.0), fz.push_back(0.0);
+  radius.push_back(0.5 * diameter);
+  const double m = sphere_mass(diameter);
+  mass.push_back(m);
+  inv_mass.push_back(1.0 / m);
+}
+
+void Grains::permute(const std::vector<std::uint32_t>& order) {
+  std::vector<double> scratch;
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass})
+    apply_order(*a, order, scratch);
+  std::vector<std::uint32_t> id_scratch;
+  apply_order(id, order, id_scratch);
+}
+
+std::vector<std::uint32_t> Grains::order_by_id() const {
+  std::vector<std::uint32_t> order(size());
+  for (std::size_t i = 0; i < size(); ++i) order[id[i]] = static_cast<std::uint32_t>(i);
+  return order;
+}
+
+double Grains::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < size(); ++i) e += mass[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
+  return 0.5 * e;
+}
+
+double Grains::total_mass() const { return std::accumulate(mass.begin(), mass.end(), 0.0); }
+
+}  // namespace saltation

@@ -1,0 +1,89 @@
+#include "checkpoint.hpp"
+
+#include <stdexcept>
+
+#include "atomic_file.hpp"
+
+namespace saltation {
+
+void write_grains(hid_t group, const Grains& g, bool memory_order) {
+  std::vector<std::uint32_t> order(g.size());
+  if (memory_order)
+    for (std::size_t i = 0; i < g.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  else
+    order = g.order_by_id();
+  auto gather = [&](const std::vector<double>& a, double scale = 1.0) {
+    std::vector<double> out(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = scale * a[order[k]];
+    return out;
+  };
+  h5::write(group, "diameter", gather(g.radius, 2.0));
+  h5::write(group, "x", gather(g.x)), h5::write(group, "y", gather(g.y)), h5::write(group, "z", gather(g.z));
+  h5::write(group, "vx", gather(g.vx)), h5::write(group, "vy", gather(g.vy)), h5::write(group, "vz", gather(g.vz));
+  std::vector<std::uint32_t> ids(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) ids[k] = g.id[order[k]];
+  h5::write(group, "id", ids);
+  if (memory_order) {
+    h5::write(group, "fx", g.fx), h5::write(group, "fy", g.fy), h5::write(group, "fz", g.fz);
+  }
+}
+
+Grains read_grains(hid_t group) {
+  const auto d = h5::read_doubles(group, "diameter");
+  const auto x = h5::read_doubles(group, "x"), y = h5::read_doubles(group, "y"), z = h5::read_doubles(group, "z");
+  const auto vx = h5::read_doubles(group, "vx"), vy = h5::read_doubles(group, "vy"), vz = h5::read_doubles(group, "vz");
+  const auto id = h5::read_u32(group, "id");
+  const std::size_t n = d.size();
+  for (const auto* a : {&x, &y, &z, &vx, &vy, &vz})
+    if (a->size() != n) throw std::runtime_error("grain datasets of different lengths");
+  Grains g;
+  g.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) g.add(d[i], x[i], y[i], z[i], vx[i], vy[i], vz[i]);
+  g.id = id;
+  if (h5::exists(group, "fx")) g.fx = h5::read_doubles(group, "fx"), g.fy = h5::read_doubles(group, "fy"),
+                               g.fz = h5::read_doubles(group, "fz");
+  return g;
+}
+
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+  {
+    auto file = h5::create_file(partial_path(path));
+    const hid_t f = file.id();
+    const auto& s = c.state;
+    auto grains = h5::create_group(f, "grains");
+    write_grains(grains.id(), s.grains, /*memory_order=*/true);
+    h5::write(f, "x_ref", s.x_ref), h5::write(f, "y_ref", s.y_ref), h5::write(f, "z_ref", s.z_ref);
+    h5::write(f, "counters", std::vector<std::uint64_t>{s.steps, s.lid_hits, c.series_bytes, c.snapshots_written});
+    h5::write(f, "scalars", std::vector<double>{s.time, s.bed_height, s.max_overlap_seen});
+    h5::write(f, "random_state", c.random_state);
+    auto fields = h5::create_group(f, "fields");
+    for (std::size_t k = 0; k < s.field_states.size(); ++k) h5::write(fields.id(), std::to_string(k), s.field_states[k]);
+    h5::write_attribute(f, "scene_fingerprint", c.scene_fingerprint);
+  }
+  commit_partial(path);
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& path) {
+  auto file = h5::open_file(path);
+  const hid_t f = file.id();
+  Checkpoint c;
+  auto& s = c.state;
+  {
+    auto grains = h5::open_group(f, "grains");
+    s.grains = read_grains(grains.id());
+  }
+  s.x_ref = h5::read_doubles(f, "x_ref"), s.y_ref = h5::read_doubles(f, "y_ref"), s.z_ref = h5::read_doubles(f, "z_ref");
+  const auto counters = h5::read_u64(f, "counters");
+  const auto scalars = h5::read_doubles(f, "scalars");
+  if (counters.size() != 4 || scalars.size() != 3) throw std::runtime_error(path.string() + ": not a saltation checkpoint");
+  s.steps = counters[0], s.lid_hits = counters[1], c.series_bytes = counters[2], c.snapshots_written = counters[3];
+  s.time = scalars[0], s.bed_height = scalars[1], s.max_overlap_seen = scalars[2];
+  c.random_state = h5::read_bytes(f, "random_state");
+  auto fields = h5::open_group(f, "fields");
+  for (std::size_t k = 0; h5::exists(fields.id(), std::to_string(k)); ++k)
+    s.field_states.push_back(h5::read_doubles(fields.id(), std::to_string(k)));
+  c.scene_fingerprint = h5::read_attribute_string(f, "scene_fingerprint");
+  return c;
+}
+
+}  // namespace saltation

@@ -1,0 +1,33 @@
+// Checkpoints (the full state of a run, enough to continue it bit for bit) and the grain arrays
+// that beds and snapshots share, all in HDF5.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../simulation.hpp"
+#include "hdf5.hpp"
+
+namespace saltation {
+
+// Grains as datasets in `group`: diameter, x, y, z, vx, vy, vz, id. A checkpoint stores them in
+// memory order with the forces of the last step (`memory_order`), so that a restored run is the
+// same run; beds and snapshots store them in id order, without forces, for any tool to read.
+void write_grains(hid_t group, const Grains& g, bool memory_order);
+Grains read_grains(hid_t group);
+
+struct Checkpoint {
+  Simulation::State state;
+  std::vector<unsigned char> random_state;
+  std::uint64_t series_bytes = 0;       // length of the time-series file at the checkpoint
+  std::uint64_t snapshots_written = 0;
+  std::string scene_fingerprint;        // the scene this run belongs to
+};
+
+// Written to <path>.partial and renamed, so a crash mid-write keeps the previous checkpoint.
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+Checkpoint read_checkpoint(const std::filesystem::path& path);
+
+}  // namespace saltation

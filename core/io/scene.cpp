@@ -1,0 +1,283 @@
+#include "scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace saltation {
+
+namespace {
+
+// One row per key: where it lives, what it means, and how it is stored.
+struct Key {
+  std::string section, name, type, default_text, doc;
+  std::function<void(Scene&, const toml::node&, const std::string& where)> apply;
+};
+
+[[noreturn]] void fail(const std::string& where, const std::string& why) {
+  throw std::invalid_argument(where + ": " + why);
+}
+
+double number(const toml::node& n, const std::string& where) {
+  if (auto v = n.value<double>()) return *v;
+  fail(where, "must be a number");
+}
+double number_in(const toml::node& n, const std::string& where, double lo, double hi, const std::string& range) {
+  const double v = number(n, where);
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream msg;
+    msg << "value " << v << " is out of range: " << range;
+    fail(where, msg.str());
+  }
+  return v;
+}
+double positive(const toml::node& n, const std::string& where) {
+  const double v = number(n, where);
+  if (!(v > 0) || !std::isfinite(v)) {
+    std::ostringstream msg;
+    msg << "value " << v << " is out of range: must be > 0";
+    fail(where, msg.str());
+  }
+  return v;
+}
+std::int64_t integer(const toml::node& n, const std::string& where, std::int64_t lo, std::int64_t hi) {
+  auto v = n.value_exact<std::int64_t>();
+  if (!v) fail(where, "must be an integer");
+  if (*v < lo || *v > hi)
+    fail(where, "value " + std::to_string(*v) + " is out of range: " + std::to_string(lo) + " to " + std::to_string(hi));
+  return *v;
+}
+bool boolean(const toml::node& n, const std::string& where) {
+  if (auto v = n.value_exact<bool>()) return *v;
+  fail(where, "must be true or false");
+}
+std::string text(const toml::node& n, const std::string& where) {
+  if (auto v = n.value_exact<std::string>()) return *v;
+  fail(where, "must be a string");
+}
+
+using N = const toml::node&;
+using W = const std::string&;
+const double big = 1e300;
+
+const std::vector<Key>& schema() {
+  static const std::vector<Key> keys = {
+      {"scene", "dimension", "integer", "3", "2 (grains in the x-y plane) or 3",
+       [](Scene& s, N n, W w) { s.setup.box.dimension = static_cast<int>(integer(n, w, 2, 3)); }},
+      {"scene", "seed", "integer", "1", "seed of the run's random numbers (bed, perturbations); same seed, same output",
+       [](Scene& s, N n, W w) { s.seed = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); }},
+      {"scene", "duration_s", "number", "1.0", "simulated time, seconds",
+       [](Scene& s, N n, W w) { s.duration_s = positive(n, w); }},
+      {"domain", "length_D", "number", "50", "L_x in D_mean, periodic",
+       [](Scene& s, N n, W w) { s.setup.box.length = positive(n, w); }},
+      {"domain", "height_D", "number", "100", "L_y in D_mean: wall at 0, reflective lid at L_y",
+       [](Scene& s, N n, W w) { s.setup.box.height = positive(n, w); }},
+      {"domain", "width_D", "number", "7.5 (3D), 1.3 (2D)", "L_z in D_mean: periodic in 3D; slab thickness W in 2D",
+       [](Scene& s, N n, W w) { s.setup.box.width = positive(n, w); }},
+      {"material", "diameter_mean_m", "number", "2.0e-4", "D_mean, m",
+       [](Scene& s, N n, W w) { s.material.diameter_mean_m = positive(n, w); }},
+      {"material", "diameter_sigma_rel", "number", "0.15", "standard deviation of diameters / D_mean (0 to 0.3)",
+       [](Scene& s, N n, W w) { s.material.diameter_sigma_rel = number_in(n, w, 0.0, 0.3, "0 to 0.3"); }},
+      {"material", "grain_density", "number", "2650", "rho_s, kg/m^3",
+       [](Scene& s, N n, W w) { s.material.grain_density = positive(n, w); }},
+      {"material", "air_density", "number", "1.174", "rho_a, kg/m^3",
+       [](Scene& s, N n, W w) { s.material.air_density = number_in(n, w, 0.0, big, ">= 0"); }},
+      {"material", "air_viscosity", "number", "1.8702e-5", "mu, kg/(m s)",
+       [](Scene& s, N n, W w) { s.material.air_viscosity = positive(n, w); }},
+      {"material", "gravity", "number", "9.81", "g, m/s^2 (sets the time unit sqrt(D_mean/g))",
+       [](Scene& s, N n, W w) { s.material.gravity = positive(n, w); }},
+      {"material", "gravity_on", "bool", "true", "false: no gravity (tests of conservation)",
+       [](Scene& s, N n, W w) { s.gravity_on = boolean(n, w); }},
+      {"material", "buoyancy", "bool", "true", "gravity reduced by (1 - rho_a/rho_s)",
+       [](Scene& s, N n, W w) { s.material.buoyancy = boolean(n, w); }},
+      {"contact", "tau_c", "number", "0.05", "contact time t_c / sqrt(D_mean/g): the stiffness",
+       [](Scene& s, N n, W w) { s.setup.contact.contact_time = positive(n, w); }},
+      {"contact", "steps_per_contact", "number", "50", "n_c = t_c / dt; too small is refused (stability bound)",
+       [](Scene& s, N n, W w) { s.setup.steps_per_contact = positive(n, w); }},
+      {"contact", "restitution", "number", "0.7", "e of grain-grain pairs (e_bed when mid-air differs), 0 < e <= 1",
+       [](Scene& s, N n, W w) {
+         s.setup.contact.restitution_bed = s.setup.contact.restitution_midair = number_in(n, w, 1e-300, 1.0, "0 < e <= 1");
+       }},
+      {"contact", "restitution_midair", "number", "= restitution", "e of pairs with both centres above h0 (ch. 7)",
+       [](Scene& s, N n, W w) { s.setup.contact.restitution_midair = number_in(n, w, 1e-300, 1.0, "0 < e <= 1"); }},
+      {"contact", "midair_collisions", "bool", "true", "false: pairs above h0 pass through each other",
+       [](Scene& s, N n, W w) { s.setup.contact.midair_collisions = boolean(n, w); }},
+      {"contact", "restitution_wall", "number", "0.5", "e_w of the bottom wall (mirror image), 0 < e <= 1",
+       [](Scene& s, N n, W w) { s.setup.contact.restitution_wall = number_in(n, w, 1e-300, 1.0, "0 < e <= 1"); }},
+      {"contact", "neighbour_skin_D", "number", "0.1", "Verlet-list skin in D_mean (speed only, never results)",
+       [](Scene& s, N n, W w) { s.setup.neighbour_skin = number_in(n, w, 1e-3, 1.0, "0.001 to 1"); }},
+      {"bed", "source", "string", "\"generate\"", "\"generate\" (pour and settle), \"file\" (grain file), \"grains\" ([[grain]] list)",
+       [](Scene& s, N n, W w) {
+         const std::string v = text(n, w);
+         if (v == "generate") s.bed_source = Scene::BedSource::generate;
+         else if (v == "file") s.bed_source = Scene::BedSource::file;
+         else if (v == "grains") s.bed_source = Scene::BedSource::grains;
+         else fail(w, "value \"" + v + "\" is not one of \"generate\", \"file\", \"grains\"");
+       }},
+      {"bed", "layers", "number", "", "generate: bed thickness in grain layers (N = layers x L_x L_z, or x L_x in 2D)",
+       [](Scene& s, N n, W w) {
+         s.bed_grains = BedRecipe::grains_for_layers(s.setup.box, number_in(n, w, 0.01, 1e4, "0.01 to 10000"));
+       }},
+      {"bed", "grains", "integer", "", "generate: number of grains (instead of layers)",
+       [](Scene& s, N n, W w) { s.bed_grains = static_cast<std::size_t>(integer(n, w, 1, 100000000)); }},
+      {"bed", "file", "string", "", "file: grain file (diameter x y z per line, '# box:' header)",
+       [](Scene& s, N n, W w) { s.bed_file = text(n, w); }},
+      {"bed", "store", "string", "\"build/beds\"", "generate: where settled beds are kept and reused",
+       [](Scene& s, N n, W w) { s.bed_store = text(n, w); }},
+      {"bed", "settle_kinetic_energy", "number", "1e-3", "generate: settled below this kinetic energy per grain, m g D",
+       [](Scene& s, N n, W w) { s.settle_kinetic_energy = number_in(n, w, 1e-12, 1.0, "1e-12 to 1"); }},
+      {"bed", "zero_velocities", "bool", "true", "generate/file: start the run with the bed at rest",
+       [](Scene& s, N n, W w) { s.zero_velocities = boolean(n, w); }},
+      {"output", "directory", "string", "(required)", "where the run writes; created if missing",
+       [](Scene& s, N n, W w) { s.output_directory = text(n, w); }},
+      {"output", "series_interval_s", "number", "0.01", "time between rows of series.tsv, seconds",
+       [](Scene& s, N n, W w) { s.series_interval_s = positive(n, w); }},
+      {"output", "snapshot_interval_s", "number", "0 (none)", "time between HDF5 snapshots, seconds",
+       [](Scene& s, N n, W w) { s.snapshot_interval_s = number_in(n, w, 0.0, big, ">= 0"); }},
+      {"output", "checkpoint_interval_steps", "integer", "0 (none)", "steps between checkpoints (for --resume)",
+       [](Scene& s, N n, W w) { s.checkpoint_interval_steps = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); }},
+      {"output", "progress", "bool", "true", "progress with ETA on stderr",
+       [](Scene& s, N n, W w) { s.progress = boolean(n, w); }},
+  };
+  return keys;
+}
+
+const std::vector<std::string> grain_keys = {"d", "x", "y", "z", "vx", "vy", "vz"};
+
+void read_grain_list(Scene& s, const toml::node& node, const std::string& source) {
+  const auto* list = node.as_array();
+  if (!list) fail(source + ": grain", "must be an array of tables, written [[grain]]");
+  for (std::size_t k = 0; k < list->size(); ++k) {
+    const std::string where = source + ": [[grain]] #" + std::to_string(k + 1);
+    const auto* t = (*list)[k].as_table();
+    if (!t) fail(where, "must be a table");
+    ExplicitGrain g;
+    double* slot[] = {&g.diameter, &g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz};
+    for (auto&& [name, value] : *t) {
+      const auto it = std::find(grain_keys.begin(), grain_keys.end(), std::string(name.str()));
+      if (it == grain_keys.end())
+        fail(where, "unknown key '" + std::string(name.str()) + "' (known: d x y z vx vy vz)");
+      *slot[it - grain_keys.begin()] = number(value, where + " " + std::string(name.str()));
+    }
+    if (!(g.diameter > 0)) fail(where + " d", "value " + std::to_string(g.diameter) + " is out of range: must be > 0");
+    s.grains.push_back(g);
+  }
+}
+
+}  // namespace
+
+std::string Scene::fingerprint() const {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the scene text
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return std::to_string(h);
+}
+
+BedRecipe Scene::bed_recipe() const {
+  BedRecipe r;
+  r.setup = setup;
+  r.grains = bed_grains;
+  r.diameter_sigma_rel = material.diameter_sigma_rel;
+  r.seed = seed;
+  r.kinetic_energy = settle_kinetic_energy;
+  return r;
+}
+
+Scene parse_scene(const std::string& scene_text, const std::string& source) {
+  toml::table doc;
+  try {
+    doc = toml::parse(scene_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ": " << e.description();
+    throw std::invalid_argument(msg.str());
+  }
+  Scene s;
+  s.source_name = source;
+  s.text = scene_text;
+  // The 2D default slab width must be known before any key is applied; the dimension key can
+  // only be in [scene], so read it first.
+  if (const auto* dim = doc["scene"]["dimension"].node()) {
+    s.setup.box.dimension = static_cast<int>(integer(*dim, source + ": [scene] dimension", 2, 3));
+    if (s.setup.box.dimension == 2) s.setup.box.width = 1.3;
+  }
+  // [bed] layers needs the box: apply [domain] before [bed].
+  const std::vector<std::string> order = {"scene", "domain", "material", "contact", "bed", "output"};
+  for (auto&& [section_name, section_node] : doc) {
+    const std::string section(section_name.str());
+    if (section == "grain") continue;
+    if (std::find(order.begin(), order.end(), section) == order.end())
+      fail(source, "unknown section [" + section + "] (known: [scene] [domain] [material] [contact] [bed] [output] [[grain]])");
+    if (!section_node.is_table()) fail(source, "'" + section + "' must be a section, written [" + section + "]");
+  }
+  for (const std::string& section : order) {
+    const auto* table = doc[section].as_table();
+    if (!table) continue;
+    for (auto&& [key_name, value] : *table) {
+      const std::string key(key_name.str());
+      const std::string where = source + ": [" + section + "] " + key;
+      const auto& keys = schema();
+      const auto it = std::find_if(keys.begin(), keys.end(),
+                                   [&](const Key& k) { return k.section == section && k.name == key; });
+      if (it == keys.end()) {
+        std::string known;
+        for (const Key& k : keys)
+          if (k.section == section) known += " " + k.name;
+        fail(where, "unknown key (known in [" + section + "]:" + known + ")");
+      }
+      it->apply(s, value, where);
+    }
+  }
+  if (const auto* g = doc.get("grain")) read_grain_list(s, *g, source);
+
+  // Cross-key rules.
+  if (s.output_directory.empty()) fail(source + ": [output] directory", "is required");
+  if (s.setup.box.dimension == 2 && s.setup.box.periodic_z()) fail(source, "internal: 2D box with periodic z");
+  s.setup.gravity = s.gravity_on ? s.material.reduced_gravity() : 0.0;
+  using B = Scene::BedSource;
+  if (s.bed_source == B::generate && s.bed_grains == 0)
+    fail(source + ": [bed]", "source = \"generate\" needs 'layers' or 'grains'");
+  if (s.bed_source == B::file && s.bed_file.empty()) fail(source + ": [bed]", "source = \"file\" needs 'file'");
+  if (s.bed_source == B::grains && s.grains.empty())
+    fail(source + ": [bed]", "source = \"grains\" needs at least one [[grain]] table");
+  if (s.bed_source != B::grains && !s.grains.empty())
+    fail(source + ": [[grain]]", "explicit grains need [bed] source = \"grains\"");
+  try {
+    s.setup.validate();
+  } catch (const std::invalid_argument& e) {
+    fail(source, e.what());
+  }
+  const double steps_per_series = s.series_interval_s / s.time_step_s();
+  if (steps_per_series < 1.0) {
+    std::ostringstream msg;
+    msg << "value " << s.series_interval_s << " is shorter than one time step (" << s.time_step_s() << " s)";
+    fail(source + ": [output] series_interval_s", msg.str());
+  }
+  return s;
+}
+
+Scene read_scene_file(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot open scene file " + path.string());
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return parse_scene(buf.str(), path.string());
+}
+
+std::string scene_reference() {
+  std::ostringstream out;
+  std::string section;
+  for (const Key& k : schema()) {
+    if (k.section != section) out << "\n[" << (section = k.section) << "]\n";
+    out << "  " << k.name << " (" << k.type << (k.default_text.empty() ? "" : ", default " + k.default_text) << ")\n      "
+        << k.doc << "\n";
+  }
+  out << "\n[[grain]]  (one table per grain, with [bed] source = \"grains\")\n"
+         "  d, x, y, z (D_mean), vx, vy, vz (sqrt(g D_mean)); d defaults to 1, the rest to 0\n";
+  return out.str();
+}
+
+}  // namespace saltation

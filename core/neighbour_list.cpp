@@ -1,0 +1,154 @@
+#include "neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace saltation {
+
+int NeighbourList::Grid::cell_of(double px, double py, double pz) const {
+  // Positions are wrapped into the box before this is called; clamping covers a grain that sits
+  // slightly below the wall (it overlaps its mirror image) or exactly on a periodic edge.
+  const int ix = std::clamp(static_cast<int>(px / cell_x), 0, nx - 1);
+  const int iy = std::clamp(static_cast<int>((py - y_low) / cell_y), 0, ny - 1);
+  const int iz = std::clamp(static_cast<int>(pz / cell_z), 0, nz - 1);
+  return (iy * nz + iz) * nx + ix;
+}
+
+NeighbourList::Grid NeighbourList::make_grid(const std::vector<double>& y,
+                                             const std::vector<double>& radius, const Box& box) const {
+  const double r_max = radius.empty() ? 0.5 : *std::max_element(radius.begin(), radius.end());
+  const double reach = 2.0 * r_max + skin_;  // no listed pair is farther apart than this
+  Grid g;
+  g.nx = static_cast<int>(box.length / reach);
+  if (g.nx < 3) {
+    // With fewer than three cells a periodic neighbour cell would be visited twice.
+    std::ostringstream msg;
+    msg << "domain length_D = " << box.length << " is too short for the pair search: it must be at least 3 x "
+        << reach << " (largest diameter + neighbour skin)";
+    throw std::invalid_argument(msg.str());
+  }
+  g.cell_x = box.length / g.nx;
+  if (box.periodic_z()) {
+    g.nz = static_cast<int>(box.width / reach);
+    if (g.nz < 3) {
+      std::ostringstream msg;
+      msg << "domain width_D = " << box.width << " is too short for the pair search: it must be at least 3 x "
+          << reach << " (largest diameter + neighbour skin)";
+      throw std::invalid_argument(msg.str());
+    }
+    g.cell_z = box.width / g.nz;
+  } else {
+    g.nz = 1;
+    g.cell_z = 1.0;  // every grain has z = 0
+  }
+  // Only the occupied height gets cells: a domain hundreds of diameters tall with a few grains in
+  // flight costs as many cells as the grains span, and empty air above them costs nothing.
+  double y_min = 0.0, y_max = reach;
+  for (double v : y) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
+  g.y_low = y_min;
+  g.ny = std::max(1, static_cast<int>((y_max - y_min) / reach));
+  g.cell_y = (y_max - y_min) / g.ny * (1.0 + 1e-12);  // the top grain falls in the top cell
+  return g;
+}
+
+void NeighbourList::build(Grains& grains, const Box& box) {
+  const std::size_t n = grains.size();
+  // Wrap periodic coordinates: between builds grains may leave the box by less than skin/2.
+  for (std::size_t i = 0; i < n; ++i) {
+    grains.x[i] -= box.length * std::floor(grains.x[i] / box.length);
+    if (box.periodic_z()) grains.z[i] -= box.width * std::floor(grains.z[i] / box.width);
+  }
+  const Grid g = make_grid(grains.y, grains.radius, box);
+  const int cells = g.nx * g.ny * g.nz;
+
+  // Counting sort by cell (stable, so the order is a function of the positions only).
+  cell_of_grain_.resize(n);
+  cell_start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_of_grain_[i] = g.cell_of(grains.x[i], grains.y[i], grains.z[i]);
+    ++cell_start_[cell_of_grain_[i] + 1];
+  }
+  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  order_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_grain_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  grains.permute(order_);
+
+  x_ref = grains.x, y_ref = grains.y, z_ref = grains.z;
+  list_pairs(x_ref, y_ref, z_ref, grains.radius, box);
+  ++builds_;
+}
+
+void NeighbourList::rebuild_from_reference(const Grains& grains, const Box& box) {
+  if (x_ref.size() != grains.size()) throw std::logic_error("neighbour list reference does not match the grains");
+  list_pairs(x_ref, y_ref, z_ref, grains.radius, box);
+}
+
+void NeighbourList::list_pairs(const std::vector<double>& x, const std::vector<double>& y,
+                               const std::vector<double>& z, const std::vector<double>& radius,
+                               const Box& box) {
+  const std::size_t n = x.size();
+  const Grid g = make_grid(y, radius, box);
+  const int cells = g.nx * g.ny * g.nz;
+  // Grains are sorted by cell here (build sorted them, or a checkpoint stored them sorted).
+  cell_start_.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[g.cell_of(x[i], y[i], z[i]) + 1];
+  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+
+  // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
+  // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once.
+  struct Offset { int dx, dy, dz; };
+  std::vector<Offset> stencil;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dz = (g.nz > 1 ? -1 : 0); dz <= (g.nz > 1 ? 1 : 0); ++dz)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const bool after = dy > 0 || (dy == 0 && (dz > 0 || (dz == 0 && dx > 0)));
+        if (after) stencil.push_back({dx, dy, dz});
+      }
+
+  const double Lx = box.length, inv_Lx = box.inv_length();
+  const double Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
+  start.assign(n + 1, 0);
+  partners.clear();
+  auto try_pair = [&](std::size_t i, std::size_t j) {
+    const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx);
+    const double dy = y[i] - y[j];
+    const double dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
+    const double reach = radius[i] + radius[j] + skin_;
+    if (dx * dx + dy * dy + dz * dz < reach * reach) partners.push_back(static_cast<std::uint32_t>(j));
+  };
+  for (int iy = 0; iy < g.ny; ++iy)
+    for (int iz = 0; iz < g.nz; ++iz)
+      for (int ix = 0; ix < g.nx; ++ix) {
+        const int c = (iy * g.nz + iz) * g.nx + ix;
+        for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+          for (std::uint32_t j = i + 1; j < cell_start_[c + 1]; ++j) try_pair(i, j);
+          for (const Offset& o : stencil) {
+            const int jy = iy + o.dy;
+            if (jy < 0 || jy >= g.ny) continue;  // no periodicity in y
+            const int jx = (ix + o.dx + g.nx) % g.nx;
+            const int jz = (iz + o.dz + g.nz) % g.nz;
+            const int d = (jy * g.nz + jz) * g.nx + jx;
+            for (std::uint32_t j = cell_start_[d]; j < cell_start_[d + 1]; ++j) try_pair(i, j);
+          }
+          start[i + 1] = static_cast<std::uint32_t>(partners.size());
+        }
+      }
+}
+
+bool NeighbourList::needs_rebuild(const Grains& grains) const {
+  if (x_ref.size() != grains.size()) return true;
+  const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
+  double worst = 0.0;
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const double dx = grains.x[i] - x_ref[i], dy = grains.y[i] - y_ref[i], dz = grains.z[i] - z_ref[i];
+    worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+  }
+  return worst > limit;
+}
+
+}  // namespace saltation

@@ -1,0 +1,61 @@
+// Pair search: linked cells, grains sorted by cell, and a Verlet list with a skin (MODEL.md §2).
+//
+// Every pair whose surfaces are closer than `skin` is listed once (Newton-3 halving): grain i's
+// partners are partners[start[i] .. start[i+1]). The list stays valid until some grain has moved
+// by more than skin/2 since the build, because then two grains can have closed the skin between
+// them; `needs_rebuild` tracks that with one pass over the displacements.
+//
+// The search is exact: it finds the same pairs as brute force over all periodic images
+// (tests/unit/neighbour_list_test.cpp). Cells span only the height the grains occupy, so a tall
+// empty domain costs nothing.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "box.hpp"
+#include "grains.hpp"
+
+namespace saltation {
+
+class NeighbourList {
+ public:
+  explicit NeighbourList(double skin = 0.1) : skin_(skin) {}
+
+  // Sorts the grains by cell (permuting every per-grain array) and lists the pairs. The order
+  // depends only on the positions, so rebuilding from the same state gives the same list.
+  void build(Grains& grains, const Box& box);
+  // Lists pairs from the reference positions stored at the last build, without reordering:
+  // used after a checkpoint restore, so that the resumed run sees exactly the same list.
+  void rebuild_from_reference(const Grains& grains, const Box& box);
+
+  // True once a grain has moved more than skin/2 since the build (periodic wrap is applied only
+  // at builds, so plain differences are displacements).
+  bool needs_rebuild(const Grains& grains) const;
+
+  double skin() const { return skin_; }
+  std::size_t pair_count() const { return partners.size(); }
+  std::uint64_t builds() const { return builds_; }
+
+  std::vector<std::uint32_t> start;     // size N + 1
+  std::vector<std::uint32_t> partners;  // size = pairs
+  // Positions at the last build: the reference for the displacement check (and checkpoints).
+  std::vector<double> x_ref, y_ref, z_ref;
+
+ private:
+  void list_pairs(const std::vector<double>& x, const std::vector<double>& y,
+                  const std::vector<double>& z, const std::vector<double>& radius, const Box& box);
+  struct Grid {
+    int nx = 1, ny = 1, nz = 1;
+    double cell_x = 1, cell_y = 1, cell_z = 1, y_low = 0;
+    int cell_of(double x, double y, double z) const;
+  };
+  Grid make_grid(const std::vector<double>& y, const std::vector<double>& radius, const Box& box) const;
+
+  double skin_;
+  std::uint64_t builds_ = 0;
+  std::vector<std::uint32_t> cell_start_, order_;
+  std::vector<int> cell_of_grain_;
+};
+
+}  // namespace saltation

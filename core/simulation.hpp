@@ -1,0 +1,91 @@
+// A DEM run: grains in a box, their contacts, the walls, gravity and any force fields, advanced
+// by velocity Verlet (eqs. 2.8, 2.12).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "box.hpp"
+#include "contact/restitution_classes.hpp"
+#include "force_field.hpp"
+#include "grains.hpp"
+#include "neighbour_list.hpp"
+
+namespace saltation {
+
+struct SimulationSetup {
+  Box box;
+  ContactClasses contact;
+  double steps_per_contact = 50.0;  // n_c = t_c / dt
+  double gravity = 1.0;             // reduced: 1, or 1 - rho_a/rho_s with buoyancy; 0 switches it off
+  double neighbour_skin = 0.1;      // D_mean
+
+  // Throws std::invalid_argument naming the parameter, its value and the valid range.
+  void validate() const;
+  double time_step() const { return contact.contact_time / steps_per_contact; }
+};
+
+// What the last step saw, for diagnostics and outputs.
+struct StepTally {
+  double max_overlap = 0.0;    // largest grain-grain or grain-wall overlap, D_mean
+  std::size_t contacts = 0;    // grain-grain pairs in contact
+};
+
+class Simulation {
+ public:
+  Simulation(SimulationSetup setup, Grains grains);
+
+  // One velocity-Verlet step: half kick, drift, (re)list pairs if needed, forces, half kick.
+  void step();
+  void run(std::uint64_t steps) { for (std::uint64_t s = 0; s < steps; ++s) step(); }
+  void add_field(std::unique_ptr<ForceField> field);
+
+  // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule).
+  void set_bed_height(double h0) { bed_height_ = h0; }
+  double bed_height() const { return bed_height_; }
+
+  const SimulationSetup& setup() const { return setup_; }
+  const Box& box() const { return setup_.box; }
+  const Grains& grains() const { return grains_; }
+  Grains& grains() { return grains_; }
+  const NeighbourList& neighbours() const { return list_; }
+  const std::vector<std::unique_ptr<ForceField>>& fields() const { return fields_; }
+  double time() const { return time_; }
+  double dt() const { return dt_; }
+  std::uint64_t steps() const { return steps_; }
+  const StepTally& last_step() const { return tally_; }
+  double max_overlap_seen() const { return max_overlap_seen_; }
+  std::uint64_t lid_hits() const { return lid_hits_; }
+
+  // Checkpoint support: the full state, in memory order (io/checkpoint.cpp).
+  struct State {
+    Grains grains;
+    std::vector<double> x_ref, y_ref, z_ref;
+    double time = 0.0, bed_height = 0.0, max_overlap_seen = 0.0;
+    std::uint64_t steps = 0, lid_hits = 0;
+    std::vector<std::vector<double>> field_states;
+  };
+  State state() const;
+  // Restores a state taken from a simulation with the same setup and fields: the pair list is
+  // rebuilt from the stored reference positions, so the run continues bit for bit.
+  void restore(const State& s);
+
+ private:
+  void compute_forces();
+
+  SimulationSetup setup_;
+  Grains grains_;
+  NeighbourList list_;
+  std::vector<std::unique_ptr<ForceField>> fields_;
+  SpringDashpot bed_law_, midair_law_, wall_law_;
+  double dt_;
+  double time_ = 0.0;
+  double bed_height_ = 0.0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t lid_hits_ = 0;
+  double max_overlap_seen_ = 0.0;
+  StepTally tally_;
+};
+
+}  // namespace saltation
