@@ -12,6 +12,8 @@ option(SALTATION_NATIVE "Optimise for this machine's instruction set (-march=nat
 option(SALTATION_TESTS "Build the tests" ON)
 option(SALTATION_BENCH "Build the benchmarks" ON)
 
+# -fno-math-errno: sqrt sets no errno, so the pair kernel can use SIMD square roots (still IEEE).
+add_compile_options(-fno-math-errno)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(SALTATION_NATIVE)
   add_compile_options(-march=native)

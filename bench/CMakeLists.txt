@@ -1,0 +1,5 @@
+# Benchmark programs (`make bench` builds them into build/bench/). Speed is measured here, never
+# in timed unit tests.
+add_executable(bench_bed bench_bed.cpp)
+target_link_libraries(bench_bed PRIVATE saltation_core CLI11::CLI11)
+set_target_properties(bench_bed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

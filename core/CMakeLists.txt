@@ -3,12 +3,29 @@ set(SALTATION_CORE_SOURCES
   grains.cpp
   neighbour_list.cpp
   simulation.cpp
-  contact/time_step.cpp
+  bed.cpp
   random.cpp
+  contact/time_step.cpp
   io/atomic_file.cpp
   io/grain_file.cpp
+  io/hdf5.cpp
+  io/checkpoint.cpp
+  io/snapshots.cpp
+  io/scene.cpp
+  run/progress.cpp
+  run/scene_run.cpp
+
 )
 add_library(saltation_core ${SALTATION_CORE_SOURCES})
 target_include_directories(saltation_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus)
+# GCC 12 + Eigen with AVX-512 reports a false -Wmaybe-uninitialized inside avx512fintrin.h.
+set_source_files_properties(contact/time_step.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+
+# The scene runner, placed at the top of the build tree: build/saltation scene.toml
+
+# The scene runner, placed at the top of the build tree: build/saltation scene.toml
+add_executable(saltation app/saltation.cpp)
+target_link_libraries(saltation PRIVATE saltation_core CLI11::CLI11)
+set_target_properties(saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

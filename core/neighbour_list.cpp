@@ -79,18 +79,17 @@ void NeighbourList::build(Grains& grains, const Box& box) {
   grains.permute(order_);
 
   x_ref = grains.x, y_ref = grains.y, z_ref = grains.z;
-  list_pairs(x_ref, y_ref, z_ref, grains.radius, box);
+  list_pairs(grains, box);
   ++builds_;
 }
 
 void NeighbourList::rebuild_from_reference(const Grains& grains, const Box& box) {
   if (x_ref.size() != grains.size()) throw std::logic_error("neighbour list reference does not match the grains");
-  list_pairs(x_ref, y_ref, z_ref, grains.radius, box);
+  list_pairs(grains, box);
 }
 
-void NeighbourList::list_pairs(const std::vector<double>& x, const std::vector<double>& y,
-                               const std::vector<double>& z, const std::vector<double>& radius,
-                               const Box& box) {
+void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
+  const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref, &radius = grains.radius;
   const std::size_t n = x.size();
   const Grid g = make_grid(y, radius, box);
   const int cells = g.nx * g.ny * g.nz;
@@ -138,6 +137,31 @@ void NeighbourList::list_pairs(const std::vector<double>& x, const std::vector<d
           start[i + 1] = static_cast<std::uint32_t>(partners.size());
         }
       }
+  tabulate_pairs(grains, box);
+}
+
+void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
+  const std::size_t n = grains.size(), pairs = partners.size();
+  const double inv_Lx = box.inv_length(), inv_Lz = box.inv_width_periodic();
+  first.resize(pairs), image_x.resize(pairs), image_z.resize(pairs);
+  touch.resize(pairs), reduced_mass.resize(pairs);
+  incoming_start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = partners[k];
+      first[k] = static_cast<std::uint32_t>(i);
+      // Grains are wrapped into the box at builds only, so the image that is nearest now stays
+      // the nearest until the next build (no grain moves more than skin/2 in between).
+      image_x[k] = static_cast<std::int8_t>(-std::nearbyint((x_ref[i] - x_ref[j]) * inv_Lx));
+      image_z[k] = static_cast<std::int8_t>(-std::nearbyint((z_ref[i] - z_ref[j]) * inv_Lz));
+      touch[k] = grains.radius[i] + grains.radius[j];
+      reduced_mass[k] = grains.mass[i] * grains.mass[j] / (grains.mass[i] + grains.mass[j]);
+      ++incoming_start[j + 1];
+    }
+  for (std::size_t i = 0; i < n; ++i) incoming_start[i + 1] += incoming_start[i];
+  incoming.resize(pairs);
+  std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
+  for (std::uint32_t k = 0; k < pairs; ++k) incoming[fill[partners[k]]++] = k;
 }
 
 bool NeighbourList::needs_rebuild(const Grains& grains) const {

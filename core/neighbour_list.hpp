@@ -32,6 +32,8 @@ class NeighbourList {
   // True once a grain has moved more than skin/2 since the build (periodic wrap is applied only
   // at builds, so plain differences are displacements).
   bool needs_rebuild(const Grains& grains) const;
+  // The same test from the largest squared displacement, computed by the caller's own pass.
+  bool needs_rebuild(double max_displacement2) const { return max_displacement2 > 0.25 * skin_ * skin_; }
 
   double skin() const { return skin_; }
   std::size_t pair_count() const { return partners.size(); }
@@ -39,12 +41,23 @@ class NeighbourList {
 
   std::vector<std::uint32_t> start;     // size N + 1
   std::vector<std::uint32_t> partners;  // size = pairs
+
+  // The same pairs as flat arrays for the pair-force kernel (pair k = first[k], partners[k]), with
+  // what stays constant between builds: the periodic image (dx = x_i - x_j + image_x[k] L_x, the
+  // same for z), the contact distance R_i + R_j and the reduced mass m_i m_j / (m_i + m_j).
+  std::vector<std::uint32_t> first;
+  std::vector<std::int8_t> image_x, image_z;
+  std::vector<double> touch, reduced_mass;
+  // The pairs in which grain i is the second grain, as pair indices in ascending order:
+  // incoming[incoming_start[i] .. incoming_start[i + 1]). With them each grain sums its pair
+  // forces in a fixed order (its own pairs, then these), whatever the number of threads.
+  std::vector<std::uint32_t> incoming_start, incoming;
   // Positions at the last build: the reference for the displacement check (and checkpoints).
   std::vector<double> x_ref, y_ref, z_ref;
 
  private:
-  void list_pairs(const std::vector<double>& x, const std::vector<double>& y,
-                  const std::vector<double>& z, const std::vector<double>& radius, const Box& box);
+  void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref
+  void tabulate_pairs(const Grains& grains, const Box& box);
   struct Grid {
     int nx = 1, ny = 1, nz = 1;
     double cell_x = 1, cell_y = 1, cell_z = 1, y_low = 0;

@@ -62,22 +62,36 @@ void Simulation::add_field(std::unique_ptr<ForceField> field) {
   compute_forces();  // the next half kick must include it
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(bool records_packed) {
   Grains& g = grains_;
-  const std::size_t n = g.size();
-  const double gravity = setup_.gravity;
-  for (std::size_t i = 0; i < n; ++i) {
-    g.fx[i] = 0.0;
-    g.fy[i] = -gravity * g.mass[i];
-    g.fz[i] = 0.0;
+  if (!records_packed) {
+    pair_forces_.records.resize(g.size());
+#pragma omp parallel
+    {
+      const auto [begin, end] = thread_share(g.size());
+      pack_records(g, pair_forces_.records, begin, end);
+    }
   }
   const ContactTally pairs = setup_.contact.uniform()
-                                 ? add_pair_forces(g, list_, setup_.box, UniformContact{bed_law_})
-                                 : add_pair_forces(g, list_, setup_.box,
-                                                   BedOrMidairContact{bed_law_, midair_law_, bed_height_});
-  const double wall_overlap = add_bottom_wall_forces(g, wall_law_);
+                                 ? compute_pair_forces(g, list_, setup_.box, UniformContact{bed_law_}, pair_forces_)
+                                 : compute_pair_forces(g, list_, setup_.box,
+                                                       BedOrMidairContact{bed_law_, midair_law_, bed_height_},
+                                                       pair_forces_);
+  // Per grain: gravity, its pair forces in a fixed order, the bottom wall.
+  const std::size_t n = g.size();
+  const double gravity = setup_.gravity;
+  const SpringDashpot wall = wall_law_;
+  double wall_depth = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : wall_depth)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double depth = g.radius[i] - g.y[i];
+    double fx = 0.0, fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i], fz = 0.0;
+    gather_pair_force(list_, pair_forces_, i, fx, fy, fz);
+    g.fx[i] = fx, g.fy[i] = fy, g.fz[i] = fz;
+    wall_depth = std::max(wall_depth, depth);
+  }
   for (auto& field : fields_) field->add_forces(g, setup_.box, time_);
-  tally_.max_overlap = std::max(pairs.max_overlap, wall_overlap);
+  tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
   tally_.contacts = pairs.contacts;
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
 }
@@ -85,19 +99,36 @@ void Simulation::compute_forces() {
 void Simulation::step() {
   Grains& g = grains_;
   const std::size_t n = g.size();
-  const double h = dt_, half = 0.5 * dt_;
+  const double h = dt_, half = 0.5 * dt_, lid = setup_.box.height;
+  double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
+  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
+  const double *radius = g.radius.data();
+  const double *x_ref = list_.x_ref.data(), *y_ref = list_.y_ref.data(), *z_ref = list_.z_ref.data();
+  simd::Record* records = pair_forces_.records.data();
+  // Half kick and drift, with what must see the new positions in the same pass: the lid, the
+  // largest displacement since the pair list was built, and the kernel's packed records.
+  double max_displacement2 = 0.0;
+  std::uint64_t lid_hits = 0;
+#pragma omp parallel for simd schedule(static) reduction(max : max_displacement2) reduction(+ : lid_hits)
   for (std::size_t i = 0; i < n; ++i) {
-    const double k = half * g.inv_mass[i];
-    g.vx[i] += k * g.fx[i], g.vy[i] += k * g.fy[i], g.vz[i] += k * g.fz[i];
-    g.x[i] += h * g.vx[i], g.y[i] += h * g.vy[i], g.z[i] += h * g.vz[i];
+    const double k = half * inv_mass[i];
+    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
+    x[i] += h * vx[i], y[i] += h * vy[i], z[i] += h * vz[i];
+    lid_hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
+    const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
+    max_displacement2 = std::max(max_displacement2, dx * dx + dy * dy + dz * dz);
+    records[i] = {{x[i], y[i], z[i], 0.0, vx[i], vy[i], vz[i], 0.0}};
   }
-  lid_hits_ += reflect_at_lid(g, setup_.box.height);
-  if (list_.needs_rebuild(g)) list_.build(g, setup_.box);
+  lid_hits_ += lid_hits;
+  const bool rebuild = list_.needs_rebuild(max_displacement2);
+  if (rebuild) list_.build(g, setup_.box);  // reorders the grains: records must be packed again
   time_ = static_cast<double>(steps_ + 1) * h;  // no accumulated round-off in t
-  compute_forces();
+  compute_forces(/*records_packed=*/!rebuild);
+#pragma omp parallel for simd schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const double k = half * g.inv_mass[i];
-    g.vx[i] += k * g.fx[i], g.vy[i] += k * g.fy[i], g.vz[i] += k * g.fz[i];
+    const double k = half * inv_mass[i];
+    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
   }
   ++steps_;
 }

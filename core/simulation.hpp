@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "box.hpp"
+#include "contact/pair_forces.hpp"
 #include "contact/restitution_classes.hpp"
 #include "force_field.hpp"
 #include "grains.hpp"
@@ -72,13 +73,16 @@ class Simulation {
   void restore(const State& s);
 
  private:
-  void compute_forces();
+  // Forces of the current positions and velocities; `records_packed`: step() already packed the
+  // kernel's grain records in its drift pass.
+  void compute_forces(bool records_packed = false);
 
   SimulationSetup setup_;
   Grains grains_;
   NeighbourList list_;
   std::vector<std::unique_ptr<ForceField>> fields_;
   SpringDashpot bed_law_, midair_law_, wall_law_;
+  PairForces pair_forces_;
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;

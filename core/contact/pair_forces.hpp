@@ -1,16 +1,28 @@
-// The one pair loop: every listed pair in contact gets the normal force of its restitution class.
+// The pair-force kernel: the one place where the contact law meets the pair list.
 //
-// The loop is written once and instantiated per class rule (restitution_classes.hpp), so the
-// inner loop carries no switch. Forces are accumulated with Newton's third law: each pair is
-// evaluated once and its force added to both grains.
+// Two passes, so that the result is the same for any number of threads:
+//  1. every listed pair k gets the force vector of its restitution class, F_k (on its first grain;
+//     its second grain feels -F_k), stored per pair. Pairs are independent, so this pass runs in
+//     parallel and in SIMD lanes, with no branch: pairs out of contact get a zero force.
+//  2. every grain sums the forces of its pairs in a fixed order (its own pairs, then the pairs in
+//     which it is the second grain, both by ascending pair index), so its total force does not
+//     depend on how the pairs were shared among threads.
+// Newton's third law holds exactly: the same F_k is added to one grain and subtracted from the other.
+//
+// The class rule (restitution_classes.hpp) is a template parameter, so the inner loop is compiled
+// once per rule and never tests a switch.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "../box.hpp"
 #include "../grains.hpp"
 #include "../neighbour_list.hpp"
+#include "../simd.hpp"
+#include "../threads.hpp"
 
 namespace saltation {
 
@@ -19,41 +31,105 @@ struct ContactTally {
   std::size_t contacts = 0;  // pairs in contact this step
 };
 
+// The kernel's working memory: the force on the first grain of each pair, by pair index (fx fy fz 0),
+// and a copy of the grains' positions and velocities packed one grain per 64-byte record
+// (x y z 0 vx vy vz 0), so that the SIMD loop loads a pair's two records with two aligned loads
+// instead of twelve gathers, which are slow on current x86 cores.
+struct PairForces {
+  std::vector<simd::Slot> slots;
+  std::vector<simd::Record> records;
+};
+
+// Packs the records of grains [begin, end).
+inline void pack_records(const Grains& g, std::vector<simd::Record>& records, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) records[i] = {{g.x[i], g.y[i], g.z[i], 0.0, g.vx[i], g.vy[i], g.vz[i], 0.0}};
+}
+
+// The force on the first grain of one pair (or of a pack of pairs, T = simd::Pack), from the
+// separation d = r_i - r_j, the relative velocity, the heights, R_i + R_j and the reduced mass.
+// Pairs out of contact get zero force and zero overlap.
+template <class T, class ClassRule>
+inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T dvz, T y_i, T y_j, T touch,
+                       T reduced_mass, T& fx, T& fy, T& fz, T& overlap_in_contact) {
+  const T r2 = dx * dx + dy * dy + dz * dz;
+  const auto in_contact = r2 < touch * touch;
+  const T r = simd::sqrt(r2);
+  const T inv_r = 1.0 / r;
+  const T overlap = touch - r;
+  const T vn = (dvx * dx + dvy * dy + dvz * dz) * inv_r;  // v_n = (v_i - v_j) . n, n = d / r
+  const T f_over_r = simd::select(in_contact, rule.force(y_i, y_j, reduced_mass, overlap, vn) * inv_r, T{});
+  fx = f_over_r * dx, fy = f_over_r * dy, fz = f_over_r * dz;
+  overlap_in_contact = simd::select(in_contact, overlap, T{});
+}
+
+// Pairs [begin, end) of the list: SIMD packs of simd::width pairs, then the rest one by one.
 template <class ClassRule>
-ContactTally add_pair_forces(Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule) {
-  const double Lx = box.length, inv_Lx = box.inv_length();
-  const double Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
-  const double* x = g.x.data(); const double* y = g.y.data(); const double* z = g.z.data();
-  const double* vx = g.vx.data(); const double* vy = g.vy.data(); const double* vz = g.vz.data();
-  const double* radius = g.radius.data(); const double* mass = g.mass.data();
-  double* fx = g.fx.data(); double* fy = g.fy.data(); double* fz = g.fz.data();
+ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list, const Box& box,
+                                      const ClassRule& rule, PairForces& out, std::size_t begin, std::size_t end) {
+  const double Lx = box.length, Lz = box.width_periodic();
+  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
+  const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  const std::uint32_t *first = list.first.data(), *second = list.partners.data();
+  const std::int8_t *image_x = list.image_x.data(), *image_z = list.image_z.data();
+  const double *touch = list.touch.data(), *reduced_mass = list.reduced_mass.data();
+  simd::Slot* slots = out.slots.data();
   ContactTally tally;
-  const std::size_t n = g.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    for (std::uint32_t k = list.start[i]; k < list.start[i + 1]; ++k) {
-      const std::uint32_t j = list.partners[k];
-      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx);
-      const double dy = y[i] - y[j];
-      const double dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double touch = radius[i] + radius[j];
-      if (r2 >= touch * touch) continue;
-      const double r = std::sqrt(r2);
-      const double overlap = touch - r;
-      const double inv_r = 1.0 / r;
-      const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-      const double vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny + (vz[i] - vz[j]) * nz;
-      const double m_ij = mass[i] * mass[j] / (mass[i] + mass[j]);
-      const double f = rule(y[i], y[j]).force(m_ij, overlap, vn);
-      fxi += f * nx, fyi += f * ny, fzi += f * nz;
-      fx[j] -= f * nx, fy[j] -= f * ny, fz[j] -= f * nz;
-      tally.max_overlap = std::max(tally.max_overlap, overlap);
-      ++tally.contacts;
-    }
-    fx[i] += fxi, fy[i] += fyi, fz[i] += fzi;
+  std::size_t k = begin;
+#if defined(__AVX512F__)
+  using simd::Pack, simd::load, simd::store, simd::widen;
+  constexpr std::size_t W = simd::width;
+  const simd::Record* records = out.records.data();
+  Pack max_overlap{};
+  for (; k + W <= end; k += W) {
+    const std::uint32_t *i = first + k, *j = second + k;
+    Pack dx, dy, dz, dvx, dvy, dvz;  // r_i - r_j and v_i - v_j of the W pairs
+    simd::record_differences(records, i, j, dx, dy, dz, dvx, dvy, dvz);
+    dx += Lx * widen(image_x + k), dz += Lz * widen(image_z + k);
+    Pack y_i{}, y_j{};
+    if constexpr (ClassRule::needs_heights) y_i = simd::gather(y, i), y_j = simd::gather(y, j);
+    Pack f_x, f_y, f_z, overlap;
+    pair_force(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, load(touch + k), load(reduced_mass + k), f_x, f_y, f_z,
+               overlap);
+    simd::store_slots(slots + k, f_x, f_y, f_z);
+    max_overlap = simd::max(max_overlap, overlap);
+    tally.contacts += simd::count(overlap > 0.0);
+  }
+  tally.max_overlap = simd::max_lane(max_overlap);
+#endif
+  for (; k < end; ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    double overlap, f_x, f_y, f_z;
+    pair_force(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k], vx[i] - vx[j],
+               vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], touch[k], reduced_mass[k], f_x, f_y, f_z, overlap);
+    slots[k] = {{f_x, f_y, f_z, 0.0}};
+    tally.max_overlap = std::max(tally.max_overlap, overlap);
+    tally.contacts += overlap > 0.0;
   }
   return tally;
+}
+
+// Every listed pair, the pairs shared among the threads in contiguous blocks.
+template <class ClassRule>
+ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
+                                 PairForces& out) {
+  const std::size_t pairs = list.pair_count();
+  out.slots.resize(pairs);
+  double max_overlap = 0.0;
+  std::size_t contacts = 0;
+#pragma omp parallel reduction(max : max_overlap) reduction(+ : contacts)
+  {
+    const auto [begin, end] = thread_share(pairs, simd::width);
+    const ContactTally t = compute_pair_force_range(g, list, box, rule, out, begin, end);
+    max_overlap = std::max(max_overlap, t.max_overlap), contacts += t.contacts;
+  }
+  return {max_overlap, contacts};
+}
+
+// Adds grain i's pair forces to (fx, fy, fz): + its own pairs, - the pairs it is second in.
+inline void gather_pair_force(const NeighbourList& list, const PairForces& f, std::size_t i, double& fx, double& fy,
+                              double& fz) {
+  simd::add_slots(f.slots.data(), list.start[i], list.start[i + 1], list.incoming.data() + list.incoming_start[i],
+                  list.incoming.data() + list.incoming_start[i + 1], fx, fy, fz);
 }
 
 }  // namespace saltation

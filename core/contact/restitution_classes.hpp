@@ -9,6 +9,7 @@
 // per type and never branches on a switch; the one that fits the scene is chosen once per step.
 #pragma once
 
+#include "../simd.hpp"
 #include "spring_dashpot.hpp"
 
 namespace saltation {
@@ -30,18 +31,32 @@ struct ContactClasses {
   SpringDashpot wall() const { return SpringDashpot::from_contact_time(contact_time, restitution_wall); }
 };
 
+// A class rule gives the normal force of a pair from its heights, reduced mass, overlap and normal
+// velocity. It is templated on the number type, so the same line serves one pair (double) and a
+// pack of SIMD lanes (simd::Pack).
+
 // Every pair the same law.
 struct UniformContact {
+  static constexpr bool needs_heights = false;
   SpringDashpot law;
-  const SpringDashpot& operator()(double /*y_i*/, double /*y_j*/) const { return law; }
+  template <class T>
+  T force(T /*y_i*/, T /*y_j*/, T reduced_mass, T overlap, T normal_velocity) const {
+    return law.force(reduced_mass, overlap, normal_velocity);
+  }
 };
 
 // Bed pairs and mid-air pairs told apart by the bed height h0.
 struct BedOrMidairContact {
+  static constexpr bool needs_heights = true;
   SpringDashpot bed, midair;
   double bed_height;
-  const SpringDashpot& operator()(double y_i, double y_j) const {
-    return (y_i <= bed_height || y_j <= bed_height) ? bed : midair;
+  template <class T>
+  T force(T y_i, T y_j, T reduced_mass, T overlap, T normal_velocity) const {
+    const auto bed_pair = (y_i <= bed_height) | (y_j <= bed_height);
+    // Selects, not a branch, so that the pair kernel stays in SIMD lanes.
+    const T stiffness = simd::select(bed_pair, T{} + bed.stiffness, T{} + midair.stiffness);
+    const T damping = simd::select(bed_pair, T{} + bed.damping, T{} + midair.damping);
+    return reduced_mass * (stiffness * overlap - damping * normal_velocity);
   }
 };
 

@@ -51,7 +51,9 @@ struct SpringDashpot {
   static SpringDashpot pass_through() { return {0.0, 0.0}; }
 
   // Magnitude of the normal force along n (positive = repulsive), for a pair in contact.
-  double force(double reduced_mass, double overlap, double normal_velocity) const {
+  // Templated so that it runs on one pair (double) or a pack of SIMD lanes.
+  template <class T>
+  T force(T reduced_mass, T overlap, T normal_velocity) const {
     return reduced_mass * (stiffness * overlap - damping * normal_velocity);
   }
 };

@@ -1,0 +1,46 @@
+# saltation front door. On a fresh Debian machine:
+#   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
+#   make test                           # unit, stability and short reference tests (ctest)
+# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), clean.
+BUILD ?= build
+JOBS  ?= $(shell nproc)
+SCENE ?= scenes/bed_3d.toml
+
+# The Debian packages the project needs (checked one by one; only the missing ones are installed).
+PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
+            libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps configure build test bench bench-run run clean
+all: build
+
+deps:
+	@missing=""; for p in $(PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+configure: $(BUILD)/CMakeCache.txt
+
+build: deps configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+bench: deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target bench_bed
+
+# The standard bed, the peer engines' beds (bench/beds), on one and two threads.
+bench-run: bench
+	bash bench/run_all.sh $(BUILD)
+
+run: build
+	$(BUILD)/saltation $(SCENE)
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Runs the speed benchmarks on the beds that the peer engine (LAMMPS) also ran, on one and two
+# threads, and prints one summary line per run. Usage: bench/run_all.sh [build-dir]
+set -euo pipefail
+build=${1:-build}
+here=$(cd "$(dirname "$0")" && pwd)
+bench=$build/bench/bench_bed
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+run() {  # label, arguments...
+  local label=$1; shift
+  local line
+  line=$("$bench" "$@" | tail -1)
+  printf '%-34s %s\n' "$label" "$line"
+}
+for t in 1 2; do
+  run "3D bed 4,500 (LAMMPS bed)" --grains "$here/beds/bed3d_4500.txt" --threads $t
+  run "3D bed 18,000 (4 x along x)" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t
+  run "2D bed 500 (LAMMPS bed)" --grains "$here/beds/bed2d_500.txt" --threads $t
+  run "3D standard bed (generated)" --bed-store "$build/beds" --threads $t
+done

@@ -1,0 +1,204 @@
+#include "scene_run.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "../io/atomic_file.hpp"
+#include "../io/checkpoint.hpp"
+#include "../io/grain_file.hpp"
+#include "../io/snapshots.hpp"
+#include "../random.hpp"
+#include "progress.hpp"
+
+namespace saltation {
+
+namespace {
+
+// Steps between two outputs of period `interval_s`, at least one.
+std::uint64_t steps_per(double interval_s, double dt_s) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval_s / dt_s)));
+}
+
+void check_file_box(const Scene& scene, const Box& file_box, const std::filesystem::path& file) {
+  const Box& b = scene.setup.box;
+  auto mismatch = [&](const char* key, double scene_value, double file_value) {
+    std::ostringstream msg;
+    msg << scene.source_name << ": [domain] " << key << " = " << scene_value << " does not match the grain file "
+        << file.string() << " (" << file_value << ")";
+    throw std::invalid_argument(msg.str());
+  };
+  if (file_box.dimension != b.dimension) mismatch("dimension", b.dimension, file_box.dimension);
+  if (std::abs(file_box.length - b.length) > 1e-9 * b.length) mismatch("length_D", b.length, file_box.length);
+  if (b.dimension == 3 && std::abs(file_box.width - b.width) > 1e-9 * b.width)
+    mismatch("width_D", b.width, file_box.width);
+}
+
+void zero_velocities(Grains& g) {
+  std::fill(g.vx.begin(), g.vx.end(), 0.0);
+  std::fill(g.vy.begin(), g.vy.end(), 0.0);
+  std::fill(g.vz.begin(), g.vz.end(), 0.0);
+}
+
+void write_header(std::ostream& log, const Scene& s, std::size_t grains, std::uint64_t total_steps) {
+  const Material& m = s.material;
+  const Box& b = s.setup.box;
+  const ContactClasses& c = s.setup.contact;
+  log << "saltation: " << s.source_name << "\n"
+      << "  " << b.dimension << "D, " << grains << " grains, box " << b.length << " x " << b.height
+      << (b.dimension == 3 ? " x " + std::to_string(b.width) : std::string()) << " D_mean"
+      << " (D_mean = " << m.diameter_mean_m << " m, sigma = " << m.diameter_sigma_rel << " D_mean)\n"
+      << "  units: length " << m.length_scale() << " m, time " << m.time_scale() << " s, velocity "
+      << m.velocity_scale() << " m/s; gravity " << s.setup.gravity << " (reduced)\n"
+      << "  contact: tau_c = " << c.contact_time << ", e = " << c.restitution_bed;
+  if (!c.uniform())
+    log << " (bed), " << (c.midair_collisions ? std::to_string(c.restitution_midair) : std::string("off"))
+        << " (mid-air)";
+  log << ", e_w = " << c.restitution_wall << "; dt = t_c/" << s.setup.steps_per_contact << " = "
+      << s.setup.time_step() << " = " << s.time_step_s() << " s\n"
+      << "  duration " << s.duration_s << " s = " << total_steps << " steps; seed " << s.seed << "; output "
+      << s.output_directory.string() << "\n";
+}
+
+}  // namespace
+
+Grains initial_grains(const Scene& scene, std::ostream& log) {
+  using B = Scene::BedSource;
+  Grains g;
+  if (scene.bed_source == B::generate) {
+    SettleReport report;
+    const BedRecipe recipe = scene.bed_recipe();
+    Progress progress("settling bed", recipe.time_limit, scene.progress);
+    g = settled_bed(recipe, scene.bed_store, report, [&](double t, double ke) {
+      progress.update(t, 0);
+      (void)ke;
+    });
+    log << "  bed: " << g.size() << " grains " << (report.from_store ? "reused from " : "settled into ")
+        << scene.bed_store.string() << (report.from_store ? "" : " in " + std::to_string(report.time) + " time units")
+        << "\n";
+  } else if (scene.bed_source == B::file) {
+    GrainFile file = read_grain_file(scene.bed_file);
+    check_file_box(scene, file.box, scene.bed_file);
+    g = std::move(file.grains);
+  } else {
+    for (const ExplicitGrain& e : scene.grains) g.add(e.diameter, e.x, e.y, e.z, e.vx, e.vy, e.vz);
+  }
+  if (scene.bed_source != B::grains && scene.zero_velocities) zero_velocities(g);
+  const Box& box = scene.setup.box;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const bool inside = g.x[i] >= 0 && g.x[i] < box.length && g.y[i] > 0 && g.y[i] < box.height &&
+                        (box.dimension == 2 ? g.z[i] == 0.0 : g.z[i] >= 0 && g.z[i] < box.width);
+    if (!inside) {
+      std::ostringstream msg;
+      msg << scene.source_name << ": grain " << g.id[i] << " at (" << g.x[i] << ", " << g.y[i] << ", " << g.z[i]
+          << ") is outside the box [0, " << box.length << ") x (0, " << box.height << ")"
+          << (box.dimension == 3 ? " x [0, " + std::to_string(box.width) + ")" : std::string(" with z = 0 in 2D"));
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  return g;
+}
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  std::ostream& log = options.log ? *options.log : std::cerr;
+  const std::filesystem::path dir = scene.output_directory;
+  const std::filesystem::path checkpoint_file = dir / "checkpoint.h5";
+  const double dt_s = scene.time_step_s();
+  const auto total_steps = static_cast<std::uint64_t>(std::llround(scene.duration_s / dt_s));
+  const std::uint64_t series_every = steps_per(scene.series_interval_s, dt_s);
+  const std::uint64_t snapshot_every =
+      scene.snapshot_interval_s > 0 ? steps_per(scene.snapshot_interval_s, dt_s) : 0;
+
+  Checkpoint resumed;
+  if (options.resume) {
+    if (!std::filesystem::exists(checkpoint_file))
+      throw std::invalid_argument("--resume: no checkpoint at " + checkpoint_file.string() +
+                                  " (set [output] checkpoint_interval_steps and run without --resume first)");
+    resumed = read_checkpoint(checkpoint_file);
+    if (resumed.scene_fingerprint != scene.fingerprint())
+      throw std::invalid_argument("--resume: " + checkpoint_file.string() + " belongs to a different scene than " +
+                                  scene.source_name + " (the scene file changed since the checkpoint)");
+  }
+
+  // The grains of a resumed run come from the checkpoint; a bed is only built for a fresh run.
+  Simulation sim(scene.setup, options.resume ? resumed.state.grains : initial_grains(scene, log));
+  Random random(scene.seed);
+  std::filesystem::create_directories(dir);
+  write_header(log, scene, sim.grains().size(), total_steps);
+
+  // series.tsv grows as <dir>/series.tsv.partial and is renamed when the run completes.
+  const std::filesystem::path series_file = dir / "series.tsv";
+  if (options.resume) {
+    sim.restore(resumed.state);
+    random.restore(resumed.random_state);
+    std::filesystem::resize_file(partial_path(series_file), resumed.series_bytes);
+    log << "  resumed at step " << sim.steps() << " from " << checkpoint_file.string() << "\n";
+  }
+  AtomicTextFile series(series_file, /*append=*/options.resume);
+  series.stream() << std::setprecision(10);
+  if (!options.resume)
+    series.stream() << "# t_s\tsteps\tkinetic_energy_per_grain\tmax_overlap_D\tcontacts\tlid_hits\n"
+                    << "# kinetic energy in m_mean g D_mean; overlap in D_mean; contacts: grain-grain pairs\n";
+  SnapshotWriter snapshots(dir, scene.material.length_scale(), scene.material.time_scale(),
+                           options.resume ? resumed.snapshots_written : 0);
+
+  const double mean_mass = sphere_mass(1.0);
+  const double n = static_cast<double>(sim.grains().size());
+  auto write_row = [&] {
+    series.stream() << sim.time() * scene.material.time_scale() << '\t' << sim.steps() << '\t'
+                    << sim.grains().kinetic_energy() / (mean_mass * n) << '\t' << sim.last_step().max_overlap << '\t'
+                    << sim.last_step().contacts << '\t' << sim.lid_hits() << '\n';
+  };
+  auto write_checkpoint_now = [&] {
+    series.flush();
+    Checkpoint c{sim.state(), random.state(), static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_file))),
+                 snapshots.written(), scene.fingerprint()};
+    write_checkpoint(checkpoint_file, c);
+  };
+  if (!options.resume) {
+    write_row();
+    if (snapshot_every) snapshots.write(sim.grains(), sim.time());
+  }
+
+  RunSummary summary;
+  summary.grains = sim.grains().size();
+  const std::uint64_t start_steps = sim.steps();
+  const std::uint64_t stop = options.stop_after_steps ? std::min(total_steps, options.stop_after_steps) : total_steps;
+  Progress progress("run", static_cast<double>(total_steps), scene.progress);
+  while (sim.steps() < stop) {
+    sim.step();
+    const std::uint64_t s = sim.steps();
+    if (s % series_every == 0) write_row();
+    if (snapshot_every && s % snapshot_every == 0) snapshots.write(sim.grains(), sim.time());
+    if (scene.checkpoint_interval_steps && s % scene.checkpoint_interval_steps == 0) write_checkpoint_now();
+    if ((s & 1023) == 0) progress.update(static_cast<double>(s), (s - start_steps) * summary.grains);
+  }
+  summary.steps = sim.steps();
+  summary.completed = sim.steps() >= total_steps;
+  progress.finish((sim.steps() - start_steps) * summary.grains);
+  summary.wall_seconds = progress.elapsed_s();
+
+  if (!summary.completed) {
+    write_checkpoint_now();
+    series.keep_partial();
+    log << "  stopped at step " << sim.steps() << " of " << total_steps << "; continue with --resume\n";
+    return summary;
+  }
+  // final.h5: the last state in id order, for cases and tools to pick up.
+  {
+    auto f = h5::create_file(partial_path(dir / "final.h5"));
+    write_grains(f.id(), sim.grains(), /*memory_order=*/false);
+    h5::write_attribute(f.id(), "time_reduced", sim.time());
+  }
+  commit_partial(dir / "final.h5");
+  series.commit();
+  log << "  done: " << summary.steps << " steps in " << format_duration(summary.wall_seconds) << " ("
+      << std::setprecision(3) << static_cast<double>((summary.steps - start_steps) * summary.grains) /
+             std::max(summary.wall_seconds, 1e-9)
+      << " particle-steps/s); outputs in " << dir.string() << "\n";
+  return summary;
+}
+
+}  // namespace saltation

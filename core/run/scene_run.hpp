@@ -1,0 +1,32 @@
+// Running a scene: build its grains, advance them for the scene's duration, and write its
+// outputs (series.tsv, snapshots, checkpoints, final.h5) into the output directory.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <ostream>
+
+#include "../io/scene.hpp"
+
+namespace saltation {
+
+struct RunOptions {
+  bool resume = false;               // continue from <output>/checkpoint.h5
+  std::uint64_t stop_after_steps = 0;  // >0: stop (with a checkpoint) once this many steps are done
+  std::ostream* log = nullptr;       // run header and notes; nullptr: std::cerr
+};
+
+struct RunSummary {
+  std::uint64_t steps = 0;           // steps done in total (including before a resume)
+  std::uint64_t grains = 0;
+  double wall_seconds = 0.0;         // this invocation only
+  bool completed = false;            // false: stopped early by stop_after_steps
+};
+
+// The grains a scene starts from: a settled bed (generated or reused from the bed store), a grain
+// file, or the explicit [[grain]] list. Throws std::invalid_argument on inconsistent input.
+Grains initial_grains(const Scene& scene, std::ostream& log);
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options = {});
+
+}  // namespace saltation

@@ -1,0 +1,145 @@
+// SIMD lanes for the pair kernel: GCC vector types, so that the contact law is written once, as
+// ordinary arithmetic, and runs on one pair (double) or on a pack of pairs (Pack).
+//
+// Width follows the build's instruction set: 8 lanes with AVX-512, 4 with AVX2, and none
+// otherwise (the kernel then runs its scalar loop only). IEEE arithmetic in every lane, so a pair
+// gets the same force in a lane as in the scalar loop.
+#pragma once
+
+#include <immintrin.h>
+
+#include <cmath>
+#include <cstdint>
+
+namespace saltation::simd {
+
+#if defined(__AVX512F__)
+inline constexpr int width = 8;
+using Pack = double __attribute__((vector_size(64)));
+using Mask = std::int64_t __attribute__((vector_size(64)));  // all ones or all zeros per lane
+inline Pack gather(const double* base, const std::uint32_t* index) {
+  return reinterpret_cast<Pack>(
+      _mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), base, 8));
+}
+inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(v))); }
+inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
+  return reinterpret_cast<Pack>(_mm512_cvtepi32_pd(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
+}
+#elif defined(__AVX2__)
+inline constexpr int width = 4;
+using Pack = double __attribute__((vector_size(32)));
+using Mask = std::int64_t __attribute__((vector_size(32)));
+inline Pack gather(const double* base, const std::uint32_t* index) {
+  return reinterpret_cast<Pack>(
+      _mm256_i32gather_pd(base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(index)), 8));
+}
+inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
+inline Pack widen(const std::int8_t* p) {
+  std::int32_t four;
+  __builtin_memcpy(&four, p, 4);
+  return reinterpret_cast<Pack>(_mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(four))));
+}
+#else
+inline constexpr int width = 1;
+#endif
+
+// One grain's position and velocity, x y z 0 vx vy vz 0, in one cache line.
+struct alignas(64) Record {
+  double v[8];
+};
+// One pair force on one grain, fx fy fz 0.
+struct alignas(32) Slot {
+  double v[4];
+};
+
+// (fx, fy, fz) + the slots [own_begin, own_end) - the slots listed in [incoming_begin, incoming_end),
+// summed in that order.
+inline void add_slots(const Slot* slots, std::uint32_t own_begin, std::uint32_t own_end,
+                      const std::uint32_t* incoming_begin, const std::uint32_t* incoming_end, double& fx, double& fy,
+                      double& fz) {
+#if defined(__AVX2__)
+  __m256d sum = _mm256_setr_pd(fx, fy, fz, 0.0);
+  for (std::uint32_t k = own_begin; k < own_end; ++k) sum = _mm256_add_pd(sum, _mm256_load_pd(slots[k].v));
+  for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
+    sum = _mm256_sub_pd(sum, _mm256_load_pd(slots[*k].v));
+  alignas(32) double out[4];
+  _mm256_store_pd(out, sum);
+  fx = out[0], fy = out[1], fz = out[2];
+#else
+  for (std::uint32_t k = own_begin; k < own_end; ++k) fx += slots[k].v[0], fy += slots[k].v[1], fz += slots[k].v[2];
+  for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
+    fx -= slots[*k].v[0], fy -= slots[*k].v[1], fz -= slots[*k].v[2];
+#endif
+}
+
+#if defined(__AVX512F__)
+// For W = 8 pairs (i[l], j[l]): the columns dx, dy, dz, dvx, dvy, dvz of the record differences
+// records[i[l]] - records[j[l]], by an 8 x 8 transpose (the two unused columns are skipped).
+inline void record_differences(const Record* records, const std::uint32_t* i, const std::uint32_t* j, Pack& dx,
+                               Pack& dy, Pack& dz, Pack& dvx, Pack& dvy, Pack& dvz) {
+  __m512d r[8];
+  for (int l = 0; l < 8; ++l)
+    r[l] = _mm512_sub_pd(_mm512_load_pd(records[i[l]].v), _mm512_load_pd(records[j[l]].v));
+  __m512d t[8];
+  for (int l = 0; l < 4; ++l) {
+    t[2 * l] = _mm512_unpacklo_pd(r[2 * l], r[2 * l + 1]);
+    t[2 * l + 1] = _mm512_unpackhi_pd(r[2 * l], r[2 * l + 1]);
+  }
+  const __m512i lo2 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi2 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512i lo4 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), hi4 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  // s[c] holds component c (and c + 4) of rows 0-3 (s[c]) or rows 4-7 (s[4 + c]).
+  const __m512d s0 = _mm512_permutex2var_pd(t[0], lo2, t[2]), s4 = _mm512_permutex2var_pd(t[4], lo2, t[6]);
+  const __m512d s1 = _mm512_permutex2var_pd(t[1], lo2, t[3]), s5 = _mm512_permutex2var_pd(t[5], lo2, t[7]);
+  const __m512d s2 = _mm512_permutex2var_pd(t[0], hi2, t[2]), s6 = _mm512_permutex2var_pd(t[4], hi2, t[6]);
+  dx = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s0, lo4, s4));
+  dvx = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s0, hi4, s4));
+  dy = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s1, lo4, s5));
+  dvy = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s1, hi4, s5));
+  dz = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s2, lo4, s6));
+  dvz = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s2, hi4, s6));
+}
+
+// For W = 8 pairs: their forces F = (fx, fy, fz)[l] to slots[l], l = 0..7.
+inline void store_slots(Slot* slots, Pack fx, Pack fy, Pack fz) {
+  const __m512d x = reinterpret_cast<__m512d>(fx), y = reinterpret_cast<__m512d>(fy);
+  const __m512d z = reinterpret_cast<__m512d>(fz), zero = _mm512_setzero_pd();
+  const __m512d a = _mm512_unpacklo_pd(x, y), b = _mm512_unpackhi_pd(x, y);  // pairs 0 2 4 6 | 1 3 5 7
+  const __m512d c = _mm512_unpacklo_pd(z, zero), d = _mm512_unpackhi_pd(z, zero);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+  const __m512d p02 = _mm512_permutex2var_pd(a, lo, c), p13 = _mm512_permutex2var_pd(b, lo, d);
+  const __m512d p46 = _mm512_permutex2var_pd(a, hi, c), p57 = _mm512_permutex2var_pd(b, hi, d);
+  // Two slots per 512-bit store: (0 1), (2 3), (4 5), (6 7).
+  const __m512i first = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), second = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  _mm512_storeu_pd(slots[0].v, _mm512_permutex2var_pd(p02, first, p13));
+  _mm512_storeu_pd(slots[2].v, _mm512_permutex2var_pd(p02, second, p13));
+  _mm512_storeu_pd(slots[4].v, _mm512_permutex2var_pd(p46, first, p57));
+  _mm512_storeu_pd(slots[6].v, _mm512_permutex2var_pd(p46, second, p57));
+}
+#endif
+
+#if defined(__AVX2__)
+inline Pack load(const double* p) {
+  Pack v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(double* p, Pack v) { __builtin_memcpy(p, &v, sizeof v); }
+inline Pack select(Mask m, Pack a, Pack b) { return m ? a : b; }
+inline Pack max(Pack a, Pack b) { return a > b ? a : b; }
+inline int count(Mask m) {  // lanes set
+  int n = 0;
+  for (int l = 0; l < width; ++l) n += m[l] != 0;
+  return n;
+}
+inline double max_lane(Pack v) {
+  double m = v[0];
+  for (int l = 1; l < width; ++l) m = v[l] > m ? v[l] : m;
+  return m;
+}
+#endif
+
+// The scalar counterparts, so that the same templated code serves one pair.
+inline double sqrt(double v) { return std::sqrt(v); }
+inline double select(bool m, double a, double b) { return m ? a : b; }
+
+}  // namespace saltation::simd
