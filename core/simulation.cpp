@@ -96,6 +96,20 @@ void Simulation::compute_forces(bool records_packed) {
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
 }
 
+namespace {
+// v += (dt/2) F / m. Takes the arrays afresh: a rebuild of the pair list reorders (reallocates) them.
+void half_kick(Grains& g, double half_dt) {
+  const std::size_t n = g.size();
+  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
+#pragma omp parallel for simd schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = half_dt * inv_mass[i];
+    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
+  }
+}
+}  // namespace
+
 void Simulation::step() {
   Grains& g = grains_;
   const std::size_t n = g.size();
@@ -122,14 +136,10 @@ void Simulation::step() {
   }
   lid_hits_ += lid_hits;
   const bool rebuild = list_.needs_rebuild(max_displacement2);
-  if (rebuild) list_.build(g, setup_.box);  // reorders the grains: records must be packed again
+  if (rebuild) list_.build(g, setup_.box);  // reorders the grains: the pointers above are stale now
   time_ = static_cast<double>(steps_ + 1) * h;  // no accumulated round-off in t
   compute_forces(/*records_packed=*/!rebuild);
-#pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double k = half * inv_mass[i];
-    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
-  }
+  half_kick(g, half);
   ++steps_;
 }
 

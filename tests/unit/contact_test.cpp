@@ -1,0 +1,145 @@
+// The spring-dashpot contact as the integrator delivers it (contact/spring_dashpot.hpp): the
+// restitution e = -v_n(after) / v_n(before) and the contact time t_c actually obtained, for two
+// grains of equal and of unequal size colliding head-on and for a grain hitting the bottom wall,
+// without gravity. The force is not clipped, so for the continuous system both are exact; the
+// tolerances are the time step's (support/tolerances.hpp, derived there from the modified
+// equation of velocity Verlet). Clipping the attractive pull at the end of a contact would raise e
+// to 0.214, 0.397, 0.550, 0.718 for e = 0.05, 0.3, 0.5, 0.7, far outside these tolerances.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contact/spring_dashpot.hpp"
+#include "support/collisions.hpp"
+#include "support/tolerances.hpp"
+
+namespace saltation {
+namespace {
+
+using test::Collision;
+
+constexpr double tau_c = 0.05;
+constexpr double approach_speed = 2.0;  // the law is linear: e and t_c do not depend on it
+constexpr int phases = 16;              // where within a step the contact begins: k / 16
+
+struct Config {
+  std::string name;
+  std::function<Collision(const SimulationSetup&, double phase)> collide;
+};
+
+const std::vector<Config>& configs() {
+  static const std::vector<Config> c = {
+      {"equal pair d = 1 + 1", [](const SimulationSetup& s, double p) { return test::head_on(s, 1.0, 1.0, approach_speed, p); }},
+      {"unequal pair d = 0.8 + 1.3",
+       [](const SimulationSetup& s, double p) { return test::head_on(s, 0.8, 1.3, approach_speed, p); }},
+      {"grain d = 1 on the wall", [](const SimulationSetup& s, double p) { return test::onto_wall(s, 1.0, 0.5 * approach_speed, p); }},
+  };
+  return c;
+}
+
+class ContactLaw : public ::testing::TestWithParam<double> {};
+
+// |e_measured - e| <= tolerance::restitution(e, n_c) at every phase, for n_c = 50 (the default)
+// and n_c = 100; the bound halves with n_c, so passing both also checks the first order.
+TEST_P(ContactLaw, RestitutionIsTheTargetToTheTimeStepsAccuracy) {
+  const double e = GetParam();
+  for (double n_c : {50.0, 100.0}) {
+    const SimulationSetup setup = test::free_space(tau_c, e, n_c);
+    const double tol = test::tolerance::restitution(e, n_c);
+    for (const Config& config : configs()) {
+      double worst = 0.0;
+      for (int k = 0; k < phases; ++k) {
+        const Collision c = config.collide(setup, k / double(phases));
+        ASSERT_TRUE(c.finite) << config.name;
+        worst = std::max(worst, std::abs(c.restitution - e));
+        EXPECT_NEAR(c.restitution, e, tol) << "restitution, " << config.name << ", n_c = " << n_c << ", contact starting "
+                                           << k << "/" << phases << " into a step";
+      }
+      RecordProperty("worst_restitution_error_" + std::to_string(int(n_c)), std::to_string(worst));
+    }
+  }
+}
+
+// The error is the time step's, not the model's: halving dt at least halves the worst error over
+// the phases (first order gives 1/2; 0.6 leaves room for the phase-dependent part; e = 1 is third
+// order, 1/8).
+TEST_P(ContactLaw, RestitutionErrorShrinksWithTheTimeStep) {
+  const double e = GetParam();
+  for (const Config& config : configs()) {
+    double worst[2] = {0.0, 0.0};
+    for (int r = 0; r < 2; ++r) {
+      const SimulationSetup setup = test::free_space(tau_c, e, r == 0 ? 50.0 : 100.0);
+      for (int k = 0; k < phases; ++k) worst[r] = std::max(worst[r], std::abs(config.collide(setup, k / double(phases)).restitution - e));
+    }
+    // Below round-off level there is nothing left to shrink.
+    if (worst[0] < 1e3 * test::tolerance::eps) continue;
+    EXPECT_LE(worst[1], 0.6 * worst[0]) << config.name << ": worst |e - " << e << "| is " << worst[0]
+                                        << " at n_c = 50 and " << worst[1] << " at n_c = 100";
+  }
+}
+
+// The contact lasts t_c = pi / omega whatever the masses: the reduced mass in the law makes the
+// oscillator of the overlap the same for every pair (a law with m_i in place of m_ij would make
+// the unequal pair last sqrt(m_i / m_ij) = 1.2 or 2.3 times as long) and for the wall's mirror pair.
+TEST_P(ContactLaw, ContactTimeIsTauC) {
+  const double e = GetParam();
+  for (double n_c : {50.0, 100.0}) {
+    const SimulationSetup setup = test::free_space(tau_c, e, n_c);
+    const double dt = setup.time_step();
+    const double tol = test::tolerance::contact_time_in_steps(e) * dt;
+    for (const Config& config : configs())
+      for (int k = 0; k < phases; ++k) {
+        const Collision c = config.collide(setup, k / double(phases));
+        EXPECT_NEAR(c.contact_time, tau_c, tol) << "contact time, " << config.name << ", n_c = " << n_c << ", phase " << k << "/"
+                                                << phases << " (tolerance " << tol / dt << " dt)";
+        // The number of steps that end in contact is t_c / dt within one step either way.
+        EXPECT_NEAR(c.steps_in_contact, n_c, 1.0 + tol / dt) << config.name;
+      }
+  }
+}
+
+// The deepest overlap is the analytic peak of xi(t) = (v0/omega) e^{-eta t} sin(omega t)
+// (peak_overlap), sampled at step ends: within the modified equation's first-order shift of eta
+// and omega (each at most eta dt = |ln e| / n_c), VV's amplitude error on the spring (its
+// modified energy makes the amplitude larger by (omega dt)^2 / 8) and the sampling of the peak at
+// step ends (smaller by at most 1 - cos(omega dt / 2) = (omega dt)^2 / 8), omega dt = pi / n_c.
+TEST_P(ContactLaw, PeakOverlapIsTheAnalyticPeak) {
+  const double e = GetParam();
+  const double n_c = 50.0;
+  const SimulationSetup setup = test::free_space(tau_c, e, n_c);
+  const SpringDashpot law = SpringDashpot::from_contact_time(tau_c, e);
+  const double tol = 2.0 * (-std::log(e)) / n_c + M_PI * M_PI / (4.0 * n_c * n_c);
+  for (const Config& config : configs())
+    for (int k = 0; k < phases; ++k) {
+      const Collision c = config.collide(setup, k / double(phases));
+      EXPECT_NEAR(c.max_overlap / peak_overlap(law, c.approach_speed), 1.0, tol) << config.name << ", phase " << k;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Restitutions, ContactLaw, ::testing::Values(0.05, 0.3, 0.5, 0.7, 0.9, 1.0),
+                         [](const ::testing::TestParamInfo<double>& info) {
+                           std::string s = "e" + std::to_string(info.param);
+                           s.erase(s.find_last_not_of('0') + 1);
+                           std::replace(s.begin(), s.end(), '.', '_');
+                           return s;
+                         });
+
+// The coefficients themselves: e = exp(-pi eta / omega) and t_c = pi / omega, recovered from the
+// stiffness and damping the law stores (round-off: a handful of operations on O(1) numbers).
+TEST(SpringDashpot, CoefficientsEncodeContactTimeAndRestitution) {
+  for (double t_c : {0.005, 0.05, 0.5})
+    for (double e : {0.01, 0.3, 0.7, 1.0}) {
+      const SpringDashpot law = SpringDashpot::from_contact_time(t_c, e);
+      const double eta = 0.5 * law.damping, omega = std::sqrt(law.stiffness - eta * eta);
+      EXPECT_NEAR(M_PI / omega, t_c, 1e-12 * t_c);
+      EXPECT_NEAR(std::exp(-M_PI * eta / omega), e, 1e-12);
+    }
+  const SpringDashpot off = SpringDashpot::pass_through();
+  EXPECT_EQ(off.force(1.0, 0.1, -1.0), 0.0);
+}
+
+}  // namespace
+}  // namespace saltation
