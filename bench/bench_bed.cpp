@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <iostream>
 
@@ -57,12 +58,13 @@ int main(int argc, char** argv) {
   int threads = 1, replicate = 1;
   std::string grain_file, bed_store = "build/beds";
   double seconds = 10.0;
-  std::uint64_t warmup = 200;
+  std::uint64_t warmup = 200, fixed_steps = 0;
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
   app.add_option("--grains", grain_file, "grain file (diameter x y z per line, '# box:' header)");
   app.add_option("--replicate", replicate, "tile the bed this many times along x")->check(CLI::Range(1, 64));
   app.add_option("--seconds", seconds, "wall time to measure for (after warm-up)")->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "steps run before timing");
+  app.add_option("--steps", fixed_steps, "run exactly this many timed steps (then print a state checksum)");
   app.add_option("--bed-store", bed_store, "where the generated standard bed is kept");
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
@@ -99,9 +101,10 @@ int main(int argc, char** argv) {
   std::uint64_t steps = 0;
   double elapsed = 0.0;
   // Time in chunks so that the clock is read rarely.
-  while (elapsed < seconds) {
-    sim.run(500);
-    steps += 500;
+  while (fixed_steps ? steps < fixed_steps : elapsed < seconds) {
+    const std::uint64_t chunk = fixed_steps ? std::min<std::uint64_t>(500, fixed_steps - steps) : 500;
+    sim.run(chunk);
+    steps += chunk;
     elapsed = std::chrono::duration<double>(clock::now() - start).count();
   }
   const double cpu = process_cpu_seconds() - cpu_start;
@@ -114,6 +117,19 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(sim.neighbours().builds() - builds_before),
               static_cast<unsigned long long>(steps));
   // CPU time per particle-step (summed over threads): tells a busy machine from a slow step.
+  if (fixed_steps) {
+    // FNV-1a over the positions and velocities in id order: equal checksums, equal states.
+    const Grains& g = sim.grains();
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::uint32_t i : g.order_by_id())
+      for (double v : {g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i]}) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+      }
+    std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
+                static_cast<unsigned long long>(h));
+  }
   std::printf("ns per particle-step: %.3f wall, %.3f cpu (cpu/wall = %.2f)\n", 1e9 / rate,
               1e9 * cpu / (n * static_cast<double>(steps)), cpu / elapsed);
   std::printf("particle-steps/s: %.4g threads: %d\n", rate, threads);

@@ -7,6 +7,7 @@
 
 #include "contact/pair_forces.hpp"
 #include "contact/time_step.hpp"
+#include "threads.hpp"
 #include "walls.hpp"
 
 namespace saltation {
@@ -62,7 +63,21 @@ void Simulation::add_field(std::unique_ptr<ForceField> field) {
   compute_forces();  // the next half kick must include it
 }
 
-void Simulation::compute_forces(bool records_packed) {
+namespace {
+// v += (dt/2) F / m. Takes the arrays afresh: a rebuild of the pair list reorders (reallocates) them.
+void half_kick(Grains& g, double half_dt) {
+  const std::size_t n = g.size();
+  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
+#pragma omp parallel for simd schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double k = half_dt * inv_mass[i];
+    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
+  }
+}
+}  // namespace
+
+void Simulation::compute_forces(bool records_packed, double then_kick) {
   Grains& g = grains_;
   if (!records_packed) {
     pair_forces_.records.resize(g.size());
@@ -77,10 +92,13 @@ void Simulation::compute_forces(bool records_packed) {
                                  : compute_pair_forces(g, list_, setup_.box,
                                                        BedOrMidairContact{bed_law_, midair_law_, bed_height_},
                                                        pair_forces_);
-  // Per grain: gravity, its pair forces in a fixed order, the bottom wall.
+  // Per grain: gravity, its pair forces in a fixed order, the bottom wall. Without force fields
+  // the step's closing half kick is done in the same pass (then_kick = dt/2), saving one sweep
+  // over the grains; with fields it must wait until they have added their forces.
   const std::size_t n = g.size();
   const double gravity = setup_.gravity;
   const SpringDashpot wall = wall_law_;
+  const double kick_here = fields_.empty() ? then_kick : 0.0;
   double wall_depth = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : wall_depth)
   for (std::size_t i = 0; i < n; ++i) {
@@ -88,27 +106,17 @@ void Simulation::compute_forces(bool records_packed) {
     double fx = 0.0, fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i], fz = 0.0;
     gather_pair_force(list_, pair_forces_, i, fx, fy, fz);
     g.fx[i] = fx, g.fy[i] = fy, g.fz[i] = fz;
+    const double k = kick_here * g.inv_mass[i];
+    g.vx[i] += k * fx, g.vy[i] += k * fy, g.vz[i] += k * fz;
     wall_depth = std::max(wall_depth, depth);
   }
   for (auto& field : fields_) field->add_forces(g, setup_.box, time_);
+  if (!fields_.empty() && then_kick > 0.0) half_kick(g, then_kick);
   tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
   tally_.contacts = pairs.contacts;
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
 }
 
-namespace {
-// v += (dt/2) F / m. Takes the arrays afresh: a rebuild of the pair list reorders (reallocates) them.
-void half_kick(Grains& g, double half_dt) {
-  const std::size_t n = g.size();
-  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
-  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
-#pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double k = half_dt * inv_mass[i];
-    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
-  }
-}
-}  // namespace
 
 void Simulation::step() {
   Grains& g = grains_;
@@ -138,8 +146,7 @@ void Simulation::step() {
   const bool rebuild = list_.needs_rebuild(max_displacement2);
   if (rebuild) list_.build(g, setup_.box);  // reorders the grains: the pointers above are stale now
   time_ = static_cast<double>(steps_ + 1) * h;  // no accumulated round-off in t
-  compute_forces(/*records_packed=*/!rebuild);
-  half_kick(g, half);
+  compute_forces(/*records_packed=*/!rebuild, /*then_kick=*/half);
   ++steps_;
 }
 

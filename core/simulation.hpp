@@ -74,8 +74,8 @@ class Simulation {
 
  private:
   // Forces of the current positions and velocities; `records_packed`: step() already packed the
-  // kernel's grain records in its drift pass.
-  void compute_forces(bool records_packed = false);
+  // kernel's grain records in its drift pass; `then_kick` > 0: close the step with v += then_kick F/m.
+  void compute_forces(bool records_packed = false, double then_kick = 0.0);
 
   SimulationSetup setup_;
   Grains grains_;

@@ -21,13 +21,14 @@ inline double bottom_wall_force(const SpringDashpot& wall, double mass, double d
 
 // The lid at y = height reflects a grain elastically. It is meant to be out of reach: the count of
 // reflections is reported so a run can tell when it was not.
-// Returns true (and mirrors the grain back below the lid) when it has crossed it.
+// Returns true (and mirrors the grain back below the lid) when it has crossed it. Written with
+// selects, not branches, so that the drift loop that calls it stays vectorised.
 inline bool reflect_at_lid(double& y, double& vy, double radius, double height) {
   const double top = height - radius;
-  if (y <= top) return false;
-  y = 2.0 * top - y;
-  if (vy > 0.0) vy = -vy;
-  return true;
+  const bool crossed = y > top;
+  y = crossed ? 2.0 * top - y : y;
+  vy = crossed && vy > 0.0 ? -vy : vy;
+  return crossed;
 }
 
 }  // namespace saltation

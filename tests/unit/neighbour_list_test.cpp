@@ -1,0 +1,166 @@
+// The pair search (neighbour_list.hpp) finds exactly the pairs that brute force over the nearest
+// periodic image finds: every pair whose surfaces are closer than the skin, each listed once.
+// Exact set equality, no tolerance: the search is a filter on the same inequality.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "neighbour_list.hpp"
+#include "support/gas.hpp"
+#include "support/pairs.hpp"
+
+namespace saltation {
+namespace {
+
+// Grains at random, overlapping freely, many of them within a diameter of the periodic edges
+// (some a little outside, as between two builds, some below the wall, as a grain pressed into
+// it): the places where a cell search can go wrong.
+Grains crowded_near_edges(const Box& box, std::size_t n, double y_max, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  auto near_edge = [&](double period) {  // within 0.6 of 0 or of the period, either side
+    const double offset = 1.2 * u(rng) - 0.6;
+    return u(rng) < 0.5 ? offset : period + offset;
+  };
+  Grains g;
+  for (std::size_t i = 0; i < n; ++i) {
+    double z_score;
+    do z_score = n01(rng); while (std::abs(z_score) > 3.0);
+    const double d = 1.0 + 0.15 * z_score;
+    const int kind = static_cast<int>(4 * u(rng));  // 0: anywhere, 1: x edge, 2: z edge, 3: both
+    const double x = (kind == 1 || kind == 3) ? near_edge(box.length) : box.length * u(rng);
+    const double z = box.dimension == 2 ? 0.0 : (kind >= 2) ? near_edge(box.width) : box.width * u(rng);
+    const double y = -0.2 + (y_max + 0.2) * u(rng);
+    g.add(d, x, y, z);
+  }
+  return g;
+}
+
+std::size_t pairs_across_edges(const Grains& g, const Box& box, const test::PairSet& pairs) {
+  const auto by_id = g.order_by_id();
+  std::size_t n = 0;
+  for (auto [a, b] : pairs) {
+    const std::size_t i = by_id[a], j = by_id[b];
+    const bool across_x = std::abs(g.x[i] - g.x[j]) > 0.5 * box.length;
+    const bool across_z = box.periodic_z() && std::abs(g.z[i] - g.z[j]) > 0.5 * box.width;
+    n += across_x || across_z;
+  }
+  return n;
+}
+
+void expect_same_as_brute_force(const NeighbourList& list, const Grains& g, const Box& box, const std::string& what) {
+  const test::Listed listed = test::listed_pairs(list, g);
+  const test::PairSet expected = test::brute_force_pairs(g, box, list.skin());
+  EXPECT_EQ(listed.self_pairs, 0u) << what;
+  EXPECT_EQ(listed.entries, listed.pairs.size()) << what << ": some pair is listed more than once";
+  EXPECT_EQ(list.pair_count(), listed.entries) << what;
+  std::size_t missing = 0, extra = 0;
+  for (const auto& p : expected) missing += !listed.pairs.count(p);
+  for (const auto& p : listed.pairs) extra += !expected.count(p);
+  EXPECT_EQ(missing, 0u) << what << ": pairs within the skin that the search did not list (of " << expected.size() << ")";
+  EXPECT_EQ(extra, 0u) << what << ": listed pairs farther apart than the skin";
+}
+
+struct SearchCase {
+  int dimension;
+  double length, width, height_filled;
+  std::size_t grains;
+  double skin;
+};
+
+class PairSearch : public ::testing::TestWithParam<SearchCase> {};
+
+TEST_P(PairSearch, EqualsBruteForceOverPeriodicImages) {
+  const SearchCase c = GetParam();
+  Box box;
+  box.dimension = c.dimension;
+  box.length = c.length, box.width = c.width, box.height = 100.0;
+  std::size_t across = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Grains g = crowded_near_edges(box, c.grains, c.height_filled, seed);
+    NeighbourList list(c.skin);
+    list.build(g, box);
+    const std::string what = std::to_string(c.dimension) + "D seed " + std::to_string(seed);
+    expect_same_as_brute_force(list, g, box, what);
+    across += pairs_across_edges(g, box, test::brute_force_pairs(g, box, c.skin));
+    // The grains were wrapped into the box and sorted, never lost or changed.
+    ASSERT_EQ(g.size(), c.grains);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      EXPECT_GE(g.x[i], 0.0);
+      EXPECT_LT(g.x[i], box.length);
+      if (box.periodic_z()) EXPECT_GE(g.z[i], 0.0), EXPECT_LT(g.z[i], box.width);
+    }
+    // Rebuilding from the stored reference positions (as after a checkpoint) lists the same pairs.
+    NeighbourList again = list;
+    again.rebuild_from_reference(g, box);
+    EXPECT_EQ(test::listed_pairs(again, g).pairs, test::listed_pairs(list, g).pairs) << what;
+  }
+  // The configurations must exercise the periodic images, or the test proves little.
+  EXPECT_GT(across, 20u * c.grains / 20);
+}
+
+INSTANTIATE_TEST_SUITE_P(Configurations, PairSearch,
+                         ::testing::Values(SearchCase{3, 6.0, 6.0, 6.0, 150, 0.1},    // 3 x 3 cells across: the minimum
+                                           SearchCase{3, 6.0, 7.5, 4.0, 200, 0.4},    // wide skin, dense
+                                           SearchCase{3, 10.0, 6.0, 30.0, 300, 0.1},  // tall and sparse
+                                           SearchCase{2, 6.0, 1.3, 6.0, 60, 0.1},
+                                           SearchCase{2, 20.0, 1.3, 5.0, 150, 0.3}),
+                         [](const ::testing::TestParamInfo<SearchCase>& i) {
+                           return "case" + std::to_string(i.index) + "_" + std::to_string(i.param.dimension) + "D";
+                         });
+
+// Between builds the list must still hold every pair in contact: it is rebuilt once a grain has
+// moved skin/2, before two grains can close the skin between them. Checked at every step of a
+// dense, hot 3D gas (relative speeds up to ~8 D per time unit, many rebuilds).
+TEST(PairSearch, ListHoldsEveryContactBetweenBuilds) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = setup.box.width = 7.0;
+  setup.box.height = 40.0;
+  setup.gravity = 0.0;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  test::GasSpec spec;
+  spec.grains = 150, spec.y_low = 17.0, spec.y_high = 23.0, spec.speed = 2.0, spec.seed = 11;
+  Simulation sim(setup, test::random_gas(setup.box, spec));
+  std::size_t contacts_checked = 0;
+  for (int s = 0; s < 1500; ++s) {
+    sim.step();
+    const test::PairSet touching = test::brute_force_pairs(sim.grains(), setup.box, 0.0);
+    const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
+    for (const auto& p : touching) ASSERT_TRUE(listed.count(p)) << "pair " << p.first << "-" << p.second << " in contact at step " << s << " is not listed";
+    contacts_checked += touching.size();
+  }
+  EXPECT_GT(sim.neighbours().builds(), 20u);
+  EXPECT_GT(contacts_checked, 1000u);
+}
+
+// The cell search needs at least three cells across each periodic direction (with fewer, a
+// neighbour cell would be visited twice); a shorter box is refused with a message naming the key.
+TEST(PairSearch, RefusesABoxShorterThanThreeCells) {
+  Box box;
+  box.dimension = 3;
+  box.length = 3.0, box.width = 6.0, box.height = 10.0;
+  Grains g;
+  g.add(1.0, 1.0, 1.0, 1.0);
+  NeighbourList list(0.1);
+  try {
+    list.build(g, box);
+    FAIL() << "a 3 D long box was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("length_D"), std::string::npos) << e.what();
+  }
+  box.length = 6.0, box.width = 3.0;
+  try {
+    list.build(g, box);
+    FAIL() << "a 3 D wide box was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("width_D"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace saltation
