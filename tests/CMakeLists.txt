@@ -4,9 +4,23 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # saltation_test(<name> <label> <sources...>): one gtest executable, its tests registered under <label>.
+# Tests run on one OpenMP thread each: ctest runs them in parallel, and the core's results do not
+# depend on the thread count (threads.hpp), so more threads per test would only oversubscribe.
 function(saltation_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE saltation_core GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endfunction()
+
+saltation_test(contact_test unit unit/contact_test.cpp)
+saltation_test(conservation_test unit unit/conservation_test.cpp)
+saltation_test(neighbour_list_test unit unit/neighbour_list_test.cpp)
+saltation_test(gravity_wall_test unit unit/gravity_wall_test.cpp)
+saltation_test(bed_test unit unit/bed_test.cpp)
+saltation_test(scene_test unit unit/scene_test.cpp)
+target_compile_definitions(scene_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(scene_test saltation)
+saltation_test(run_test unit unit/run_test.cpp)
+
+saltation_test(extremes_test stability stability/extremes_test.cpp)

@@ -1,0 +1,163 @@
+// Running scenes (run/scene_run.hpp): a run is a function of its scene, bit for bit; a run
+// stopped at a checkpoint and resumed is the same run as one never stopped; a checkpoint is only
+// resumed by the scene it belongs to.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "io/scene.hpp"
+#include "run/scene_run.hpp"
+#include "support/files.hpp"
+#include "support/temp_dir.hpp"
+
+namespace saltation {
+namespace {
+
+namespace fs = std::filesystem;
+
+void expect_same_grains(const Grains& a, const Grains& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  EXPECT_EQ(a.id, b.id) << what;
+  EXPECT_EQ(a.x, b.x) << what;
+  EXPECT_EQ(a.y, b.y) << what;
+  EXPECT_EQ(a.z, b.z) << what;
+  EXPECT_EQ(a.vx, b.vx) << what;
+  EXPECT_EQ(a.vy, b.vy) << what;
+  EXPECT_EQ(a.vz, b.vz) << what;
+  EXPECT_EQ(a.radius, b.radius) << what;
+}
+
+RunSummary run(const std::string& text, RunOptions options = {}) {
+  std::ostringstream log;
+  options.log = &log;
+  return run_scene(parse_scene(text, "scene.toml"), options);
+}
+
+// A 2D bed generated (poured and settled) from the seed, kept moving (zero_velocities = false)
+// and run for 0.01 s = 2215 steps with a row of series.tsv every 20 steps.
+std::string generated_scene(const fs::path& out, const fs::path& store, int seed) {
+  return "[scene]\ndimension = 2\nseed = " + std::to_string(seed) + "\nduration_s = 0.01\n"
+         "[domain]\nlength_D = 20\nheight_D = 30\n"
+         "[contact]\ntau_c = 0.05\nrestitution = 0.7\n"
+         "[bed]\nsource = \"generate\"\nlayers = 3\nzero_velocities = false\nstore = \"" + store.string() + "\"\n"
+         "[output]\ndirectory = \"" + out.string() + "\"\nseries_interval_s = 9e-5\nprogress = false\n";
+}
+
+// The same seed gives the same bytes in series.tsv and the same final grains, whether the bed was
+// settled for the run (first) or read back from the store (second); another seed gives another
+// run, so the comparison can tell runs apart.
+TEST(Run, SameSeedSameOutput) {
+  test::TempDir tmp("run-seed");
+  const fs::path store = tmp.path() / "beds";
+  run(generated_scene(tmp / "a", store, 5));
+  run(generated_scene(tmp / "b", store, 5));
+  run(generated_scene(tmp / "c", store, 6));
+  const std::string a = test::file_bytes(tmp / "a/series.tsv"), b = test::file_bytes(tmp / "b/series.tsv");
+  ASSERT_GT(std::count(a.begin(), a.end(), '\n'), 100);
+  EXPECT_EQ(a, b) << "series.tsv differs between two runs of the same scene";
+  EXPECT_NE(a, test::file_bytes(tmp / "c/series.tsv")) << "another seed gave the same series";
+  expect_same_grains(test::read_grains_file(tmp / "a/final.h5"), test::read_grains_file(tmp / "b/final.h5"), "final.h5");
+  EXPECT_NE(test::read_grains_file(tmp / "a/final.h5").x, test::read_grains_file(tmp / "c/final.h5").x);
+}
+
+// Forty grains thrown about in a 2D box under gravity (explicit [[grain]] list, velocities from
+// a fixed-seed generator), 0.01 s = 2215 steps, with checkpoints every 300 steps and snapshots.
+std::string colliding_scene(const fs::path& out) {
+  std::ostringstream s;
+  s << std::setprecision(17);
+  s << "[scene]\ndimension = 2\nseed = 9\nduration_s = 0.01\n"
+       "[domain]\nlength_D = 20\nheight_D = 30\n"
+       "[contact]\ntau_c = 0.05\nrestitution = 0.8\nrestitution_wall = 0.5\n"
+       "[bed]\nsource = \"grains\"\n"
+       "[output]\ndirectory = \"" << out.string() << "\"\nseries_interval_s = 9e-5\nsnapshot_interval_s = 0.002\n"
+       "checkpoint_interval_steps = 300\nprogress = false\n";
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> speed(0.0, 3.0);
+  std::uniform_real_distribution<double> size(0.8, 1.2);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 5; ++j)
+      s << "[[grain]]\nd = " << size(rng) << "\nx = " << 1.25 + 2.5 * i << "\ny = " << 1.5 + 2.5 * j << "\nvx = " << speed(rng)
+        << "\nvy = " << speed(rng) << "\n";
+  return s.str();
+}
+
+std::vector<std::string> snapshot_files(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir / "snapshots")) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// Stopped at step 1000 (between two checkpoints), resumed, stopped again at 1500, resumed to the
+// end: series.tsv, the final grains and the snapshots are those of the run that never stopped.
+TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
+  test::TempDir tmp("run-resume");
+  const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
+  const RunSummary w = run(colliding_scene(whole));
+  ASSERT_TRUE(w.completed);
+  ASSERT_EQ(w.steps, 2215u);
+
+  const std::string text = colliding_scene(pieces);
+  RunSummary p = run(text, RunOptions{false, 1000, nullptr});
+  EXPECT_FALSE(p.completed);
+  EXPECT_EQ(p.steps, 1000u);
+  EXPECT_TRUE(fs::exists(pieces / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(pieces / "series.tsv")) << "a stopped run must not leave a series under its final name";
+  EXPECT_FALSE(fs::exists(pieces / "final.h5"));
+  p = run(text, RunOptions{true, 1500, nullptr});
+  EXPECT_FALSE(p.completed);
+  EXPECT_EQ(p.steps, 1500u);
+  p = run(text, RunOptions{true, 0, nullptr});
+  EXPECT_TRUE(p.completed);
+  EXPECT_EQ(p.steps, 2215u);
+
+  const std::string series = test::file_bytes(whole / "series.tsv");
+  ASSERT_GT(std::count(series.begin(), series.end(), '\n'), 100);
+  EXPECT_EQ(series, test::file_bytes(pieces / "series.tsv"));
+  expect_same_grains(test::read_grains_file(whole / "final.h5"), test::read_grains_file(pieces / "final.h5"), "final.h5");
+  const auto names = snapshot_files(whole);
+  ASSERT_EQ(names.size(), 6u);  // t = 0, 0.002, ..., 0.01 s
+  EXPECT_EQ(snapshot_files(pieces), names);
+  for (const auto& name : names)
+    expect_same_grains(test::read_grains_file(whole / "snapshots" / name), test::read_grains_file(pieces / "snapshots" / name),
+                       name);
+  EXPECT_EQ(test::file_bytes(whole / "snapshots.xdmf"), test::file_bytes(pieces / "snapshots.xdmf"));
+}
+
+// A checkpoint belongs to its scene: resuming it with a scene text that changed (here one
+// restitution) is refused, and so is resuming where there is no checkpoint.
+TEST(Run, ResumeRefusesAChangedSceneOrAMissingCheckpoint) {
+  test::TempDir tmp("run-refuse");
+  const fs::path out = tmp / "out";
+  const std::string text = colliding_scene(out);
+  run(text, RunOptions{false, 400, nullptr});
+  ASSERT_TRUE(fs::exists(out / "checkpoint.h5"));
+  std::string changed = text;
+  const auto at = changed.find("restitution = 0.8");
+  ASSERT_NE(at, std::string::npos);
+  changed.replace(at, 17, "restitution = 0.9");
+  try {
+    run(changed, RunOptions{true, 0, nullptr});
+    FAIL() << "a changed scene resumed another scene's checkpoint";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("different scene"), std::string::npos) << e.what();
+  }
+  // The refused resume left the checkpoint as it was: the right scene still resumes it.
+  EXPECT_TRUE(run(text, RunOptions{true, 0, nullptr}).completed);
+
+  const std::string elsewhere = colliding_scene(tmp / "never-run");
+  try {
+    run(elsewhere, RunOptions{true, 0, nullptr});
+    FAIL() << "resumed without a checkpoint";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no checkpoint"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace saltation
