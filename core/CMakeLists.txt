@@ -14,6 +14,10 @@ set(SALTATION_CORE_SOURCES
   io/scene.cpp
   run/progress.cpp
   run/scene_run.cpp
+  wind/wind_profile.cpp
+  wind/bed_height.cpp
+  wind/wind_field.cpp
+  wind/flux.cpp
 
 )
 add_library(saltation_core ${SALTATION_CORE_SOURCES})

@@ -24,3 +24,6 @@ add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
+
+# The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
+saltation_test(wind_test unit unit/wind_test.cpp)

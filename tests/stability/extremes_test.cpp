@@ -116,7 +116,9 @@ TEST(Restitution, DenseLatticeIsStableAtTheSmallestAcceptedTimeStep) {
     }
     ASSERT_TRUE(all_finite(sim.grains())) << "e = " << e;
     EXPECT_LE(highest, 1.3 * e0) << "e = " << e << " at n_c = " << s.steps_per_contact;
-    if (e < 1.0) EXPECT_LT(test::mechanical_energy(sim.grains(), s), e0) << "e = " << e << ": no dissipation";
+    if (e < 1.0) {
+      EXPECT_LT(test::mechanical_energy(sim.grains(), s), e0) << "e = " << e << ": no dissipation";
+    }
   }
 }
 

@@ -20,11 +20,12 @@ struct GasSpec {
   double y_low = 0.0, y_high = 10.0;  // centres in [y_low, y_high)
   double diameter_sigma = 0.15;       // relative; diameters cut at +-3 sigma, as in the core
   double speed = 1.0;                 // standard deviation of each velocity component
+  bool equal_speeds = false;          // instead: every grain at |v| = speed, in a random direction
   std::uint64_t seed = 1;
 };
 
 // Grains at random non-overlapping positions (rejection sampling, minimum image in x and z) with
-// Gaussian velocities, the total momentum removed so the centre of mass is at rest.
+// Gaussian velocities (or equal speeds), the total momentum removed so the centre of mass is at rest.
 inline Grains random_gas(const Box& box, const GasSpec& spec) {
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -47,8 +48,9 @@ inline Grains random_gas(const Box& box, const GasSpec& spec) {
       free = dx * dx + dy * dy + dz * dz > touch * touch;
     }
     if (!free) continue;
-    const double vz = box.dimension == 3 ? spec.speed * n01(rng) : 0.0;
-    g.add(d, x, y, z, spec.speed * n01(rng), spec.speed * n01(rng), vz);
+    double vx = n01(rng), vy = n01(rng), vz = box.dimension == 3 ? n01(rng) : 0.0;
+    const double scale = spec.equal_speeds ? spec.speed / std::sqrt(vx * vx + vy * vy + vz * vz) : spec.speed;
+    g.add(d, x, y, z, scale * vx, scale * vy, scale * vz);
   }
   double px = 0, py = 0, pz = 0;
   const double m = g.total_mass();

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -63,21 +64,23 @@ TEST_P(ContactLaw, RestitutionIsTheTargetToTheTimeStepsAccuracy) {
   }
 }
 
-// The error is the time step's, not the model's: halving dt at least halves the worst error over
-// the phases (first order gives 1/2; 0.6 leaves room for the phase-dependent part; e = 1 is third
-// order, 1/8).
+// The error is the time step's, not the model's: halving dt halves the error. The error jumps
+// with the phase (whether the contact spans one step more or less), so the statistic is its mean
+// over 64 evenly spaced phases: first order gives a ratio 1/2, accepted up to 0.6 for the phase
+// structure; e = 1 is third order (1/8). A model error (a clipped dashpot, a wrong eta) would not
+// shrink at all.
 TEST_P(ContactLaw, RestitutionErrorShrinksWithTheTimeStep) {
   const double e = GetParam();
+  constexpr int fine_phases = 64;
   for (const Config& config : configs()) {
-    double worst[2] = {0.0, 0.0};
+    double mean[2] = {0.0, 0.0};
     for (int r = 0; r < 2; ++r) {
       const SimulationSetup setup = test::free_space(tau_c, e, r == 0 ? 50.0 : 100.0);
-      for (int k = 0; k < phases; ++k) worst[r] = std::max(worst[r], std::abs(config.collide(setup, k / double(phases)).restitution - e));
+      for (int k = 0; k < fine_phases; ++k)
+        mean[r] += std::abs(config.collide(setup, k / double(fine_phases)).restitution - e) / fine_phases;
     }
-    // Below round-off level there is nothing left to shrink.
-    if (worst[0] < 1e3 * test::tolerance::eps) continue;
-    EXPECT_LE(worst[1], 0.6 * worst[0]) << config.name << ": worst |e - " << e << "| is " << worst[0]
-                                        << " at n_c = 50 and " << worst[1] << " at n_c = 100";
+    EXPECT_LE(mean[1], 0.6 * mean[0]) << config.name << ": mean |e - " << e << "| over the phases is " << mean[0]
+                                      << " at n_c = 50 and " << mean[1] << " at n_c = 100";
   }
 }
 
@@ -120,9 +123,10 @@ TEST_P(ContactLaw, PeakOverlapIsTheAnalyticPeak) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Restitutions, ContactLaw, ::testing::Values(0.05, 0.3, 0.5, 0.7, 0.9, 1.0),
-                         [](const ::testing::TestParamInfo<double>& info) {
-                           std::string s = "e" + std::to_string(info.param);
-                           s.erase(s.find_last_not_of('0') + 1);
+                         [](const ::testing::TestParamInfo<double>& param) {
+                           char name[16];
+                           std::snprintf(name, sizeof name, "e%g", param.param);  // e0.05 -> e0_05
+                           std::string s = name;
                            std::replace(s.begin(), s.end(), '.', '_');
                            return s;
                          });

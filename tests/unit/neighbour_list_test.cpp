@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <ostream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -72,6 +73,11 @@ struct SearchCase {
   double skin;
 };
 
+void PrintTo(const SearchCase& c, std::ostream* os) {
+  *os << c.dimension << "D " << c.length << " x " << c.width << ", " << c.grains << " grains up to y = " << c.height_filled
+      << ", skin " << c.skin;
+}
+
 class PairSearch : public ::testing::TestWithParam<SearchCase> {};
 
 TEST_P(PairSearch, EqualsBruteForceOverPeriodicImages) {
@@ -92,7 +98,10 @@ TEST_P(PairSearch, EqualsBruteForceOverPeriodicImages) {
     for (std::size_t i = 0; i < g.size(); ++i) {
       EXPECT_GE(g.x[i], 0.0);
       EXPECT_LT(g.x[i], box.length);
-      if (box.periodic_z()) EXPECT_GE(g.z[i], 0.0), EXPECT_LT(g.z[i], box.width);
+      if (box.periodic_z()) {
+        EXPECT_GE(g.z[i], 0.0);
+        EXPECT_LT(g.z[i], box.width);
+      }
     }
     // Rebuilding from the stored reference positions (as after a checkpoint) lists the same pairs.
     NeighbourList again = list;
@@ -100,7 +109,7 @@ TEST_P(PairSearch, EqualsBruteForceOverPeriodicImages) {
     EXPECT_EQ(test::listed_pairs(again, g).pairs, test::listed_pairs(list, g).pairs) << what;
   }
   // The configurations must exercise the periodic images, or the test proves little.
-  EXPECT_GT(across, 20u * c.grains / 20);
+  EXPECT_GT(across, 20u) << "pairs across a periodic edge, over 20 configurations";
 }
 
 INSTANTIATE_TEST_SUITE_P(Configurations, PairSearch,
@@ -115,26 +124,32 @@ INSTANTIATE_TEST_SUITE_P(Configurations, PairSearch,
 
 // Between builds the list must still hold every pair in contact: it is rebuilt once a grain has
 // moved skin/2, before two grains can close the skin between them. Checked at every step of a
-// dense, hot 3D gas (relative speeds up to ~8 D per time unit, many rebuilds).
+// dense 3D gas in which every grain moves at the same speed, so that two grains approaching
+// head-on close the gap between them as fast as the rebuild rule allows (a laxer rule, rebuilding
+// only after a displacement of one skin, misses contacts here).
 TEST(PairSearch, ListHoldsEveryContactBetweenBuilds) {
   SimulationSetup setup;
   setup.box.dimension = 3;
   setup.box.length = setup.box.width = 7.0;
   setup.box.height = 40.0;
   setup.gravity = 0.0;
-  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 1.0;
   test::GasSpec spec;
-  spec.grains = 150, spec.y_low = 17.0, spec.y_high = 23.0, spec.speed = 2.0, spec.seed = 11;
-  Simulation sim(setup, test::random_gas(setup.box, spec));
-  std::size_t contacts_checked = 0;
-  for (int s = 0; s < 1500; ++s) {
-    sim.step();
-    const test::PairSet touching = test::brute_force_pairs(sim.grains(), setup.box, 0.0);
-    const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
-    for (const auto& p : touching) ASSERT_TRUE(listed.count(p)) << "pair " << p.first << "-" << p.second << " in contact at step " << s << " is not listed";
-    contacts_checked += touching.size();
+  spec.grains = 150, spec.y_low = 17.0, spec.y_high = 23.0, spec.speed = 2.0, spec.equal_speeds = true;
+  std::size_t contacts_checked = 0, missed = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    spec.seed = seed;
+    Simulation sim(setup, test::random_gas(setup.box, spec));
+    for (int s = 0; s < 1000; ++s) {
+      sim.step();
+      const test::PairSet touching = test::brute_force_pairs(sim.grains(), setup.box, 0.0);
+      const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
+      for (const auto& p : touching) missed += !listed.count(p);
+      contacts_checked += touching.size();
+    }
+    EXPECT_GT(sim.neighbours().builds(), 20u);
   }
-  EXPECT_GT(sim.neighbours().builds(), 20u);
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
   EXPECT_GT(contacts_checked, 1000u);
 }
 

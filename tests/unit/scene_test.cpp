@@ -35,6 +35,13 @@ std::string scene(const std::string& contact = "tau_c = 0.05\nrestitution = 0.7\
          "[contact]\n" + contact + "\n[bed]\n" + bed + "\n[output]\n" + output + "\n" + extra + grains;
 }
 
+// `text` with the first `from` replaced by `to` (which must be there).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the scene");
+  return text.replace(at, from.size(), to);
+}
+
 std::string parse_error(const std::string& text) {
   try {
     parse_scene(text, source);
@@ -61,19 +68,18 @@ struct Bad {
 // One mistake each; the message must contain the named substring and start with the file name.
 TEST(Scene, BadScenesAreRefusedWithAMessageNamingTheProblem) {
   const std::string grains_source = "source = \"grains\"\n", out = "directory = \"x\"\n";
-  const std::string after_scene_header = scene().substr(std::string("[scene]\n").size());
   const std::vector<Bad> all = {
       {"unknown key", scene("tau_c = 0.05\nstifness = 3.0\n"), "scene.toml: [contact] stifness: unknown key"},
       {"unknown section", scene() + "\n[wind]\nu_star = 0.3\n", "scene.toml: unknown section [wind]"},
       {"wrong type: string for a number", scene("tau_c = \"0.05\"\n"), "[contact] tau_c: must be a number"},
       {"wrong type: number for a bool", scene("tau_c = 0.05\n", grains_source, out + "progress = 1\n"),
        "[output] progress: must be true or false"},
-      {"wrong type: fraction for an integer", "[scene]\nseed = 1.5\n" + after_scene_header, "[scene] seed: must be an integer"},
+      {"wrong type: fraction for an integer", replaced(scene(), "seed = 1\n", "seed = 1.5\n"), "[scene] seed: must be an integer"},
       {"restitution 0", scene("restitution = 0\n"), "[contact] restitution: value 0 is out of range: 0 < e <= 1"},
       {"restitution 1.5", scene("restitution = 1.5\n"), "[contact] restitution: value 1.5 is out of range: 0 < e <= 1"},
       {"wall restitution 0", scene("restitution_wall = 0.0\n"), "[contact] restitution_wall: value 0 is out of range"},
       {"negative tau_c", scene("tau_c = -0.05\n"), "[contact] tau_c: value -0.05 is out of range: must be > 0"},
-      {"dimension 4", "[scene]\ndimension = 4\n" + scene().substr(std::string("[scene]\ndimension = 2\n").size()),
+      {"dimension 4", replaced(scene(), "dimension = 2\n", "dimension = 4\n"),
        "[scene] dimension: value 4 is out of range: 2 to 3"},
       {"missing [output] directory", scene("tau_c = 0.05\n", grains_source, "progress = false\n"),
        "scene.toml: [output] directory: is required"},

@@ -1,0 +1,36 @@
+// Where the bed ends and the wind begins: the bed height h0, recomputed every step (L2129;
+// MODEL.md §3). Two rules.
+//
+// - Packing (the default, a Choice of MODEL.md §3): h0 is the height at which the horizontally
+//   averaged packing fraction, in slices [k, k+1) D_mean thick counted by grain centres, falls
+//   below `ratio` (1/2) of the bed's bulk value. The bulk value is the median of the three slices
+//   above the wall slice [0, 1) (whose flat wall orders the grains into a denser first layer): a
+//   median ignores one odd slice, and three slices fit in the thinnest bed of the thesis
+//   (500 grains on 75 D, ~6.5 D). The crossing is the highest one (so a loose slice inside the
+//   bed cannot stop the search; no saltation cloud reaches half the bulk packing), interpolated
+//   linearly between slice centres, so h0 moves continuously as grains leave or join the
+//   surface. For a settled bed it lies near the centres of the top layer, about half a diameter
+//   below the highest grain tops.
+// - Wind threshold (the thesis, L2133-2140): h0 is where the computed wind first exceeds
+//   `threshold` (0.1) u*: the nodes above the current h0 where the relaxed profile is still
+//   below it are taken as bed. Read literally this rule only ever raises h0 (the profile is zero
+//   below h0 by construction, and the text gives no way down); it starts from h0 = 0 and the
+//   initial profile's sweeps lift it to the top of the layer that absorbs the wind's stress.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace saltation {
+
+// `filled[k]`: grain volume (or, in 2D, great-circle area) with centres in slice [k, k+1), in any
+// unit common to all slices; the slices above `top` are empty (the search starts there). Returns
+// 0 when there is no bed (the bulk slices are empty).
+double bed_height_from_packing(const std::vector<double>& filled, double ratio, std::size_t top = SIZE_MAX);
+
+// The highest node j >= h0 such that every node in (h0, j] has u below `threshold`; h0 itself when
+// the first node above it already exceeds the threshold. `u` holds node values at y_j = j.
+double bed_height_from_wind(const std::vector<double>& u, double h0, double threshold);
+
+}  // namespace saltation

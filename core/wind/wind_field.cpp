@@ -1,0 +1,196 @@
+#include "wind_field.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "../threads.hpp"
+#include "bed_height.hpp"
+
+namespace saltation {
+
+namespace {
+void require(bool ok, const std::string& key, double value, const std::string& range) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "[wind] " << key << " = " << value << " is out of range: " << range;
+  throw std::invalid_argument(msg.str());
+}
+
+constexpr double state_tag = 20260101.0;  // marks a wind state; bump when the layout changes
+}  // namespace
+
+void WindSetup::validate() const {
+  const bool has_theta = !std::isnan(shields), has_u = !std::isnan(shear_velocity_m_s);
+  if (has_theta == has_u)
+    throw std::invalid_argument(std::string("[wind] set exactly one of shields and shear_velocity_m_s (") +
+                                (has_theta ? "both are set" : "neither is set") + ")");
+  if (has_theta) require(shields >= 0 && std::isfinite(shields), "shields", shields, ">= 0 (0: still air)");
+  if (has_u)
+    require(shear_velocity_m_s >= 0 && std::isfinite(shear_velocity_m_s), "shear_velocity_m_s",
+            shear_velocity_m_s, ">= 0 m/s (0: still air)");
+  require(sweeps_per_step >= 1, "sweeps_per_step", sweeps_per_step, ">= 1 (the thesis uses 4)");
+  require(relaxation > 0 && relaxation <= 1, "relaxation", relaxation, "0 < w <= 1 (the thesis uses 0.01)");
+  require(initial_sweeps >= 0, "initial_sweeps", initial_sweeps, ">= 0 (the thesis uses 100000)");
+  require(bed_packing_ratio > 0 && bed_packing_ratio < 1, "bed_packing_ratio", bed_packing_ratio, "0 < ratio < 1");
+  require(wind_threshold > 0 && wind_threshold < 1, "wind_threshold", wind_threshold, "0 < threshold < 1 (u / u*)");
+  if (bed_height_rule == BedHeightRule::wind_threshold && !feedback)
+    throw std::invalid_argument(
+        "[wind] bed_height_rule = wind_threshold needs feedback = true: without grain stress the wind "
+        "exceeds the threshold right above h0, so the rule cannot find the bed");
+  require(lift_ratio >= 0 && std::isfinite(lift_ratio), "lift_ratio", lift_ratio, ">= 0 (C_l / C_d; 0.425 in L2866)");
+  require(roughness_D > 0 && roughness_D < 1, "roughness_D", roughness_D, "0 < y0 < 1 D_mean (1/30 in L4501)");
+}
+
+double WindSetup::shear_velocity(const Material& m) const {
+  return std::isnan(shields) ? shear_velocity_m_s : m.shear_velocity_from_shields(shields);
+}
+
+WindField::WindField(const WindSetup& setup, const Material& material, const Box& box)
+    : setup_(setup), material_(material), drag_(DragLaw::from(material)), area_(box.bed_area()),
+      height_(box.height), dimension_(box.dimension) {
+  setup_.validate();
+  const double u_star = setup_.shear_velocity(material) / material.velocity_scale();
+  profile_ = WindProfile(box.height, u_star, material.von_karman, setup_.roughness_D,
+                         1.0 / material.density_ratio(), setup_.log_interpolation);
+  keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);
+  filled_.assign(profile_.nodes() - 1, 0.0);
+}
+
+// Drag (and lift) on every grain from the current profile; sink(i, fx, fy, fz) receives it.
+// Each thread takes a block aligned to the SIMD width, so that a grain's force is computed the
+// same way whatever the thread count (threads.hpp).
+template <bool Lift, bool Log, class Sink>
+void WindField::for_each_drag(const Grains& g, Sink sink) const {
+  const WindProfile& p = profile_;
+  const DragLaw law = drag_;
+  const double transverse = setup_.drag_x_only ? 0.0 : 1.0, ratio = setup_.lift_ratio;
+  const double *y = g.y.data(), *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data(), *radius = g.radius.data();
+  const std::size_t n = g.size();
+#pragma omp parallel
+  {
+    const auto [begin, end] = thread_share(n, 8);
+#pragma omp simd
+    for (std::size_t i = begin; i < end; ++i) {
+      const double sx = vx[i] - p.at<Log>(y[i]), sy = vy[i], sz = vz[i];  // v_r = v - u x^
+      const double speed2 = sx * sx + sy * sy + sz * sz;
+      const double diameter = 2.0 * radius[i];
+      const double k = law.factor(diameter, speed2);  // F_d = -k v_r (eq. 2.36)
+      double fy = -transverse * k * sy;
+      if constexpr (Lift) fy += DragLaw::lift(ratio, diameter, k, sx, speed2, p.shear_at<Log>(y[i]));
+      sink(i, -k * sx, fy, -transverse * k * sz);
+    }
+  }
+}
+
+template <class Sink>
+void WindField::dispatch_drag(const Grains& g, Sink sink) const {
+  const bool lift = setup_.lift, log = setup_.log_interpolation;
+  if (lift && log) for_each_drag<true, true>(g, sink);
+  else if (lift) for_each_drag<true, false>(g, sink);
+  else if (log) for_each_drag<false, true>(g, sink);
+  else for_each_drag<false, false>(g, sink);
+}
+
+// Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the
+// grain volumes by the slice [k, k+1) of their centres. Serial, in memory order: a fixed order
+// of summation.
+void WindField::bin(const Grains& g, bool volumes) {
+  const std::size_t n = g.size();
+  profile_.clear_drag();
+  if (setup_.feedback)
+    for (std::size_t i = 0; i < n; ++i) profile_.add_drag(profile_.cell(g.y[i]), drag_x_[i]);
+  if (!volumes) return;
+  std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
+  filled_top_ = 0;
+  const bool spheres = dimension_ == 3;  // 3D: sphere volumes; 2D: great-circle areas
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = profile_.cell(g.y[i]);
+    const double r = g.radius[i];
+    filled_[k] += spheres ? r * r * r : r * r;
+    filled_top_ = std::max(filled_top_, k);
+  }
+}
+
+double WindField::current_bed_height() const {
+  return setup_.bed_height_rule == BedHeightRule::packing ? bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_)
+                                                          : profile_.bed_height();
+}
+
+void WindField::update_profile(double h0, double keep) {
+  profile_.relax(h0, area_, setup_.feedback ? keep : 0.0);
+  if (setup_.bed_height_rule == BedHeightRule::wind_threshold)
+    profile_.raise_bed(bed_height_from_wind(profile_.velocity(), profile_.bed_height(),
+                                            setup_.wind_threshold * profile_.shear_velocity()));
+}
+
+std::size_t WindField::initialise(const Grains& g) {
+  const bool packing = setup_.bed_height_rule == BedHeightRule::packing;
+  drag_x_.resize(g.size());
+  if (packing) bin(g, /*volumes=*/true);
+  profile_.set_log_law(packing ? current_bed_height() : 0.0);
+  initial_sweeps_taken_ = 0, initial_residual_ = 0.0;
+  if (setup_.feedback && profile_.shear_velocity() > 0.0) {
+    double* drag_x = drag_x_.data();
+    const double tolerance = 1e-12 * profile_.shear_velocity();
+    const double keep = 1.0 - setup_.relaxation;  // one sweep of eq. 2.35
+    while (initial_sweeps_taken_ < static_cast<std::size_t>(setup_.initial_sweeps)) {
+      dispatch_drag(g, [=](std::size_t i, double fx, double, double) { drag_x[i] = fx; });
+      bin(g, /*volumes=*/false);
+      const double h_before = profile_.bed_height();
+      const double change = profile_.relax(h_before, area_, keep);
+      if (!packing)
+        profile_.raise_bed(bed_height_from_wind(profile_.velocity(), h_before,
+                                                setup_.wind_threshold * profile_.shear_velocity()));
+      ++initial_sweeps_taken_;
+      initial_residual_ = change / profile_.shear_velocity();
+      if (change <= tolerance && profile_.bed_height() == h_before) break;
+    }
+  }
+  initialised_ = true;
+  return initial_sweeps_taken_;
+}
+
+void WindField::add_forces(Grains& g, const Box& box, double /*time*/) {
+  if (box.height != height_ || box.bed_area() != area_)
+    throw std::logic_error("WindField: the box differs from the one the wind was built for");
+  if (!initialised_) initialise(g);
+  drag_x_.resize(g.size());  // allocates only when the grain count grows
+  double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *drag_x = drag_x_.data();
+  dispatch_drag(g, [=](std::size_t i, double ax, double ay, double az) {
+    fx[i] += ax, fy[i] += ay, fz[i] += az;
+    drag_x[i] = ax;
+  });
+  const bool packing = setup_.bed_height_rule == BedHeightRule::packing;
+  bin(g, packing);
+  update_profile(current_bed_height(), keep_per_step_);
+}
+
+double WindField::drag_x(const Grains& g, std::size_t i) const {
+  const double sx = g.vx[i] - profile_.at(g.y[i]);
+  const double speed2 = sx * sx + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+  return -drag_.factor(2.0 * g.radius[i], speed2) * sx;
+}
+
+std::vector<double> WindField::state() const {
+  std::vector<double> s{state_tag, initialised_ ? 1.0 : 0.0, static_cast<double>(initial_sweeps_taken_),
+                        initial_residual_};
+  const std::vector<double> p = profile_.state();
+  s.insert(s.end(), p.begin(), p.end());
+  return s;
+}
+
+void WindField::restore(const std::vector<double>& s) {
+  const std::size_t expected = 4 + WindProfile::state_size(profile_.nodes());
+  if (s.size() != expected || s[0] != state_tag)
+    throw std::invalid_argument("wind state does not match this wind field: " + std::to_string(s.size()) +
+                                " values, expected " + std::to_string(expected) +
+                                " (a box of another height, or another field's state)");
+  initialised_ = s[1] != 0.0;
+  initial_sweeps_taken_ = static_cast<std::size_t>(s[2]);
+  initial_residual_ = s[3];
+  std::size_t offset = 4;
+  profile_.restore(s, offset);
+}
+
+}  // namespace saltation

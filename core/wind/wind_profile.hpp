@@ -1,0 +1,137 @@
+// The mean wind u(y) over the bed, with the grains' feedback (Ungar & Haff; thesis §2.2.2-2.2.3,
+// eqs. 2.21-2.35, L1750-2291; PRL 107 eq. 1; MODEL.md §3).
+//
+// ## Physics
+// Without grains the wind is the law of the wall over the bed height h0 (PRL 107 eq. 1):
+//     u(y) = (u*/kappa) ln((y - h0 + y0)/y0)  for y > h0,   u = 0 below.
+// The grains above a height y take the grain stress tau_g(y) = sum_{i: y_i > y} F^x_i / A (eq. 2.34,
+// F^x the wind's drag x-force on grain i, A the bed area) out of the total stress rho_a u*^2,
+// leaving the air the shear velocity (eq. 2.32)
+//     u_tau(y) = u* sqrt(max(0, 1 - tau_g(y) / (rho_a u*^2))),
+// with which the mixing-length closure (eqs. 2.25-2.31) gives
+//     du/dy = u_tau(y) / (kappa (y - h0 + y0)),   u(h0) = 0.
+// The drag depends on u and u on the drag, so the profile is relaxed towards the solution,
+// u <- (1 - w) u + w U, w = 0.01 (eq. 2.35).
+//
+// ## Discretisation
+// Nodes y_j = j (spacing D_mean, from the wall to the lid, L2088-2094). tau_g at node j sums the
+// drag binned in the cells [k, k+1), k >= j; in the cell holding h0 it is interpolated linearly.
+// Across each cell the integral of dy / (y - h0 + y0) is exact (a difference of logarithms) and
+// u_tau is the mean of its two end values (trapezoid). Written as the log law minus a deficit,
+//     U_j = (u* l_j - delta_j) / kappa,   l_j = ln((y_j - h0 + y0)/y0),
+//     delta_j = sum over cells below j of (u* - mean u_tau) (l_{k+1} - l_k),
+// the deficit is exactly zero where tau_g = 0 (u_tau = u* exactly), so with no grain stress the
+// solver returns the log law to the last bit, whatever the number of sweeps.
+//
+// ## Choices
+// - Sweeps share one target: within a time step the drag is evaluated once and the n sweeps of
+//   eq. 2.35 relax towards the same U, i.e. u <- U + (1 - w)^n (u - U), one pass over the grid.
+//   The thesis recomputes the drag between sweeps; the two differ at second order in w (the
+//   target moves by O(w) per sweep), while the grains' drag, the costly part, is computed once.
+//   The lag is part of the model and tied to the step: a change of the grain stress reaches
+//   1 - (1 - w)^(n k) of its full effect on the wind after k steps (63% after 25 steps at n = 4).
+// - The profile itself is relaxed, on a fixed grid, as the thesis writes: when h0 moves, the
+//   old and new log laws mix for ~25 steps. Nodes at and below h0 are set to zero (L2133-2140).
+// - Between nodes u is linear in y, the first cell running from (h0, 0) to the first node above.
+//   This underestimates the log law in the cell above h0 (by 20-60%, depending on where h0 falls
+//   between nodes); `log_interpolation` makes u linear in l(y) instead, which is exact for the
+//   log law at the cost of one logarithm per grain.
+//
+// ## Units
+// Reduced: heights in D_mean, speeds in sqrt(g D_mean), stresses in rho_s g D_mean.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace saltation {
+
+class WindProfile {
+ public:
+  WindProfile() = default;
+  // A column [0, height] of nodes y_j = j; u* in sqrt(g D_mean), y0 in D_mean; `stress_scale` is
+  // rho_a/rho_s, so that rho_a u*^2 in reduced units is stress_scale u*^2.
+  WindProfile(double height, double shear_velocity, double kappa, double roughness, double stress_scale,
+              bool log_interpolation = false);
+
+  std::size_t nodes() const { return u_.size(); }
+  double bed_height() const { return h0_; }
+  double shear_velocity() const { return u_star_; }
+  double kappa() const { return kappa_; }
+  double roughness() const { return y0_; }
+  const std::vector<double>& velocity() const { return u_; }       // u at the nodes
+  const std::vector<double>& grain_stress() const { return tau_; } // tau_g at the nodes (last update)
+  const std::vector<double>& drag_per_cell() const { return drag_; }  // binned F^x, cells [k, k+1)
+
+  // The law of the wall over h0 with no grain stress, evaluated as the solver evaluates it.
+  double log_law(double y, double h0) const;
+  // Sets the profile to the law of the wall over h0 (no grain stress).
+  void set_log_law(double h0);
+
+  // Grain stress input: the wind's drag x-force on each grain, binned by the cell of its centre.
+  void clear_drag();
+  std::size_t cell(double y) const {
+    return std::min(static_cast<std::size_t>(std::max(y, 0.0)), last_cell_);
+  }
+  void add_drag(std::size_t cell_index, double fx) {
+    drag_[cell_index] += fx;
+    top_ = std::max(top_, cell_index);
+  }
+
+  // One time step's update over bed height h0 with bed area `area`: the target U from the binned
+  // drag, then u <- U + keep (u - U) with keep = (1 - w)^sweeps (0: u = U). Returns max |U - u|
+  // before the update (how far from stationary the profile was).
+  double relax(double h0, double area, double keep);
+  // Moves the bed up to h >= h0 without a new target (the thesis rule): u = 0 at and below h.
+  void raise_bed(double h);
+
+  // The wind at height y, and its slope du/dy (for the lift). The per-grain loops call the
+  // templated forms, compiled once per interpolation so that the linear one has no logarithm.
+  template <bool Log>
+  double at(double y) const {
+    const std::size_t k = cell(y);
+    return base_u_[k] + slope_[k] * std::max(0.0, abscissa<Log>(y) - base_x_[k]);
+  }
+  template <bool Log>
+  double shear_at(double y) const {
+    const std::size_t k = cell(y);
+    const double s = abscissa<Log>(y) > base_x_[k] ? slope_[k] : 0.0;
+    if constexpr (Log) return s / (std::max(y - h0_, 0.0) + y0_);
+    return s;
+  }
+  double at(double y) const { return log_interpolation_ ? at<true>(y) : at<false>(y); }
+  double shear_at(double y) const { return log_interpolation_ ? shear_at<true>(y) : shear_at<false>(y); }
+  bool log_interpolation() const { return log_interpolation_; }
+
+  // Checkpoint: h0, the node velocities and the last grain stress (everything else is derived).
+  std::vector<double> state() const;
+  void restore(const std::vector<double>& s, std::size_t& offset);
+  static constexpr std::size_t state_size(std::size_t nodes) { return 1 + 2 * nodes; }
+
+ private:
+  // u at a node from l_j and the accumulated deficit (the one expression both paths use).
+  double node_value(double ell, double deficit) const { return (u_star_ * ell - deficit) / kappa_; }
+  double local_shear(double tau) const {
+    if (tau == 0.0 || u_star_ == 0.0) return u_star_;
+    return u_star_ * std::sqrt(std::max(0.0, 1.0 - tau * inv_stress_));
+  }
+  template <bool Log>
+  double abscissa(double y) const {  // y, or l(y) with log interpolation
+    if constexpr (Log) return std::log((std::max(y - h0_, 0.0) + y0_) * inv_y0_);
+    return y;
+  }
+  void update_ell();  // l_j for the current h0 (only when h0 changed)
+  void build_cells();
+
+  double u_star_ = 0.0, kappa_ = 0.4, y0_ = 1.0 / 30.0, inv_y0_ = 30.0, inv_stress_ = 0.0;
+  bool log_interpolation_ = false;
+  double h0_ = 0.0, ell_h0_ = NAN;
+  std::size_t last_cell_ = 0, top_ = 0;
+  std::vector<double> u_, tau_, ell_;        // per node
+  std::vector<double> drag_;                 // per cell
+  std::vector<double> base_x_, base_u_, slope_;  // per cell: u = base_u + slope max(0, x - base_x)
+};
+
+}  // namespace saltation

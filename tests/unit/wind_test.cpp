@@ -1,0 +1,491 @@
+// The wind (core/wind/): Cheng's drag against its asymptotes and against the SI formula, the
+// terminal velocity of a falling grain, the Ungar-Haff feedback (the log law to round-off when no
+// grain takes stress, a slower wind near the bed and the slope u*/kappa above the grains when
+// some do, the relaxation's lag), the bed height of a settled bed, bit-identical checkpoints and
+// the errors a bad wind setup gives.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bed.hpp"
+#include "simulation.hpp"
+#include "support/temp_dir.hpp"
+#include "support/tolerances.hpp"
+#include "units.hpp"
+#include "wind/bed_height.hpp"
+#include "wind/drag.hpp"
+#include "wind/wind_field.hpp"
+#include "wind/wind_profile.hpp"
+
+namespace saltation {
+namespace {
+
+using test::tolerance::eps;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
+std::string num(std::size_t v) { return std::to_string(v); }
+
+Box box_2d(double length, double height) {
+  Box b;
+  b.dimension = 2;
+  b.length = length, b.height = height, b.width = 1.3;
+  return b;
+}
+
+WindSetup wind_with_shields(double theta) {
+  WindSetup w;
+  w.shields = theta;
+  return w;
+}
+
+// A square lattice of unit grains at rest, `layers` deep: every slice [k, k+1), k < layers, holds
+// the same grains, so the packing rule puts h0 exactly at y = layers (half-way between the full
+// slice centred at layers - 1/2 and the empty one above), above every centre: no grain feels wind.
+Grains lattice_bed(double length, int layers) {
+  Grains g;
+  for (int j = 0; j < layers; ++j)
+    for (int i = 0; i < static_cast<int>(length); ++i) g.add(1.0, i + 0.5, j + 0.5, 0.0);
+  return g;
+}
+
+// SI drag coefficient, written out from eq. 2.37 independently of core/wind/drag.hpp.
+double cheng_si(double reynolds) { return std::pow(std::pow(32.0 / reynolds, 2.0 / 3.0) + 1.0, 1.5); }
+
+// --- Drag -------------------------------------------------------------------------------------
+
+// Stokes limit: C_d Re / 32 = (1 + y)^{3/2} with y = (Re/32)^{2/3} -> 1. The binomial series
+// 1 + (3/2) y + (3/8) y^2 - (1/16) y^3 + ... alternates with shrinking terms after the second for
+// y < 1, so 0 <= C_d Re/32 - (1 + 1.5 y) <= 0.375 y^2: an exact bound, checked with 8 eps of
+// round-off (pow twice, a product and a quotient) on top.
+TEST(WindDrag, ChengStokesLimit) {
+  for (double re : {1e-8, 1e-6, 1e-4, 1e-2, 1e-1}) {
+    const double y = std::pow(re / 32.0, 2.0 / 3.0);
+    const double r = cheng_drag_coefficient(re) * re / 32.0 - (1.0 + 1.5 * y);
+    EXPECT_GE(r, -8 * eps) << "Re = " << re;
+    EXPECT_LE(r, 0.375 * y * y + 8 * eps) << "Re = " << re;
+  }
+  EXPECT_NEAR(cheng_drag_coefficient(1e-8) * 1e-8 / 32.0, 1.0, 1e-5);  // C_d -> 32/Re
+}
+
+// Newton limit: C_d = (1 + x)^{3/2} with x = (32/Re)^{2/3} -> 0, the same series and bound.
+TEST(WindDrag, ChengHighReynoldsLimit) {
+  for (double re : {1e3, 1e4, 1e6, 1e8, 1e10}) {
+    const double x = std::pow(32.0 / re, 2.0 / 3.0);
+    const double r = cheng_drag_coefficient(re) - (1.0 + 1.5 * x);
+    EXPECT_GE(r, -8 * eps) << "Re = " << re;
+    EXPECT_LE(r, 0.375 * x * x + 8 * eps) << "Re = " << re;
+  }
+  EXPECT_NEAR(cheng_drag_coefficient(1e10), 1.0, 1e-5);  // C_d -> 1
+}
+
+// The kernel's cube root (Newton steps, drag.hpp) against std::cbrt over 60 decades: 4 eps is
+// the last Newton step's rounding (a few multiplications, each 0.5 eps, amplified by the step's
+// factor (4 - q y^3)/3 ~ 1) plus the final q y^2.
+TEST(WindDrag, CubeRootToRoundOff) {
+  EXPECT_EQ(cube_root(0.0), 0.0);
+  double worst = 0.0;
+  for (double q = 1e-30; q < 1e30; q *= 1.0123) worst = std::max(worst, std::abs(cube_root(q) / std::cbrt(q) - 1.0));
+  EXPECT_LE(worst, 4 * eps);
+  RecordProperty("worst_relative_error", num(worst));
+}
+
+// The kernel's factored form k d^2 (A + w^{2/3})^{3/2} equals k d^2 C_d(Re) w with C_d from
+// eq. 2.37 over Re from 1e-6 to 1e5: both forms are a handful of roundings of the same exact
+// number (pow is within 1 ulp, the cube root within 4 eps), so 32 eps covers them.
+TEST(WindDrag, KernelEqualsTheFormula) {
+  const DragLaw law = DragLaw::from(Material{});
+  for (double w = 1e-6; w < 2e5; w *= 1.37) {
+    const double d = 1.3;
+    const double direct = law.prefactor * d * d * cheng_drag_coefficient(law.reynolds_per_speed * w) * w;
+    EXPECT_NEAR(law.factor(d, w * w) / direct, 1.0, 32 * eps) << "w = " << w;
+  }
+}
+
+// A grain at rest in a uniform wind U = 5 m/s: F = +(pi D^2/8) rho_a C_d U^2 along the wind
+// (v_r = -U x^, so F = -(...) |v_r| v_r points downwind), computed in SI from eqs. 2.36-2.38
+// and compared with the reduced kernel times the force unit rho_s D^3 g. The two differ only by
+// the unit conversions' and pow's roundings: 64 eps.
+TEST(WindDrag, GrainAtRestInAUniformWind) {
+  const Material m;
+  const DragLaw law = DragLaw::from(m);
+  const double u = 5.0, diameter = 1.2 * m.diameter_mean_m;
+  const double re = m.air_density * u * m.diameter_mean_m / m.air_viscosity;  // D_mean in Re
+  const double expected = M_PI * diameter * diameter / 8.0 * m.air_density * cheng_si(re) * u * u;
+  const double w = u / m.velocity_scale();  // reduced relative speed; v_r,x = -w
+  const double reduced = -law.factor(1.2, w * w) * (-w);
+  const double newton = reduced * m.mass_scale() * m.gravity;
+  EXPECT_GT(newton, 0.0) << "the drag must push a resting grain downwind";
+  EXPECT_NEAR(newton / expected, 1.0, 64 * eps) << "got " << newton << " N, expected " << expected << " N";
+}
+
+// A grain falling in still air reaches the speed at which drag balances its buoyant weight,
+//     m g (1 - rho_a/rho_s) = (pi D^2/8) rho_a C_d(Re) v_t^2,
+// solved here by bisection in SI. The simulated grain starts at rest; near v_t the speed relaxes
+// at the rate (dlnF/dlnv) g'/v_t ~ 1.4 g'/v_t, so after 25 v_t/g' the transient is e^-35 ~ 1e-15
+// of v_t. Velocity Verlet's fixed point is exactly F(v) = m g' (the forces are steady there), so
+// what remains is the kernel's round-off (~1e-15 in F, 1e-15 in v): 1e-10 has a wide margin yet
+// catches any error of the drag law, the reduced units or the buoyancy (4.4e-4).
+TEST(WindDrag, TerminalVelocityInStillAir) {
+  const Material m;
+  const double d = m.diameter_mean_m, g = m.gravity * (1.0 - m.air_density / m.grain_density);
+  const double weight = m.grain_density * M_PI / 6.0 * d * d * d * g;
+  auto excess = [&](double v) {
+    const double re = m.air_density * v * d / m.air_viscosity;
+    return weight - M_PI * d * d / 8.0 * m.air_density * cheng_si(re) * v * v;
+  };
+  double lo = 0.0, hi = 100.0;  // m/s; excess(lo) > 0 > excess(hi)
+  for (int k = 0; k < 200 && hi - lo > 1e-14 * hi; ++k) (excess(0.5 * (lo + hi)) > 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double v_terminal = 0.5 * (lo + hi) / m.velocity_scale();  // reduced
+
+  const double t_end = 25.0 * v_terminal / m.reduced_gravity();
+  SimulationSetup s;
+  s.box = box_2d(4.0, v_terminal * t_end + 100.0);
+  s.contact.contact_time = 1.0;  // no contact ever happens: a long step
+  s.gravity = m.reduced_gravity();
+  Grains grain;
+  grain.add(1.0, 2.0, s.box.height - 10.0, 0.0);
+  Simulation sim(s, std::move(grain));
+  sim.add_field(std::make_unique<WindField>(wind_with_shields(0.0), m, s.box));
+  sim.run(static_cast<std::uint64_t>(std::ceil(t_end / sim.dt())));
+  ASSERT_GT(sim.grains().y[0], 1.0) << "the grain reached the floor: the box is too short for the test";
+  EXPECT_NEAR(-sim.grains().vy[0] / v_terminal, 1.0, 1e-10)
+      << "v_t = " << v_terminal * m.velocity_scale() << " m/s expected, got "
+      << -sim.grains().vy[0] * m.velocity_scale() << " m/s";
+  RecordProperty("terminal_velocity_m_s", num(v_terminal * m.velocity_scale()));
+}
+
+// The field applies the kernel with the wind at the grain: at a node, with the feedback off, the
+// wind is the log law, and a resting grain there feels F_x = k d^2 C_d u^2 > 0 (4 eps: the
+// expected value takes the same kernel, the log law two roundings apart). A rising grain feels a
+// downward drag unless the drag is x-only, which drops it exactly. The lift (eq. 2.39) on a
+// resting grain half-way between two nodes, where the linear profile's du/dy is the nodes'
+// difference, is (pi D^3/8) rho_a 0.425 C_d 2 u du/dy upward: from the SI formula with du/dy
+// taken from the same two node values, 64 eps (pow against the kernel, <= 32 eps as above, the
+// mid-point value and the unit conversions, a few eps each).
+TEST(WindDrag, FieldAppliesDragAndLiftAtTheGrain) {
+  const Material m;
+  const Box box = box_2d(20.0, 60.0);
+  for (int variant = 0; variant < 3; ++variant) {  // full drag, x-only drag, full drag + lift
+    WindSetup w = wind_with_shields(0.1);
+    w.feedback = false;
+    w.drag_x_only = variant == 1;
+    w.lift = variant == 2;
+    WindField wind(w, m, box);
+    Grains g = lattice_bed(box.length, 4);
+    const std::size_t resting = g.size();
+    g.add(1.0, 3.0, 10.0, 0.0);                  // at rest at the node y = 10
+    g.add(1.0, 7.0, 10.0, 0.0, 0.0, 2.0, 0.0);   // rising
+    g.add(1.0, 11.0, 10.5, 0.0);                 // at rest between nodes 10 and 11
+    wind.add_forces(g, box, 0.0);
+    ASSERT_EQ(wind.bed_height(), 4.0);
+    const double u = wind.profile().log_law(10.0, 4.0);
+    const double fx = wind.drag_law().factor(1.0, u * u) * u;
+    EXPECT_GT(g.fx[resting], 0.0);
+    EXPECT_NEAR(g.fx[resting] / fx, 1.0, 4 * eps) << "variant " << variant;
+    if (variant == 1) {
+      EXPECT_EQ(g.fy[resting + 1], 0.0) << "x-only drag has no vertical part";
+    } else {
+      EXPECT_LT(g.fy[resting + 1], 0.0) << "drag must brake a rising grain";
+    }
+    if (variant != 2) {
+      EXPECT_EQ(g.fy[resting + 2], 0.0) << "no lift without lift";
+    } else {
+      const double u10 = wind.profile().velocity()[10], u11 = wind.profile().velocity()[11];
+      const double u_mid = 0.5 * (u10 + u11), shear = u11 - u10;  // reduced
+      const double v = m.velocity_scale(), D = m.diameter_mean_m;
+      const double re = m.air_density * u_mid * v * D / m.air_viscosity;
+      const double lift_si = M_PI * D * D * D / 8.0 * m.air_density * 0.425 * cheng_si(re) * 2.0 * (u_mid * v) *
+                             (shear * v / D);
+      const double lift = g.fy[resting + 2] * m.mass_scale() * m.gravity;
+      EXPECT_GT(lift, 0.0);
+      EXPECT_NEAR(lift / lift_si, 1.0, 64 * eps);
+    }
+  }
+}
+
+// --- The feedback ----------------------------------------------------------------------------
+
+// With no grain stress the solver is the law of the wall to round-off: (i) the profile alone, at
+// an h0 between nodes, after many updates; (ii) the field over a resting lattice (h0 = 4, every
+// centre below it), whose initial profile needs one sweep and which stays bit for bit the same
+// step after step. 4 eps: the test's (u*/kappa) ln(...) and the solver's (u* l)/kappa are the
+// same numbers rounded in a different order (one log, two products or quotients).
+TEST(WindFeedback, LogLawExactWithoutGrainStress) {
+  const Material m;
+  const double u_star = m.shear_velocity_from_shields(0.1) / m.velocity_scale(), y0 = 1.0 / 30.0;
+  auto log_law = [&](double y, double h0) { return y > h0 ? u_star / 0.4 * std::log((y - h0 + y0) / y0) : 0.0; };
+  auto worst_error = [&](const std::vector<double>& u, double h0) {
+    double worst = 0.0;
+    for (std::size_t j = 0; j < u.size(); ++j) {
+      const double exact = log_law(static_cast<double>(j), h0);
+      worst = std::max(worst, exact == 0.0 ? std::abs(u[j]) : std::abs(u[j] / exact - 1.0));
+    }
+    return worst;
+  };
+  WindProfile p(80.0, u_star, 0.4, y0, 1.0 / m.density_ratio());
+  p.relax(3.37, 26.0, 0.0);  // the target itself, integrated from the new h0
+  for (int k = 0; k < 100; ++k) p.relax(3.37, 26.0, std::pow(0.99, 4));
+  EXPECT_LE(worst_error(p.velocity(), 3.37), 4 * eps) << "the profile alone, h0 = 3.37";
+
+  const Box box = box_2d(20.0, 80.0);
+  WindField wind(wind_with_shields(0.1), m, box);
+  Grains g = lattice_bed(box.length, 4);
+  EXPECT_EQ(wind.initialise(g), 1u) << "with no grain stress the log law is already stationary";
+  ASSERT_EQ(wind.bed_height(), 4.0);
+  EXPECT_LE(worst_error(wind.profile().velocity(), 4.0), 4 * eps) << "initial profile over a resting lattice";
+  const std::vector<double> initial = wind.profile().velocity();
+  for (int step = 0; step < 200; ++step) wind.add_forces(g, box, 0.0);
+  EXPECT_EQ(wind.profile().velocity(), initial) << "200 steps without grain stress changed the profile";
+}
+
+// Grains in the wind take momentum from it: 10 grains at rest from 1 to 10 D above the bed.
+// The initial profile (drag and profile iterated together) is slower than the log law through
+// the layer, while above the highest grain, where tau_g = 0, its slope in ln(y - h0 + y0) is
+// u*/kappa again (Fig. 2.13a). The iteration stops once a sweep changes u by < 1e-12 u*, i.e.
+// (sweep weight 0.01) once u is within ~1e-10 u* of its target; the target's slope above the
+// grains is exact, so 1e-9 u* bounds the slope error over any two nodes. The grain stress at h0
+// equals the grains' drag (by the current profile) over A to the same 1e-9 (relative).
+TEST(WindFeedback, GrainsSlowTheWindBelowAndKeepTheSlopeAbove) {
+  const Material m;
+  const Box box = box_2d(20.0, 80.0);
+  WindField wind(wind_with_shields(0.1), m, box);
+  Grains g = lattice_bed(box.length, 4);
+  for (int i = 0; i < 10; ++i) g.add(1.0, 2.0 * i + 1.0, 5.0 + i, 0.0);  // y from 5 to 14
+  const std::size_t sweeps = wind.initialise(g);
+  EXPECT_LT(sweeps, 100000u) << "the initial iteration did not converge";
+  const WindProfile& p = wind.profile();
+  const double h0 = p.bed_height(), u_star = p.shear_velocity();
+  ASSERT_EQ(h0, 4.0);
+  for (int j = 6; j <= 15; ++j)
+    EXPECT_LT(p.velocity()[j], 0.95 * p.log_law(j, h0)) << "node " << j << ": the grains should slow the wind";
+  const double l16 = std::log((16.0 - h0 + 1.0 / 30) * 30.0);
+  for (int j = 17; j < 80; ++j) {
+    const double lj = std::log((j - h0 + 1.0 / 30) * 30.0);
+    EXPECT_NEAR(p.velocity()[j] - p.velocity()[16], u_star / 0.4 * (lj - l16), 1e-9 * u_star) << "node " << j;
+  }
+  double drag = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) drag += wind.drag_x(g, i);
+  EXPECT_NEAR(p.grain_stress()[5] / (drag / box.bed_area()), 1.0, 1e-9);
+  const double tau_b = u_star * u_star / m.density_ratio();
+  RecordProperty("initial_sweeps", num(sweeps));
+  RecordProperty("grain_stress_over_total", num(p.grain_stress()[5] / tau_b));
+  RecordProperty("u_over_log_law_at_6D", num(p.velocity()[6] / p.log_law(6, h0)));
+}
+
+// The relaxation's lag (eq. 2.35): with the grain stress held fixed, after k steps of 4 sweeps
+// the profile has moved by 1 - 0.99^(4k) of the way to its target, at every node (63% after 25
+// steps), and one update equals four explicit sweeps u <- 0.99 u + 0.01 U. Each update rounds
+// every node once or twice (eps |u|), so after k updates the error is below 4 k eps max|u|.
+TEST(WindFeedback, RelaxationLagsByTheStatedFactor) {
+  const double u_star = 10.0, area = 26.0, h0 = 2.5, keep = std::pow(0.99, 4);
+  WindProfile relaxed(40.0, u_star, 0.4, 1.0 / 30.0, 1.0 / 2257.0), target = relaxed;
+  for (WindProfile* p : {&relaxed, &target}) {
+    p->set_log_law(h0);
+    for (int k = 3; k < 9; ++k) p->add_drag(static_cast<std::size_t>(k), 0.2);  // grains pulled downwind
+  }
+  target.relax(h0, area, 0.0);  // keep = 0: the target itself
+  const std::vector<double> u0 = relaxed.velocity(), U = target.velocity();
+  std::vector<double> explicit_sweeps = u0;
+  double scale = 0.0, full = 0.0;
+  for (std::size_t j = 0; j < U.size(); ++j) scale = std::max(scale, std::abs(u0[j])), full = std::max(full, std::abs(U[j] - u0[j]));
+  ASSERT_GT(full, 0.1 * u_star) << "the fixed stress should move the profile noticeably";
+  for (int step = 1; step <= 100; ++step) {
+    relaxed.relax(h0, area, keep);
+    for (int sweep = 0; sweep < 4; ++sweep)
+      for (std::size_t j = 0; j < U.size(); ++j) explicit_sweeps[j] = 0.99 * explicit_sweeps[j] + 0.01 * U[j];
+    if (step != 1 && step != 10 && step != 25 && step != 100) continue;
+    const double moved = 1.0 - std::pow(0.99, 4 * step), tolerance = 4 * step * eps * scale;
+    for (std::size_t j = 0; j < U.size(); ++j) {
+      EXPECT_NEAR(relaxed.velocity()[j] - u0[j], moved * (U[j] - u0[j]), tolerance) << "step " << step << " node " << j;
+      EXPECT_NEAR(relaxed.velocity()[j], explicit_sweeps[j], tolerance) << "step " << step << " node " << j;
+    }
+  }
+  EXPECT_NEAR(1.0 - std::pow(0.99, 100), 0.634, 0.001);  // the stated 63% after 25 steps
+}
+
+// --- The bed height --------------------------------------------------------------------------
+
+BedRecipe small_bed_2d() {
+  BedRecipe r;
+  r.setup.box = box_2d(30.0, 60.0);
+  r.setup.contact.contact_time = 0.05;
+  r.setup.contact.restitution_bed = r.setup.contact.restitution_midair = 0.7;
+  r.setup.contact.restitution_wall = 0.2;
+  r.setup.gravity = Material{}.reduced_gravity();
+  r.grains = BedRecipe::grains_for_layers(r.setup.box, 6.0);
+  r.seed = 3;
+  return r;
+}
+
+// The bed surface: the mean, over columns 1.5 D wide, of the highest grain top in the column.
+double surface_height(const Grains& g, const Box& box) {
+  const int columns = static_cast<int>(box.length / 1.5);
+  std::vector<double> top(columns, 0.0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const int c = std::min(columns - 1, static_cast<int>(g.x[i] / box.length * columns));
+    top[c] = std::max(top[c], g.y[i] + g.radius[i]);
+  }
+  double sum = 0.0;
+  for (double t : top) sum += t;
+  return sum / columns;
+}
+
+// On a settled 2D bed (180 grains, 30 D long) the packing rule puts h0 near the centres of the
+// top layer, half a diameter below the surface. Tolerance 1 D: the top layer's centres scatter
+// by ~0.3 D about their mean (a rough random surface), the centre-binned slices are 1 D thick and
+// the crossing is interpolated between slice centres, so the crossing and the mean centre height
+// may differ by up to about half a slice; 1 D still tells a rule that finds the surface from one
+// that is a layer off. The thesis' wind-threshold rule on the same bed is reported, and must
+// also lie within ~1.5 D of the surface (it puts h0 on a node, 1 D apart).
+TEST(WindBedHeight, NearTheSurfaceOfASettledBed) {
+  test::TempDir store("wind-bed");
+  SettleReport report;
+  const BedRecipe recipe = small_bed_2d();
+  const Grains g = settled_bed(recipe, store.path(), report);
+  const Box& box = recipe.setup.box;
+  const double surface = surface_height(g, box);
+  const Material m;
+  WindField packing(wind_with_shields(0.05), m, box);
+  packing.initialise(g);
+  EXPECT_NEAR(packing.bed_height(), surface - 0.5, 1.0) << "surface at " << surface;
+
+  WindSetup thesis = wind_with_shields(0.05);
+  thesis.bed_height_rule = BedHeightRule::wind_threshold;
+  WindField threshold(thesis, m, box);
+  threshold.initialise(g);
+  EXPECT_NEAR(threshold.bed_height(), surface - 0.5, 1.5) << "surface at " << surface;
+  RecordProperty("surface_D", num(surface));
+  RecordProperty("h0_packing_D", num(packing.bed_height()));
+  RecordProperty("h0_wind_threshold_D", num(threshold.bed_height()));
+  RecordProperty("initial_sweeps_packing", num(packing.initial_sweeps_taken()));
+  RecordProperty("initial_sweeps_threshold", num(threshold.initial_sweeps_taken()));
+}
+
+// The packing rule on hand-made slices: bulk = median of slices 1-3 (an odd slice does not move
+// it), the highest crossing of half of it (a loose slice inside the bed does not stop it),
+// interpolated between slice centres; no bed gives h0 = 0. The thesis rule takes the highest
+// node of the run of sub-threshold nodes right above h0, and keeps h0 if there is none.
+TEST(WindBedHeight, PackingRuleOnKnownSlices) {
+  EXPECT_EQ(bed_height_from_packing({1.2, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0}, 0.5), 5.0);
+  EXPECT_EQ(bed_height_from_packing({1.2, 1.0, 0.1, 1.0, 1.0, 0.25, 0.0}, 0.5), 4.5 + 0.5 / 0.75);
+  EXPECT_EQ(bed_height_from_packing({0.0, 0.0, 0.0, 0.0, 0.0}, 0.5), 0.0);
+  EXPECT_EQ(bed_height_from_wind({0, 0, 0.05, 0.08, 0.5, 1.0}, 1.0, 0.1), 3.0);
+  EXPECT_EQ(bed_height_from_wind({0, 0, 0.5, 0.08, 0.5, 1.0}, 1.0, 0.1), 1.0);
+}
+
+// --- Checkpoints ---------------------------------------------------------------------------
+
+// A run resumed from a state taken mid-way continues bit for bit: a settled bed, a few grains
+// kicked into the wind at theta = 0.1 (so the feedback, h0 and the restitution classes all move),
+// 300 steps, the state, 300 more; a second simulation restored from that state must end with the
+// same grains and the same wind state, to the bit. For both bed-height rules, with lift.
+class WindCheckpoint : public ::testing::TestWithParam<BedHeightRule> {};
+
+TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
+  test::TempDir store("wind-checkpoint");
+  SettleReport report;
+  const BedRecipe recipe = small_bed_2d();
+  Grains bed = settled_bed(recipe, store.path(), report);
+  for (std::size_t i = 0; i < bed.size(); ++i)
+    if (bed.y[i] > 4.5 && i % 3 == 0) bed.vx[i] = 20.0, bed.vy[i] = 15.0;  // a splash
+  WindSetup w = wind_with_shields(0.1);
+  w.bed_height_rule = GetParam();
+  w.lift = true;
+  const Material m;
+  SimulationSetup setup = recipe.setup;
+  setup.contact.restitution_midair = 0.5;  // bed and mid-air classes differ: h0 matters to contacts
+  auto make = [&](Grains g) {
+    auto sim = std::make_unique<Simulation>(setup, std::move(g));
+    sim->add_field(std::make_unique<WindField>(w, m, setup.box));
+    return sim;
+  };
+  auto wind_of = [](const Simulation& s) { return static_cast<const WindField*>(s.fields()[0].get()); };
+  auto run = [&](Simulation& s, int steps) {
+    for (int k = 0; k < steps; ++k) {
+      s.step();
+      s.set_bed_height(wind_of(s)->bed_height());  // the hook the scene runner provides
+    }
+  };
+  auto first = make(bed);
+  run(*first, 300);
+  const Simulation::State mid = first->state();
+  run(*first, 300);
+
+  auto second = make(mid.grains);
+  second->restore(mid);
+  run(*second, 300);
+  const Grains &a = first->grains(), &b = second->grains();
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.fx, b.fx);
+  EXPECT_EQ(a.fy, b.fy);
+  EXPECT_EQ(first->fields()[0]->state(), second->fields()[0]->state());
+  EXPECT_EQ(wind_of(*first)->bed_height(), wind_of(*second)->bed_height());
+  EXPECT_NE(mid.field_states[0], first->fields()[0]->state()) << "the wind should have changed, or the test proves nothing";
+  EXPECT_NE(mid.bed_height, first->bed_height()) << "h0 should have moved, or the test proves little";
+}
+
+INSTANTIATE_TEST_SUITE_P(BothRules, WindCheckpoint,
+                         ::testing::Values(BedHeightRule::packing, BedHeightRule::wind_threshold),
+                         [](const ::testing::TestParamInfo<BedHeightRule>& p) {
+                           return p.param == BedHeightRule::packing ? "packing" : "wind_threshold";
+                         });
+
+// --- Setup errors --------------------------------------------------------------------------
+
+// Every bad value is refused with a message naming its key (and, for ranges, the value and the
+// valid range); the field refuses it at construction.
+TEST(WindSetupErrors, NameTheKey) {
+  struct Case {
+    std::function<void(WindSetup&)> change;
+    std::string key, value;
+  };
+  const std::vector<Case> cases = {
+      {[](WindSetup& w) { w.shields = -0.1; }, "shields", "-0.1"},
+      {[](WindSetup& w) { w.shields = NAN; w.shear_velocity_m_s = -1; }, "shear_velocity_m_s", "-1"},
+      {[](WindSetup& w) { w.shear_velocity_m_s = 0.4; }, "shear_velocity_m_s", "both"},
+      {[](WindSetup& w) { w.shields = NAN; }, "shields", "neither"},
+      {[](WindSetup& w) { w.sweeps_per_step = 0; }, "sweeps_per_step", "0"},
+      {[](WindSetup& w) { w.relaxation = 0.0; }, "relaxation", "0"},
+      {[](WindSetup& w) { w.relaxation = 1.5; }, "relaxation", "1.5"},
+      {[](WindSetup& w) { w.initial_sweeps = -1; }, "initial_sweeps", "-1"},
+      {[](WindSetup& w) { w.bed_packing_ratio = 1.0; }, "bed_packing_ratio", "1"},
+      {[](WindSetup& w) { w.wind_threshold = 0.0; }, "wind_threshold", "0"},
+      {[](WindSetup& w) { w.lift_ratio = -0.4; }, "lift_ratio", "-0.4"},
+      {[](WindSetup& w) { w.roughness_D = 0.0; }, "roughness_D", "0"},
+      {[](WindSetup& w) { w.bed_height_rule = BedHeightRule::wind_threshold, w.feedback = false; }, "bed_height_rule",
+       "wind_threshold"},
+  };
+  const Material m;
+  const Box box = box_2d(20.0, 40.0);
+  for (const Case& c : cases) {
+    WindSetup w = wind_with_shields(0.05);
+    c.change(w);
+    try {
+      WindField field(w, m, box);
+      ADD_FAILURE() << c.key << ": no error";
+    } catch (const std::invalid_argument& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
+      EXPECT_NE(msg.find(c.value), std::string::npos) << msg;
+    }
+  }
+  EXPECT_NO_THROW(wind_with_shields(0.05).validate());
+}
+
+}  // namespace
+}  // namespace saltation
