@@ -84,7 +84,20 @@ Grains settle_bed(const BedRecipe& r, SettleReport& report, const std::function<
     if (quiet && (stopped_falling || ke < 1e-3 * r.kinetic_energy)) {
       report.time = sim.time();
       report.kinetic_energy_per_grain = ke;
-      return sim.grains();
+      // The pair search wraps periodic coordinates only when it rebuilds, so a grain may have
+      // crossed x = L (or z = W) since; hand the bed back inside the box, where a scene expects it.
+      // (x = -1e-17 wraps to L by rounding: that is 0.)
+      auto wrap = [](double v, double period) {
+        v -= period * std::floor(v / period);
+        return v < period ? v : 0.0;
+      };
+      Grains g = sim.grains();
+      const Box& box = r.setup.box;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        g.x[i] = wrap(g.x[i], box.length);
+        if (box.periodic_z()) g.z[i] = wrap(g.z[i], box.width);
+      }
+      return g;
     }
     if (sim.time() > r.time_limit) {
       std::ostringstream msg;

@@ -27,3 +27,4 @@ saltation_test(extremes_test stability stability/extremes_test.cpp)
 
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)
+saltation_test(flux_test unit unit/flux_test.cpp)

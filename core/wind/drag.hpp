@@ -17,7 +17,7 @@
 //
 // ## Choices
 // - The full vector v_r (MODEL.md §3): drag also damps vertical and spanwise motion. The x-only
-//   form (the text's "along the x-direction", L2142) is the x component of the same force, with
+//   form (the text's "along the x-direction", L2144) is the x component of the same force, with
 //   the same |v_r| in C_d and in the magnitude: it only drops the vertical and spanwise damping,
 //   so comparing the two isolates that one effect.
 // - In reduced units (units.hpp: D_mean, sqrt(D_mean/g), rho_s D_mean^3) with w = |v_r| and

@@ -55,6 +55,7 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
                          1.0 / material.density_ratio(), setup_.log_interpolation);
   keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);
   filled_.assign(profile_.nodes() - 1, 0.0);
+  partial_drag_.assign(4 * filled_.size(), 0.0), partial_filled_.assign(4 * filled_.size(), 0.0);
 }
 
 // Drag (and lift) on every grain from the current profile; sink(i, fx, fy, fz) receives it.
@@ -67,7 +68,8 @@ void WindField::for_each_drag(const Grains& g, Sink sink) const {
   const double transverse = setup_.drag_x_only ? 0.0 : 1.0, ratio = setup_.lift_ratio;
   const double *y = g.y.data(), *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data(), *radius = g.radius.data();
   const std::size_t n = g.size();
-#pragma omp parallel
+  // Below ~2000 grains the loop (a few ns per grain) is shorter than a fork and join of threads.
+#pragma omp parallel if (n >= 2000)
   {
     const auto [begin, end] = thread_share(n, 8);
 #pragma omp simd
@@ -92,42 +94,55 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
   else for_each_drag<false, false>(g, sink);
 }
 
-// Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the
-// grain volumes by the slice [k, k+1) of their centres. Serial, in memory order: a fixed order
-// of summation.
-void WindField::bin(const Grains& g, bool volumes) {
-  const std::size_t n = g.size();
-  profile_.clear_drag();
-  if (setup_.feedback)
-    for (std::size_t i = 0; i < n; ++i) profile_.add_drag(profile_.cell(g.y[i]), drag_x_[i]);
-  if (!volumes) return;
-  std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
-  filled_top_ = 0;
-  const bool spheres = dimension_ == 3;  // 3D: sphere volumes; 2D: great-circle areas
+// Bins this step's drag x-forces (the grain stress, eq. 2.34) and the grain volumes (for the
+// packing rule; cheap enough to bin always) by the slice [k, k+1) of their centres. Serial, in
+// memory order, so that the order of summation is fixed whatever the thread count. Grain i adds
+// to one of four partial sums per slice (i mod 4), combined in a fixed order afterwards:
+// consecutive grains often share a slice, and four independent chains of additions keep the
+// loop from waiting on each store.
+void WindField::bin(const Grains& g) {
+  constexpr std::size_t lanes = 4;
+  const std::size_t n = g.size(), stale = lanes * (filled_top_ + 1);
+  std::fill(partial_drag_.begin(), partial_drag_.begin() + static_cast<std::ptrdiff_t>(stale), 0.0);
+  std::fill(partial_filled_.begin(), partial_filled_.begin() + static_cast<std::ptrdiff_t>(stale), 0.0);
+  // Volume weight r^3 (3D spheres) or r^2 (2D great circles): r^2 (a r + b).
+  const double a = dimension_ == 3 ? 1.0 : 0.0, b = 1.0 - a;
+  const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
+  double *drag = partial_drag_.data(), *filled = partial_filled_.data();
+  std::size_t top = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = profile_.cell(g.y[i]);
-    const double r = g.radius[i];
-    filled_[k] += spheres ? r * r * r : r * r;
-    filled_top_ = std::max(filled_top_, k);
+    const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
+    drag[slot] += drag_x[i];
+    filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
+    top = std::max(top, k);
   }
+  profile_.clear_drag();
+  std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
+  for (std::size_t k = 0; k <= top && n > 0; ++k) {
+    const std::size_t s = lanes * k;
+    if (setup_.feedback) profile_.add_drag(k, ((drag[s] + drag[s + 1]) + drag[s + 2]) + drag[s + 3]);
+    filled_[k] = ((filled[s] + filled[s + 1]) + filled[s + 2]) + filled[s + 3];
+  }
+  filled_top_ = top;
 }
 
 double WindField::current_bed_height() const {
-  return setup_.bed_height_rule == BedHeightRule::packing ? bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_)
-                                                          : profile_.bed_height();
+  if (setup_.bed_height_rule == BedHeightRule::wind_threshold) return profile_.bed_height();
+  return bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_);
 }
 
-void WindField::update_profile(double h0, double keep) {
-  profile_.relax(h0, area_, setup_.feedback ? keep : 0.0);
+double WindField::update_profile(double h0, double keep) {
+  const double change = profile_.relax(h0, area_, setup_.feedback ? keep : 0.0);
   if (setup_.bed_height_rule == BedHeightRule::wind_threshold)
     profile_.raise_bed(bed_height_from_wind(profile_.velocity(), profile_.bed_height(),
                                             setup_.wind_threshold * profile_.shear_velocity()));
+  return change;
 }
 
 std::size_t WindField::initialise(const Grains& g) {
   const bool packing = setup_.bed_height_rule == BedHeightRule::packing;
-  drag_x_.resize(g.size());
-  if (packing) bin(g, /*volumes=*/true);
+  drag_x_.assign(g.size(), 0.0);
+  bin(g);  // the volumes, for the packing rule
   profile_.set_log_law(packing ? current_bed_height() : 0.0);
   initial_sweeps_taken_ = 0, initial_residual_ = 0.0;
   if (setup_.feedback && profile_.shear_velocity() > 0.0) {
@@ -136,12 +151,9 @@ std::size_t WindField::initialise(const Grains& g) {
     const double keep = 1.0 - setup_.relaxation;  // one sweep of eq. 2.35
     while (initial_sweeps_taken_ < static_cast<std::size_t>(setup_.initial_sweeps)) {
       dispatch_drag(g, [=](std::size_t i, double fx, double, double) { drag_x[i] = fx; });
-      bin(g, /*volumes=*/false);
+      bin(g);
       const double h_before = profile_.bed_height();
-      const double change = profile_.relax(h_before, area_, keep);
-      if (!packing)
-        profile_.raise_bed(bed_height_from_wind(profile_.velocity(), h_before,
-                                                setup_.wind_threshold * profile_.shear_velocity()));
+      const double change = update_profile(h_before, keep);
       ++initial_sweeps_taken_;
       initial_residual_ = change / profile_.shear_velocity();
       if (change <= tolerance && profile_.bed_height() == h_before) break;
@@ -161,8 +173,7 @@ void WindField::add_forces(Grains& g, const Box& box, double /*time*/) {
     fx[i] += ax, fy[i] += ay, fz[i] += az;
     drag_x[i] = ax;
   });
-  const bool packing = setup_.bed_height_rule == BedHeightRule::packing;
-  bin(g, packing);
+  bin(g);
   update_profile(current_bed_height(), keep_per_step_);
 }
 

@@ -1,7 +1,7 @@
 // The wind as a force field: each step it drags every grain (drag.hpp), finds the bed height
 // (bed_height.hpp) and relaxes the wind profile with the grains' feedback (wind_profile.hpp).
 //
-// Order within a step (thesis L2187-2209): the drag is computed with the profile of the previous
+// Order within a step (thesis L2184-2209): the drag is computed with the profile of the previous
 // step; its x-forces give the grain stress; h0 is recomputed; the profile is relaxed towards the
 // solution for that stress. The forces of step n thus see the wind of step n-1, as in the thesis.
 //
@@ -87,9 +87,9 @@ class WindField : public ForceField {
   void for_each_drag(const Grains& g, Sink sink) const;
   template <class Sink>
   void dispatch_drag(const Grains& g, Sink sink) const;
-  void bin(const Grains& g, bool volumes);
+  void bin(const Grains& g);
   double current_bed_height() const;
-  void update_profile(double h0, double keep);
+  double update_profile(double h0, double keep);  // returns the largest change of u
 
   WindSetup setup_;
   Material material_;
@@ -102,7 +102,8 @@ class WindField : public ForceField {
   double initial_residual_ = 0.0;
   std::vector<double> drag_x_;  // per grain, this step (scratch)
   std::vector<double> filled_;  // grain volume per slice [k, k+1) (scratch)
-  std::size_t filled_top_ = 0;
+  std::vector<double> partial_drag_, partial_filled_;  // four partial sums per slice (scratch)
+  std::size_t filled_top_ = 0;  // highest slice holding a grain at the last binning
   int dimension_;
 };
 

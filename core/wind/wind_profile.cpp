@@ -102,7 +102,9 @@ void WindProfile::build_cells() {
     const double u_low = surface ? 0.0 : u_[k];
     base_x_[k] = x_low;
     base_u_[k] = u_low;
-    slope_[k] = x_high > x_low ? (u_[k + 1] - u_low) / (x_high - x_low) : 0.0;
+    const double rise = u_[k + 1] - u_low;
+    if (!log_interpolation_ && !surface) slope_[k] = rise;  // a full cell is 1 D wide
+    else slope_[k] = x_high > x_low ? rise / (x_high - x_low) : 0.0;
   }
 }
 

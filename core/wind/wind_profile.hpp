@@ -14,7 +14,7 @@
 // u <- (1 - w) u + w U, w = 0.01 (eq. 2.35).
 //
 // ## Discretisation
-// Nodes y_j = j (spacing D_mean, from the wall to the lid, L2088-2094). tau_g at node j sums the
+// Nodes y_j = j (spacing D_mean, from the wall to the lid, L2082-2094). tau_g at node j sums the
 // drag binned in the cells [k, k+1), k >= j; in the cell holding h0 it is interpolated linearly.
 // Across each cell the integral of dy / (y - h0 + y0) is exact (a difference of logarithms) and
 // u_tau is the mean of its two end values (trapezoid). Written as the log law minus a deficit,
@@ -24,6 +24,13 @@
 // solver returns the log law to the last bit, whatever the number of sweeps.
 //
 // ## Choices
+// - tau_g counts every grain above y, moving or at rest (eq. 2.34 as written): a resting grain
+//   whose centre stands above h0 takes drag and so stress. With the packing rule for h0
+//   (bed_height.hpp) a settled bed has (nearly) no centre above h0 and leaves the log law as it
+//   is; under the thesis' wind-threshold rule its top layers take the whole stress. Near
+//   tau_g = rho_a u*^2 the square root of eq. 2.32 is infinitely steep and the relaxed iteration
+//   can oscillate instead of converging (grains at rest in mid-air that take all the stress do
+//   this): WindField reports the initial iteration's residual.
 // - Sweeps share one target: within a time step the drag is evaluated once and the n sweeps of
 //   eq. 2.35 relax towards the same U, i.e. u <- U + (1 - w)^n (u - U), one pass over the grid.
 //   The thesis recomputes the drag between sweeps; the two differ at second order in w (the
@@ -33,9 +40,10 @@
 // - The profile itself is relaxed, on a fixed grid, as the thesis writes: when h0 moves, the
 //   old and new log laws mix for ~25 steps. Nodes at and below h0 are set to zero (L2133-2140).
 // - Between nodes u is linear in y, the first cell running from (h0, 0) to the first node above.
-//   This underestimates the log law in the cell above h0 (by 20-60%, depending on where h0 falls
-//   between nodes); `log_interpolation` makes u linear in l(y) instead, which is exact for the
-//   log law at the cost of one logarithm per grain.
+//   Within about a diameter of h0 this underestimates the log law, by an amount that depends on
+//   where h0 falls between nodes (by 38% half-way across a full first cell, 17% half-way across
+//   the second when h0 lies 0.1 D below a node); `log_interpolation` makes u linear in l(y)
+//   instead, exact for the log law, at the cost of one logarithm per grain.
 //
 // ## Units
 // Reduced: heights in D_mean, speeds in sqrt(g D_mean), stresses in rho_s g D_mean.

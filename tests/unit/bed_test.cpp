@@ -95,6 +95,28 @@ TEST(Bed, PackingFractionOfALattice) {
   }
 }
 
+// A settled bed lies inside the box: x in [0, L), z in [0, W) in 3D (z = 0 in 2D), centres above
+// the wall, as initial_grains requires of every scene's grains. (The pair search wraps periodic
+// coordinates only at its rebuilds, so a bed taken straight from the simulation can have a grain
+// just past x = L: about one bed in five did, for small beds like these, before bed.cpp wrapped
+// them; 2D seed 1 and 3D seeds 9 to 12 were such beds.)
+TEST(Bed, SettledBedLiesInsideTheBox) {
+  for (int dim : {2, 3})
+    for (std::uint64_t seed = dim == 2 ? 1 : 9, last = seed + 3; seed <= last; ++seed) {
+      BedRecipe r = recipe(dim, dim == 2 ? 20.0 : 8.0, 3.0, seed);
+      r.setup.box.height = 30.0;
+      SettleReport report;
+      const Grains g = settle_bed(r, report);
+      const Box& b = r.setup.box;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        ASSERT_TRUE(g.x[i] >= 0.0 && g.x[i] < b.length) << dim << "D seed " << seed << ": grain " << g.id[i] << " at x = " << g.x[i];
+        ASSERT_TRUE(dim == 2 ? g.z[i] == 0.0 : g.z[i] >= 0.0 && g.z[i] < b.width)
+            << dim << "D seed " << seed << ": grain " << g.id[i] << " at z = " << g.z[i];
+        ASSERT_GT(g.y[i], 0.0);
+      }
+    }
+}
+
 // settled_bed keeps the bed in the store under a name derived from the recipe: the second call
 // reads it (from_store) and hands back exactly the grains of the first; a different recipe does
 // not pick it up.

@@ -3,16 +3,21 @@
 // resumed by the scene it belongs to.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
 #include "support/files.hpp"
+#include "support/gas.hpp"
 #include "support/temp_dir.hpp"
 
 namespace saltation {
@@ -157,6 +162,33 @@ TEST(Run, ResumeRefusesAChangedSceneOrAMissingCheckpoint) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no checkpoint"), std::string::npos) << e.what();
   }
+}
+
+// The core shares work among OpenMP threads so that every sum is taken in the same order
+// whatever the thread count (threads.hpp): a dense 3D gas run on one thread and on two ends in
+// the same state, bit for bit. (The suite runs tests with OMP_NUM_THREADS=1; this one sets the
+// count itself.)
+TEST(Run, ResultsDoNotDependOnTheThreadCount) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = setup.box.width = 10.0;
+  setup.box.height = 40.0;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = 0.7;
+  test::GasSpec spec;
+  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 21;
+  const Grains start = test::random_gas(setup.box, spec);
+  Grains end[2];
+  const int threads_before = omp_get_max_threads();
+  for (int t = 0; t < 2; ++t) {
+    omp_set_num_threads(t + 1);
+    Simulation sim(setup, start);
+    sim.run(300);
+    end[t] = sim.grains();
+  }
+  omp_set_num_threads(threads_before);
+  expect_same_grains(end[0], end[1], "one thread against two");
+  EXPECT_EQ(end[0].fx, end[1].fx);
+  EXPECT_EQ(end[0].fy, end[1].fy);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // some do, the relaxation's lag), the bed height of a settled bed, bit-identical checkpoints and
 // the errors a bad wind setup gives.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bed.hpp"
@@ -214,6 +216,29 @@ TEST(WindDrag, FieldAppliesDragAndLiftAtTheGrain) {
   }
 }
 
+// The drag, the binning and the profile do not depend on the number of threads (threads.hpp):
+// the same grains on 1 and 2 threads give the same forces and the same profile, to the bit.
+// 333 grains, so that the threads' blocks and the SIMD remainder both have odd sizes.
+TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
+  const Material m;
+  const Box box = box_2d(30.0, 60.0);
+  WindSetup w = wind_with_shields(0.1);
+  w.lift = true;
+  w.initial_sweeps = 20;  // a short start: the test is about the arithmetic, not the fixed point
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Grains g;
+    for (int i = 0; i < 333; ++i) g.add(0.8 + 0.001 * i, 0.09 * i, 0.5 + 0.03 * i, 0.0, 0.01 * (i % 17), 0.02 * (i % 5));
+    WindField wind(w, m, box);
+    for (int k = 0; k < 20; ++k) wind.add_forces(g, box, 0.0);
+    return std::pair{g.fx, wind.state()};
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(1);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
+}
+
 // --- The feedback ----------------------------------------------------------------------------
 
 // With no grain stress the solver is the law of the wall to round-off: (i) the profile alone, at
@@ -249,7 +274,10 @@ TEST(WindFeedback, LogLawExactWithoutGrainStress) {
   EXPECT_EQ(wind.profile().velocity(), initial) << "200 steps without grain stress changed the profile";
 }
 
-// Grains in the wind take momentum from it: 10 grains at rest from 1 to 10 D above the bed.
+// Grains in the wind take momentum from it: 6 grains from 1 to 11 D above the bed, moving
+// downwind at 70% of the log-law wind at their height, so that they take a part of the stress
+// (grains at rest in mid-air take all of it, and the sweeps then oscillate instead of converging:
+// u_tau = u* sqrt(1 - tau_g/tau_b) is infinitely steep at tau_g = tau_b).
 // The initial profile (drag and profile iterated together) is slower than the log law through
 // the layer, while above the highest grain, where tau_g = 0, its slope in ln(y - h0 + y0) is
 // u*/kappa again (Fig. 2.13a). The iteration stops once a sweep changes u by < 1e-12 u*, i.e.
@@ -261,7 +289,10 @@ TEST(WindFeedback, GrainsSlowTheWindBelowAndKeepTheSlopeAbove) {
   const Box box = box_2d(20.0, 80.0);
   WindField wind(wind_with_shields(0.1), m, box);
   Grains g = lattice_bed(box.length, 4);
-  for (int i = 0; i < 10; ++i) g.add(1.0, 2.0 * i + 1.0, 5.0 + i, 0.0);  // y from 5 to 14
+  for (int i = 0; i < 6; ++i) {
+    const double y = 5.0 + 2.0 * i;  // 5 to 15
+    g.add(1.0, 3.0 * i + 1.0, y, 0.0, 0.7 * wind.profile().log_law(y, 4.0));
+  }
   const std::size_t sweeps = wind.initialise(g);
   EXPECT_LT(sweeps, 100000u) << "the initial iteration did not converge";
   const WindProfile& p = wind.profile();
@@ -279,6 +310,7 @@ TEST(WindFeedback, GrainsSlowTheWindBelowAndKeepTheSlopeAbove) {
   EXPECT_NEAR(p.grain_stress()[5] / (drag / box.bed_area()), 1.0, 1e-9);
   const double tau_b = u_star * u_star / m.density_ratio();
   RecordProperty("initial_sweeps", num(sweeps));
+  RecordProperty("initial_residual", num(wind.initial_residual()));
   RecordProperty("grain_stress_over_total", num(p.grain_stress()[5] / tau_b));
   RecordProperty("u_over_log_law_at_6D", num(p.velocity()[6] / p.log_law(6, h0)));
 }
@@ -341,13 +373,17 @@ double surface_height(const Grains& g, const Box& box) {
   return sum / columns;
 }
 
-// On a settled 2D bed (180 grains, 30 D long) the packing rule puts h0 near the centres of the
-// top layer, half a diameter below the surface. Tolerance 1 D: the top layer's centres scatter
-// by ~0.3 D about their mean (a rough random surface), the centre-binned slices are 1 D thick and
-// the crossing is interpolated between slice centres, so the crossing and the mean centre height
-// may differ by up to about half a slice; 1 D still tells a rule that finds the surface from one
-// that is a layer off. The thesis' wind-threshold rule on the same bed is reported, and must
-// also lie within ~1.5 D of the surface (it puts h0 on a node, 1 D apart).
+// On a settled 2D bed (180 grains, 30 D long) the packing rule must find the surface: within
+// 1 D of "the highest grain tops minus half a diameter" (MODEL.md's expectation). Tolerance 1 D:
+// the top layer is one diameter thick and rough, and the slices are 1 D thick; a rule a layer
+// off fails. Measured over six seeds (2D, and 3D on 8 x 8 D): h0 lies 0.02-0.13 D below the
+// surface in 2D and 0.3-0.4 D in 3D, i.e. at the level of the highest centres: counted by
+// centres, a slice stays near the bulk value up to them. So a bed at rest has (nearly) no centre
+// above h0 and takes (nearly) no wind.
+// The thesis' wind-threshold rule puts h0 on the node below the grains that absorb the wind's
+// stress: by its definition the first node above h0 exceeds 0.1 u* and every node at or below
+// is 0; it lies in the top 2.5 D of the bed (measured 1.9-2.0 D below the surface in 2D and
+// 1.4-1.7 D in 3D over six seeds: the top two layers take the stress; nodes are 1 D apart).
 TEST(WindBedHeight, NearTheSurfaceOfASettledBed) {
   test::TempDir store("wind-bed");
   SettleReport report;
@@ -364,12 +400,19 @@ TEST(WindBedHeight, NearTheSurfaceOfASettledBed) {
   thesis.bed_height_rule = BedHeightRule::wind_threshold;
   WindField threshold(thesis, m, box);
   threshold.initialise(g);
-  EXPECT_NEAR(threshold.bed_height(), surface - 0.5, 1.5) << "surface at " << surface;
+  const double h0 = threshold.bed_height(), u_star = threshold.shear_velocity();
+  EXPECT_EQ(h0, std::floor(h0)) << "the thesis rule puts h0 on a node";
+  EXPECT_GT(h0, surface - 2.5) << "surface at " << surface;
+  EXPECT_LT(h0, surface) << "surface at " << surface;
+  const auto node = static_cast<std::size_t>(h0);
+  EXPECT_GT(threshold.profile().velocity()[node + 1], 0.1 * u_star);
+  for (std::size_t j = 0; j <= node; ++j) EXPECT_EQ(threshold.profile().velocity()[j], 0.0) << "node " << j;
   RecordProperty("surface_D", num(surface));
   RecordProperty("h0_packing_D", num(packing.bed_height()));
   RecordProperty("h0_wind_threshold_D", num(threshold.bed_height()));
   RecordProperty("initial_sweeps_packing", num(packing.initial_sweeps_taken()));
   RecordProperty("initial_sweeps_threshold", num(threshold.initial_sweeps_taken()));
+  RecordProperty("initial_residual_threshold", num(threshold.initial_residual()));
 }
 
 // The packing rule on hand-made slices: bulk = median of slices 1-3 (an odd slice does not move
@@ -391,6 +434,9 @@ TEST(WindBedHeight, PackingRuleOnKnownSlices) {
 // 300 steps, the state, 300 more; a second simulation restored from that state must end with the
 // same grains and the same wind state, to the bit. For both bed-height rules, with lift.
 class WindCheckpoint : public ::testing::TestWithParam<BedHeightRule> {};
+}  // namespace
+void PrintTo(BedHeightRule r, std::ostream* os) { *os << (r == BedHeightRule::packing ? "packing" : "wind_threshold"); }
+namespace {
 
 TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
   test::TempDir store("wind-checkpoint");

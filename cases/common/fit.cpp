@@ -1,0 +1,61 @@
+#include "fit.hpp"
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_vector.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace saltation::cases {
+
+namespace {
+struct Data {
+  const std::vector<double>*x, *y, *sigma;
+  const std::function<double(double, const std::vector<double>&)>* model;
+  std::size_t p;
+};
+
+int residuals(const gsl_vector* params, void* data, gsl_vector* f) {
+  const Data& d = *static_cast<Data*>(data);
+  std::vector<double> p(d.p);
+  for (std::size_t k = 0; k < d.p; ++k) p[k] = gsl_vector_get(params, k);
+  for (std::size_t i = 0; i < d.x->size(); ++i)
+    gsl_vector_set(f, i, ((*d.model)((*d.x)[i], p) - (*d.y)[i]) / (*d.sigma)[i]);
+  return GSL_SUCCESS;
+}
+}  // namespace
+
+FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma,
+              const std::function<double(double, const std::vector<double>&)>& model, std::vector<double> start) {
+  const std::size_t n = x.size(), p = start.size();
+  if (n < p)
+    throw std::runtime_error("fit: " + std::to_string(n) + " points for " + std::to_string(p) + " parameters");
+  Data data{&x, &y, &sigma, &model, p};
+  gsl_multifit_nlinear_fdf fdf{};
+  fdf.f = residuals, fdf.df = nullptr, fdf.fvv = nullptr, fdf.n = n, fdf.p = p, fdf.params = &data;
+  gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p);
+  gsl_vector_view p0 = gsl_vector_view_array(start.data(), p);
+  gsl_multifit_nlinear_init(&p0.vector, &fdf, w);
+  int info = 0;
+  const int status = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-10, nullptr, nullptr, &info, w);
+  FitResult r;
+  r.converged = status == GSL_SUCCESS;
+  gsl_matrix* covariance = gsl_matrix_alloc(p, p);
+  gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, covariance);
+  const gsl_vector* f = gsl_multifit_nlinear_residual(w);
+  gsl_blas_ddot(f, f, &r.chi2);
+  r.dof = n - p;
+  const double scale = r.dof > 0 ? std::sqrt(std::max(1.0, r.chi2 / static_cast<double>(r.dof))) : 1.0;
+  for (std::size_t k = 0; k < p; ++k) {
+    r.parameters.push_back(gsl_vector_get(gsl_multifit_nlinear_position(w), k));
+    r.errors.push_back(scale * std::sqrt(gsl_matrix_get(covariance, k, k)));
+  }
+  gsl_matrix_free(covariance);
+  gsl_multifit_nlinear_free(w);
+  return r;
+}
+
+}  // namespace saltation::cases

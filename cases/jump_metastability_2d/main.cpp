@@ -1,0 +1,344 @@
+// jump_metastability_2d: the jump at the onset of saltation in 2D (thesis ch. 4.1, figs. 4.2-4.7
+// and 4.10; PRL 107, 098001).
+//
+// 500 disks (spheres moving in the plane) on a bed 75 D long in a domain 250 D tall, e = 0.7,
+// e_w = 0.2, driven by a logarithmic wind with Ungar-Haff feedback; saltation is triggered by a
+// few grains dropped at t = 0. The thesis finds that the saturated flux jumps from 0 to
+// q~0 ~ 0.01 at theta_c ~ 0.048 and follows q~ = q~0 + A (theta - theta_c) theta^1/2 with
+// A ~ 1.52 above; below theta_c saltation dies, unless perturbed (c = 0.2 per second), which keeps
+// it alive down to theta_t ~ 0.038; the mean time it takes to die grows as
+// t0 (theta/(theta_c - theta))^p with p ~ 1.5; and the modified wind profiles cross near a common
+// height ~0.5 cm above the bed (the Bagnold focus).
+//
+// Usage: jump_metastability_2d --preset ci|paper|thesis --out DIR [--reference DIR] [--check-only]
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "bed.hpp"
+#include "common/checks.hpp"
+#include "common/fit.hpp"
+#include "common/saltation_run.hpp"
+#include "common/work_queue.hpp"
+#include "io/atomic_file.hpp"
+#include "presets.hpp"
+
+using namespace saltation;
+using namespace saltation::cases;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double flux_floor = 1e-4;  // SaltationStop's default: "no saltation" below it
+
+SimulationSetup setup_2d(const JumpPreset& p, const Material& m) {
+  SimulationSetup s;
+  s.box = Box{2, 75.0, 250.0, 1.3};
+  s.contact.contact_time = p.tau_c;
+  s.contact.restitution_bed = s.contact.restitution_midair = 0.7;  // e not stated: the 2D baseline (MODEL.md §6)
+  s.contact.restitution_wall = 0.2;                                 // L2729
+  s.steps_per_contact = p.steps_per_contact;
+  s.gravity = m.reduced_gravity();
+  return s;
+}
+
+Grains bed_2d(const JumpPreset& p, const Material& m, std::size_t grains, const fs::path& store) {
+  BedRecipe r;
+  r.setup = setup_2d(p, m);
+  r.grains = grains;
+  r.diameter_sigma_rel = m.diameter_sigma_rel;
+  r.seed = 1;
+  SettleReport report;
+  Grains g = settled_bed(r, store, report);
+  std::cerr << "bed: " << g.size() << " grains " << (report.from_store ? "reused" : "settled") << "\n";
+  for (auto* v : {&g.vx, &g.vy, &g.vz}) std::fill(v->begin(), v->end(), 0.0);  // "initially at rest"
+  return g;
+}
+
+// One run of the case's plan.
+struct Task {
+  std::string kind;  // sweep, grains, perturbed, unperturbed, settling
+  double theta = 0.0;
+  std::uint64_t seed = 1;
+  bool double_grains = false;
+  SaltationRunResult result;
+};
+
+std::string theta_tag(double theta) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << theta;
+  return s.str();
+}
+
+void write_series(const fs::path& file, const Task& t) {
+  AtomicTextFile out(file);
+  out.stream() << "# q~(t), theta = " << t.theta << " (" << t.kind << ", seed " << t.seed << ")\n# t_s\tq_dimensionless\n";
+  for (std::size_t k = 0; k < t.result.t_s.size(); ++k) out.stream() << t.result.t_s[k] << '\t' << t.result.flux[k] << '\n';
+  out.commit();
+}
+
+// Heights above h0 (cm) where consecutive wind profiles cross: the Bagnold focus.
+std::vector<double> crossing_heights(const std::vector<const Task*>& runs, const Material& m) {
+  std::vector<double> heights;
+  for (std::size_t a = 0; a + 1 < runs.size(); ++a) {
+    const SliceProfiles &p = runs[a]->result.profiles, &q = runs[a + 1]->result.profiles;
+    const double h0 = 0.5 * (runs[a]->result.bed_height_D + runs[a + 1]->result.bed_height_D);
+    // Near the bed the stronger wind is slowed more by its denser saltation layer, higher up it is
+    // faster: the two profiles cross once; take the first sign change of the difference above h0 + 1 D.
+    for (std::size_t k = 1; k < std::min(p.y_D.size(), q.y_D.size()); ++k) {
+      if (p.y_D[k - 1] < h0 + 1.0) continue;
+      const double d0 = p.wind[k - 1] - q.wind[k - 1], d1 = p.wind[k] - q.wind[k];
+      if (d0 * d1 < 0.0) {
+        const double y = p.y_D[k - 1] + (p.y_D[k] - p.y_D[k - 1]) * d0 / (d0 - d1);
+        heights.push_back((y - h0) * m.diameter_mean_m * 100.0);
+        break;
+      }
+    }
+  }
+  return heights;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, std::vector<Task>& tasks,
+                                      const fs::path& out) {
+  std::map<std::string, double> values;
+  fs::create_directories(out / "series");
+  // 1. Saturated flux per theta (fig. 4.5); a run whose saltation stopped has q~ = 0.
+  struct Point { double theta, q, error; bool sustained; };
+  std::vector<Point> sweep;
+  AtomicTextFile table(out / "saturated_flux.tsv");
+  table.stream() << "# saturated flux: mean of 10 block means after the transient, error = their standard error\n"
+                 << "# A = L_x W (Choice, MODEL.md §5); q_literal uses the thesis' eq. 4.1 area (50 x 7.5) D^2\n"
+                 << "# theta\tq\terror\tq_literal\tsustained\tkind\tstopped_at_s\tcorrelation_time_s\treliable\n";
+  const double literal = 75.0 * 1.3 / (50.0 * 7.5);
+  for (const Task& t : tasks) {
+    if (std::find(p.series.begin(), p.series.end(), t.theta) != p.series.end() && t.kind == "sweep")
+      write_series(out / "series" / ("theta_" + theta_tag(t.theta) + ".tsv"), t);
+    if (t.kind != "sweep" && t.kind != "grains") continue;
+    const SaturatedFlux s = saturated_flux(t.result.t_s, t.result.flux, p.transient_s);
+    const bool sustained = !t.result.stopped;
+    const double q = sustained ? s.mean : 0.0, e = sustained ? s.error : 0.0;
+    table.stream() << t.theta << '\t' << q << '\t' << e << '\t' << q * literal << '\t' << sustained << '\t' << t.kind
+                   << '\t' << (t.result.stopped ? t.result.stopped_since_s : NAN) << '\t' << s.correlation_time << '\t'
+                   << s.reliable << '\n';
+    if (t.kind == "sweep") sweep.push_back({t.theta, q, e, sustained});
+    if (t.kind == "grains") values["flux_1000_over_500_theta_" + theta_tag(t.theta)] = q;
+  }
+  table.commit();
+  for (const Point& pt : sweep)
+    if (values.count("flux_1000_over_500_theta_" + theta_tag(pt.theta)) && pt.q > 0)
+      values["flux_1000_over_500_theta_" + theta_tag(pt.theta)] /= pt.q;
+
+  // 2. Fit q~ = q~0 + A (theta - theta_c) theta^1/2 to the sustained points (GSL).
+  std::vector<double> x, y, sigma;
+  double lowest_sustained = INFINITY, highest_dead = 0.0;
+  for (const Point& pt : sweep) {
+    if (pt.sustained) {
+      x.push_back(pt.theta), y.push_back(pt.q), sigma.push_back(std::max(pt.error, 0.05 * pt.q));
+      lowest_sustained = std::min(lowest_sustained, pt.theta);
+    } else {
+      highest_dead = std::max(highest_dead, pt.theta);
+    }
+  }
+  values["theta_lowest_sustained"] = lowest_sustained;
+  values["theta_highest_dead"] = highest_dead;
+  double theta_c = 0.5 * (lowest_sustained + highest_dead);
+  if (x.size() >= 3) {
+    const auto model = [](double th, const std::vector<double>& q) { return q[0] + q[1] * (th - q[2]) * std::sqrt(th); };
+    const FitResult f = fit(x, y, sigma, model, {0.01, 1.5, theta_c});
+    values["q0"] = f.parameters[0], values["q0_error"] = f.errors[0];
+    values["q0_literal_area"] = f.parameters[0] * literal;
+    values["A"] = f.parameters[1], values["A_error"] = f.errors[1];
+    values["theta_c_fit"] = f.parameters[2], values["theta_c_fit_error"] = f.errors[2];
+    values["fit_chi2_per_dof"] = f.dof ? f.chi2 / static_cast<double>(f.dof) : NAN;
+  }
+  // theta_c: where the flux jumps. The fit's theta_c is the zero of the linear part, which sits at
+  // the jump only if the law holds down to it; the bracket from the runs is model-free.
+  values["theta_c"] = theta_c;
+  values["theta_c_bracket_halfwidth"] = 0.5 * (lowest_sustained - highest_dead);
+
+  // 3. Metastability (fig. 4.6): lowest theta kept alive by perturbations.
+  double lowest_alive = INFINITY, highest_died = 0.0;
+  AtomicTextFile meta(out / "metastable.tsv");
+  meta.stream() << "# theta\tperturbed\tsustained\tstopped_at_s\tmean_flux_last_half\n";
+  for (const Task& t : tasks) {
+    if (t.kind != "perturbed" && t.kind != "unperturbed") continue;
+    const bool perturbed = t.kind == "perturbed";
+    const std::size_t half = t.result.flux.size() / 2;
+    double mean = 0;
+    for (std::size_t k = half; k < t.result.flux.size(); ++k) mean += t.result.flux[k];
+    mean /= static_cast<double>(std::max<std::size_t>(1, t.result.flux.size() - half));
+    // With perturbations the flux never stays below the floor for good; "sustained" is then a
+    // saltation layer that carries more than the perturbation alone: mean flux > 10 x the floor.
+    const bool sustained = perturbed ? mean > 10 * flux_floor : !t.result.stopped;
+    meta.stream() << t.theta << '\t' << perturbed << '\t' << sustained << '\t'
+                  << (t.result.stopped ? t.result.stopped_since_s : NAN) << '\t' << mean << '\n';
+    write_series(out / "series" / ("theta_" + theta_tag(t.theta) + "_" + t.kind + ".tsv"), t);
+    if (perturbed) {
+      if (sustained) lowest_alive = std::min(lowest_alive, t.theta);
+      else highest_died = std::max(highest_died, t.theta);
+    }
+  }
+  meta.commit();
+  values["theta_t"] = std::isfinite(lowest_alive) ? 0.5 * (lowest_alive + highest_died) : NAN;
+
+  // 4. Settling times (fig. 4.7): mean over seeds; runs that had not stopped count at the limit.
+  std::map<double, std::vector<double>> times;
+  std::map<double, int> censored;
+  for (const Task& t : tasks)
+    if (t.kind == "settling") {
+      times[t.theta].push_back(t.result.stopped ? t.result.stopped_since_s : p.settling_limit_s);
+      censored[t.theta] += !t.result.stopped;
+    }
+  AtomicTextFile settle(out / "settling.tsv");
+  settle.stream() << "# mean settling time over seeds; censored runs (not stopped by the limit) count at the limit\n"
+                  << "# theta\tmean_ts_s\terror_s\truns\tcensored\n";
+  std::vector<double> lx, ly, ls;
+  const double tc = values.count("theta_c_fit") ? values["theta_c_fit"] : theta_c;
+  for (const auto& [theta, ts] : times) {
+    double mean = 0, var = 0;
+    for (double v : ts) mean += v;
+    mean /= static_cast<double>(ts.size());
+    for (double v : ts) var += (v - mean) * (v - mean);
+    const double err = ts.size() > 1 ? std::sqrt(var / static_cast<double>(ts.size() - 1) / static_cast<double>(ts.size())) : mean;
+    settle.stream() << theta << '\t' << mean << '\t' << err << '\t' << ts.size() << '\t' << censored[theta] << '\n';
+    if (theta < tc && censored[theta] == 0) {
+      lx.push_back(std::log(theta / (tc - theta))), ly.push_back(std::log(mean)), ls.push_back(std::max(err / mean, 0.05));
+    }
+  }
+  settle.commit();
+  if (lx.size() >= 2) {
+    const FitResult f = fit(lx, ly, ls, [](double u, const std::vector<double>& q) { return q[0] + q[1] * u; }, {0.0, 1.5});
+    values["p"] = f.parameters[1], values["p_error"] = f.errors[1];
+    values["t0_s"] = std::exp(f.parameters[0]);
+  }
+
+  // 5. Wind and momentum-transfer profiles (figs. 2.13b, 4.10) of the sustained sweep runs.
+  std::vector<const Task*> profiled;
+  for (const Task& t : tasks)
+    if (t.kind == "sweep" && !t.result.stopped && !t.result.profiles.y_D.empty()) profiled.push_back(&t);
+  std::sort(profiled.begin(), profiled.end(), [](const Task* a, const Task* b) { return a->theta < b->theta; });
+  AtomicTextFile prof(out / "profiles.tsv");
+  prof.stream() << "# time-averaged slice profiles of the sustained sweep runs; blocks separated by blank lines\n"
+                << "# theta\ty_D\ty_above_bed_D\twind_m_s\tmomentum_transfer_N_m3\tpacking_fraction\tflux_kg_m2_s\tmean_vx_m_s\n";
+  double previous_peak = -1;
+  int growing = 1;
+  for (const Task* t : profiled) {
+    const SliceProfiles& sp = t->result.profiles;
+    double peak_y = 0, peak = -INFINITY;
+    for (std::size_t k = 0; k < sp.y_D.size(); ++k) {
+      prof.stream() << t->theta << '\t' << sp.y_D[k] << '\t' << sp.y_D[k] - t->result.bed_height_D << '\t' << sp.wind[k]
+                    << '\t' << sp.momentum_transfer[k] << '\t' << sp.packing_fraction[k] << '\t' << sp.flux[k] << '\t'
+                    << sp.mean_vx[k] << '\n';
+      if (sp.momentum_transfer[k] > peak) peak = sp.momentum_transfer[k], peak_y = sp.y_D[k] - t->result.bed_height_D;
+    }
+    prof.stream() << "\n\n";
+    values["momentum_peak_height_D_theta_" + theta_tag(t->theta)] = peak_y;
+    if (previous_peak >= 0 && peak < previous_peak) growing = 0;
+    previous_peak = peak;
+  }
+  prof.commit();
+  values["momentum_peak_grows_with_theta"] = growing;
+  const auto crossings = crossing_heights(profiled, m);
+  values["bagnold_focus_cm"] = median(crossings);
+  values["bagnold_crossings"] = static_cast<double>(crossings.size());
+  return values;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"jump_metastability_2d: the jump at the onset of saltation in 2D (thesis ch. 4.1)"};
+  std::string preset_name = "ci", out_dir, reference_dir = "reference/jump_metastability_2d", bed_store = "build/beds";
+  std::string results_dir;
+  bool check_only = false;
+  unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  app.add_option("--preset", preset_name, "ci, paper or thesis");
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--reference", reference_dir, "directory of targets.tsv and <preset>.tsv");
+  app.add_option("--bed-store", bed_store, "where settled beds are kept");
+  app.add_option("--workers", workers, "runs at a time (each on one thread)");
+  app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
+  app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const JumpPreset p = jump_preset(preset_name);
+    const fs::path out = out_dir;
+    fs::create_directories(out);
+    std::map<std::string, double> values;
+    if (check_only) {
+      values = read_values(fs::path(results_dir.empty() ? out_dir : results_dir) / "results.tsv");
+    } else {
+      const Material m;
+      std::cerr << "jump_metastability_2d, preset " << p.name << ": theta " << p.sweep.front() << " to "
+                << p.sweep.back() << " (u* " << m.shear_velocity_from_shields(p.sweep.front()) << " to "
+                << m.shear_velocity_from_shields(p.sweep.back()) << " m/s)\n";
+      const Grains bed = bed_2d(p, m, p.grains, bed_store);
+      const Grains bed_double = p.grain_check.empty() ? Grains{} : bed_2d(p, m, 2 * p.grains, bed_store);
+      std::vector<Task> tasks;
+      for (double th : p.sweep) tasks.push_back({"sweep", th, 1, false, {}});
+      for (double th : p.grain_check) tasks.push_back({"grains", th, 1, true, {}});
+      for (double th : p.perturbed) tasks.push_back({"perturbed", th, 2, false, {}}), tasks.push_back({"unperturbed", th, 2, false, {}});
+      for (double th : p.settling)
+        for (std::uint64_t s = 0; s < p.settling_seeds; ++s) tasks.push_back({"settling", th, 100 + s, false, {}});
+      run_all(tasks.size(), workers, [&](std::size_t k) {
+        Task& t = tasks[k];
+        SaltationRunSetup s;
+        s.material = m;
+        s.setup = setup_2d(p, m);
+        s.wind.shields = t.theta;
+        s.seed = t.seed;
+        s.duration_s = t.kind == "settling" ? p.settling_limit_s
+                       : (t.kind == "perturbed" || t.kind == "unperturbed") ? p.perturbed_duration_s : p.duration_s;
+        if (t.kind == "perturbed") s.perturbation = Perturbation{};
+        s.stop_when_settled = t.kind == "settling" || t.kind == "unperturbed" ||
+                              (t.kind == "sweep" && t.theta < 0.06);
+        if (t.kind == "sweep") s.profile_from_s = p.transient_s;
+        t.result = run_saltation(s, t.double_grains ? bed_double : bed);
+      }, "jump_metastability_2d/" + p.name);
+      double particle_steps = 0, wall = 0, overlap = 0, lid = 0;
+      for (const Task& t : tasks) {
+        particle_steps += static_cast<double>(t.result.particle_steps), wall += t.result.wall_seconds;
+        overlap = std::max(overlap, t.result.max_overlap), lid += static_cast<double>(t.result.lid_hits);
+      }
+      values = analyse(p, m, tasks, out);
+      values["cost_particle_steps"] = particle_steps;
+      values["cost_run_seconds"] = wall;
+      values["max_overlap_D"] = overlap;
+      values["lid_hits"] = lid;
+      write_values(out / "results.tsv", values,
+                   "# jump_metastability_2d results, preset " + p.name + " (key, value); see saturated_flux.tsv etc.\n");
+    }
+    // Thesis targets: reported, loudly when missed. Regression reference: the gate.
+    const auto targets = compare(read_references(fs::path(reference_dir) / "targets.tsv"), values);
+    write_check_table(out / "check.tsv", targets);
+    print_check_table(std::cout, "jump_metastability_2d [" + p.name + "] against the thesis (check.tsv)", targets);
+    const fs::path regression = fs::path(reference_dir) / (p.name + ".tsv");
+    int status = 0;
+    if (fs::exists(regression)) {
+      const auto checks = compare(read_references(regression), values);
+      write_check_table(out / "regression_check.tsv", checks);
+      print_check_table(std::cout, "jump_metastability_2d [" + p.name + "] against its regression reference", checks);
+      for (const Check& c : checks) status |= !c.pass();
+    } else {
+      std::cout << "no regression reference " << regression.string() << " yet\n";
+    }
+    std::cout << "outputs in " << out.string() << "\n";
+    return status;
+  } catch (const std::exception& e) {
+    std::cerr << "jump_metastability_2d: error: " << e.what() << "\n";
+    return 2;
+  }
+}
