@@ -44,3 +44,15 @@ run: build
 
 clean:
 	rm -rf $(BUILD)
+
+# Cases: make <case> [PRESET=ci|paper|thesis]; make <case>-check re-checks results without running.
+PRESET ?= ci
+CASES := jump_metastability_2d
+.PHONY: $(CASES) $(addsuffix -check,$(CASES))
+$(CASES): deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target $@
+	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds
+$(addsuffix -check,$(CASES)): deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
+	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \
+	  --results $(or $(RESULTS),cases/$(@:-check=)/results/$(PRESET))
