@@ -51,7 +51,9 @@ CASES := jump_metastability_2d
 .PHONY: $(CASES) $(addsuffix -check,$(CASES))
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
-	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds
+	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds || status=$$?; \
+	gnuplot -e "dir='$(BUILD)/cases/$@/$(PRESET)'" plots/$@.gp && \
+	echo "figures (PNG, SVG): $(BUILD)/cases/$@/$(PRESET)/*.png *.svg"; exit $${status:-0}
 $(addsuffix -check,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
 	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \

@@ -1,0 +1,38 @@
+# Figures of jump_metastability_2d (thesis figs. 4.2, 4.5, 4.10).
+# Usage: gnuplot -e "dir='build/cases/jump_metastability_2d/ci'" plots/jump_metastability_2d.gp
+if (!exists("dir")) dir = 'build/cases/jump_metastability_2d/ci'
+set datafile separator "\t"
+set datafile commentschars "#"
+set termoption noenhanced
+
+do for [term in "pngcairo svg"] {
+  ext = (term eq "svg") ? "svg" : "png"
+  if (term eq "svg") { set terminal svg size 800,560 dynamic } else { set terminal pngcairo size 800,560 }
+
+  # fig. 4.2: flux series
+  set output dir.'/flux_series.'.ext
+  set title "q~(t) (thesis fig. 4.2)"; set xlabel "t (s)"; set ylabel "q~"; set key top left
+  files = system('ls '.dir.'/series/theta_0.0[0-9]*[0-9].tsv '.dir.'/series/theta_0.1*[0-9].tsv 2>/dev/null | grep -v perturbed')
+  plot for [f in files] f using 1:2 with lines title f[strstrt(f,"theta_")+6:strstrt(f,".tsv")-1]
+
+  # fig. 4.5: saturated flux vs theta; the thesis' fit for comparison
+  set output dir.'/saturated_flux.'.ext
+  set title "saturated flux (thesis fig. 4.5: q~ = 0.01 + 1.52 (theta - 0.048) theta^1/2)"
+  set xlabel "theta"; set ylabel "q~"; set key top left
+  thesis(x) = x >= 0.048 ? 0.01 + 1.52*(x-0.048)*sqrt(x) : 0
+  plot dir.'/saturated_flux.tsv' using (strcol(6) eq "sweep" ? $1 : NaN):2:3 with yerrorbars pt 7 title "ours (A = L_x W)", \
+       '' using (strcol(6) eq "sweep" ? $1 : NaN):4 with points pt 6 title "ours (A = 50 x 7.5 D^2)", \
+       [0.02:0.45] thesis(x) with lines dt 2 title "thesis fit"
+
+  # figs. 2.13b, 4.10: wind and momentum-transfer profiles
+  set output dir.'/wind_profiles.'.ext
+  set title "modified wind profiles (Bagnold focus, thesis: ~0.5 cm above the bed)"
+  set xlabel "u (m/s)"; set ylabel "height above bed (cm)"; set key bottom right; set yrange [0:2]
+  plot for [b=0:20] dir.'/profiles.tsv' index b using 4:($3*0.02) with lines notitle
+  unset yrange
+  set output dir.'/momentum_transfer.'.ext
+  set title "momentum transfer from the wind (thesis fig. 4.10)"
+  set xlabel "momentum transfer (N/m^3)"; set ylabel "height above bed (D)"; set yrange [-2:40]
+  plot for [b=0:20] dir.'/profiles.tsv' index b using 5:3 with lines notitle
+  unset yrange
+}
