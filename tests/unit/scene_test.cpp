@@ -70,7 +70,7 @@ TEST(Scene, BadScenesAreRefusedWithAMessageNamingTheProblem) {
   const std::string grains_source = "source = \"grains\"\n", out = "directory = \"x\"\n";
   const std::vector<Bad> all = {
       {"unknown key", scene("tau_c = 0.05\nstifness = 3.0\n"), "scene.toml: [contact] stifness: unknown key"},
-      {"unknown section", scene() + "\n[wind]\nu_star = 0.3\n", "scene.toml: unknown section [wind]"},
+      {"unknown section", scene() + "\n[wnid]\nu_star = 0.3\n", "scene.toml: unknown section [wnid]"},
       {"wrong type: string for a number", scene("tau_c = \"0.05\"\n"), "[contact] tau_c: must be a number"},
       {"wrong type: number for a bool", scene("tau_c = 0.05\n", grains_source, out + "progress = 1\n"),
        "[output] progress: must be true or false"},
