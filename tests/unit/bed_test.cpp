@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "bed.hpp"
+#include "support/same_grains.hpp"
 #include "support/temp_dir.hpp"
 
 namespace saltation {
@@ -133,15 +134,7 @@ TEST(Bed, StoreReusesTheSettledBed) {
   ASSERT_EQ(a.size(), r.grains);
   ASSERT_EQ(b.size(), a.size());
   // Bit for bit, grain by grain (both are in id order).
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.z, b.z);
-  EXPECT_EQ(a.vx, b.vx);
-  EXPECT_EQ(a.vy, b.vy);
-  EXPECT_EQ(a.vz, b.vz);
-  EXPECT_EQ(a.radius, b.radius);
-  EXPECT_EQ(a.mass, b.mass);
+  test::expect_same_grains(a, b, "stored bed");
 
   BedRecipe changed = r;
   changed.seed = 4;

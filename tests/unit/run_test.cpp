@@ -18,6 +18,7 @@
 #include "run/scene_run.hpp"
 #include "support/files.hpp"
 #include "support/gas.hpp"
+#include "support/same_grains.hpp"
 #include "support/temp_dir.hpp"
 
 namespace saltation {
@@ -25,17 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void expect_same_grains(const Grains& a, const Grains& b, const std::string& what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  EXPECT_EQ(a.id, b.id) << what;
-  EXPECT_EQ(a.x, b.x) << what;
-  EXPECT_EQ(a.y, b.y) << what;
-  EXPECT_EQ(a.z, b.z) << what;
-  EXPECT_EQ(a.vx, b.vx) << what;
-  EXPECT_EQ(a.vy, b.vy) << what;
-  EXPECT_EQ(a.vz, b.vz) << what;
-  EXPECT_EQ(a.radius, b.radius) << what;
-}
+using test::expect_same_grains;
 
 RunSummary run(const std::string& text, RunOptions options = {}) {
   std::ostringstream log;

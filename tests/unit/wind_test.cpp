@@ -4,6 +4,8 @@
 // some do, the relaxation's lag), the bed height of a settled bed, bit-identical checkpoints and
 // the errors a bad wind setup gives.
 #include <gtest/gtest.h>
+
+#include "support/same_grains.hpp"
 #include <omp.h>
 
 #include <algorithm>
@@ -472,13 +474,7 @@ TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
   second->restore(mid);
   run(*second, 300);
   const Grains &a = first->grains(), &b = second->grains();
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.vx, b.vx);
-  EXPECT_EQ(a.vy, b.vy);
-  EXPECT_EQ(a.fx, b.fx);
-  EXPECT_EQ(a.fy, b.fy);
+  test::expect_same_grains(a, b, "restored wind run", /*with_forces=*/true);
   EXPECT_EQ(first->fields()[0]->state(), second->fields()[0]->state());
   EXPECT_EQ(wind_of(*first)->bed_height(), wind_of(*second)->bed_height());
   EXPECT_NE(mid.field_states[0], first->fields()[0]->state()) << "the wind should have changed, or the test proves nothing";
