@@ -46,6 +46,10 @@ SimulationSetup setup_2d(const JumpPreset& p, const Material& m) {
   s.contact.restitution_wall = 0.2;                                 // L2729
   s.steps_per_contact = p.steps_per_contact;
   s.gravity = m.reduced_gravity();
+  // Speed only: saltating grains move up to 0.1 D per step, and with the bed's 0.1 D skin the pair
+  // list was rebuilt every few steps (half the run time). 0.6 D: 1.7x faster at theta = 0.1 (a
+  // 1.5 s run: 16.6 s with skin 0.1, 9.5 s with 0.6, same flux within its noise).
+  s.neighbour_skin = 0.6;
   return s;
 }
 
