@@ -137,7 +137,10 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
     table.stream() << t.theta << '\t' << q << '\t' << e << '\t' << q * literal << '\t' << sustained << '\t' << t.kind
                    << '\t' << (t.result.stopped ? t.result.stopped_since_s : NAN) << '\t' << s.correlation_time << '\t'
                    << s.reliable << '\n';
-    if (t.kind == "sweep") sweep.push_back({t.theta, q, e, sustained});
+    if (t.kind == "sweep") {
+      sweep.push_back({t.theta, q, e, sustained});
+      values["q_theta_" + theta_tag(t.theta)] = q, values["q_error_theta_" + theta_tag(t.theta)] = e;
+    }
     if (t.kind == "grains") values["flux_1000_over_500_theta_" + theta_tag(t.theta)] = q;
   }
   table.commit();
