@@ -28,3 +28,14 @@ saltation_test(extremes_test stability stability/extremes_test.cpp)
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
+
+# The case helpers: the reference checker can fail.
+saltation_test(checks_test unit unit/checks_test.cpp)
+target_link_libraries(checks_test PRIVATE saltation_cases)
+
+# Reference cases, short presets (label refcheck): the gate is the regression reference of the
+# preset; the thesis targets are reported in check.tsv and the output, loudly when missed.
+add_test(NAME jump_metastability_2d.ci
+         COMMAND jump_metastability_2d --preset ci --out ${CMAKE_BINARY_DIR}/cases/jump_metastability_2d/ci
+                 --reference ${CMAKE_SOURCE_DIR}/reference/jump_metastability_2d --bed-store ${CMAKE_BINARY_DIR}/beds)
+set_tests_properties(jump_metastability_2d.ci PROPERTIES LABELS refcheck TIMEOUT 1800)
