@@ -35,6 +35,22 @@ double bulk_packing_fraction(const Grains& g, const Box& box, double& low, doubl
   return packing_fraction(g, box, low, high);
 }
 
+// Settles the recipe's bed and checks its bulk packing fraction against [low_phi, high_phi].
+void expect_bulk_packing(const BedRecipe& r, std::size_t grains, double min_bulk_D, double low_phi, double high_phi) {
+  SettleReport report;
+  const Grains g = settle_bed(r, report);
+  ASSERT_EQ(g.size(), grains);
+  ASSERT_LT(report.kinetic_energy_per_grain, r.kinetic_energy);
+  for (std::size_t i = 0; i < g.size() && r.setup.box.dimension == 2; ++i)
+    ASSERT_EQ(g.z[i], 0.0) << "a 2D grain left the plane";
+  double low, high;
+  const double phi = bulk_packing_fraction(g, r.setup.box, low, high);
+  ASSERT_GT(high - low, min_bulk_D) << "the bed is too thin to have a bulk";
+  EXPECT_GE(phi, low_phi) << "packing fraction in y = [" << low << ", " << high << ")";
+  EXPECT_LE(phi, high_phi) << "packing fraction in y = [" << low << ", " << high << ")";
+  ::testing::Test::RecordProperty("packing_fraction", std::to_string(phi));
+}
+
 // 3D, 8 x 8 D, 12 layers (768 grains). Frictionless spheres come to rest at random close packing:
 // phi_J = 0.64 for equal spheres (O'Hern et al. 2003; Scott & Kilgour 1969), raised to about
 // 0.65-0.66 by a 15% Gaussian spread of diameters (small grains fill the gaps; Farr & Groot 2009,
@@ -44,19 +60,7 @@ double bulk_packing_fraction(const Grains& g, const Box& box, double& low, doubl
 // Accepted: 0.61 to 0.68. Below, the bed would be looser than any packing frictionless grains can
 // hold up (random loose packings need friction); above, it would be ordering towards FCC (0.74)
 // or overlapping more than its stiffness allows.
-TEST(Bed, PackingFractionIsRandomClosePacking3D) {
-  const BedRecipe r = recipe(3, 8.0, 12.0, 1);
-  SettleReport report;
-  const Grains g = settle_bed(r, report);
-  ASSERT_EQ(g.size(), 768u);
-  ASSERT_LT(report.kinetic_energy_per_grain, r.kinetic_energy);
-  double low, high;
-  const double phi = bulk_packing_fraction(g, r.setup.box, low, high);
-  ASSERT_GT(high - low, 3.0) << "the bed is too thin to have a bulk";
-  EXPECT_GE(phi, 0.61) << "packing fraction in y = [" << low << ", " << high << ")";
-  EXPECT_LE(phi, 0.68) << "packing fraction in y = [" << low << ", " << high << ")";
-  RecordProperty("packing_fraction", std::to_string(phi));
-}
+TEST(Bed, PackingFractionIsRandomClosePacking3D) { expect_bulk_packing(recipe(3, 8.0, 12.0, 1), 768, 3.0, 0.61, 0.68); }
 
 // 2D, 40 D long, 15 layers (600 grains): spheres in the plane, so the packing fraction is the
 // great circles' area over the slab's area. Disks jam at phi_J = 0.84 (bidisperse, O'Hern et al.
@@ -65,19 +69,7 @@ TEST(Bed, PackingFractionIsRandomClosePacking3D) {
 // a couple of hundredths; soft overlaps add ~2 xi / D = 0.004. The slab holds ~350 grains: +-0.01.
 // Accepted: 0.82 to 0.88 (a monodisperse bed, i.e. the diameter spread lost, would crystallise
 // towards 0.9).
-TEST(Bed, PackingFractionIsRandomClosePacking2D) {
-  const BedRecipe r = recipe(2, 40.0, 15.0, 1);
-  SettleReport report;
-  const Grains g = settle_bed(r, report);
-  ASSERT_EQ(g.size(), 600u);
-  for (std::size_t i = 0; i < g.size(); ++i) ASSERT_EQ(g.z[i], 0.0) << "a 2D grain left the plane";
-  double low, high;
-  const double phi = bulk_packing_fraction(g, r.setup.box, low, high);
-  ASSERT_GT(high - low, 4.0) << "the bed is too thin to have a bulk";
-  EXPECT_GE(phi, 0.82) << "packing fraction in y = [" << low << ", " << high << ")";
-  EXPECT_LE(phi, 0.88) << "packing fraction in y = [" << low << ", " << high << ")";
-  RecordProperty("packing_fraction", std::to_string(phi));
-}
+TEST(Bed, PackingFractionIsRandomClosePacking2D) { expect_bulk_packing(recipe(2, 40.0, 15.0, 1), 600, 4.0, 0.82, 0.88); }
 
 // packing_fraction's definition on a configuration whose answer is known: a square lattice of
 // unit grains one diameter apart fills pi/4 of the plane in 2D (great circles) and pi/6 of space
