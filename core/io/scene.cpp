@@ -132,6 +132,26 @@ const std::vector<Key>& schema() {
        [](Scene& s, N n, W w) { s.settle_kinetic_energy = number_in(n, w, 1e-12, 1.0, "1e-12 to 1"); }},
       {"bed", "zero_velocities", "bool", "true", "generate/file: start the run with the bed at rest",
        [](Scene& s, N n, W w) { s.zero_velocities = boolean(n, w); }},
+      {"wind", "shields", "number", "", "theta = u*^2/((s-1) g D_mean) (eq. 2.33); or set shear_velocity_m_s",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shields = number_in(n, w, 1e-4, 10.0, "1e-4 to 10"); }},
+      {"wind", "shear_velocity_m_s", "number", "", "u*, m/s (instead of shields)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shear_velocity_m_s = number_in(n, w, 1e-3, 20.0, "0.001 to 20"); }},
+      {"wind", "feedback", "bool", "true", "the grains' drag slows the wind (Ungar & Haff)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.feedback = boolean(n, w); }},
+      {"wind", "sweeps_per_step", "integer", "4", "relaxation sweeps of the wind profile per step (L2208)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.sweeps_per_step = static_cast<int>(integer(n, w, 1, 1000)); }},
+      {"wind", "bed_height_rule", "string", "\"packing\"", "\"packing\" (half the bulk packing) or \"wind_threshold\" (0.1 u*, the thesis)",
+       [](Scene& s, N n, W w) {
+         s.wind_on = true;
+         const std::string v = text(n, w);
+         if (v == "packing") s.wind.bed_height_rule = BedHeightRule::packing;
+         else if (v == "wind_threshold") s.wind.bed_height_rule = BedHeightRule::wind_threshold;
+         else fail(w, "value \"" + v + "\" is not one of \"packing\", \"wind_threshold\"");
+       }},
+      {"wind", "lift", "bool", "false", "shear lift, C_l = 0.425 C_d (eq. 2.39)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.lift = boolean(n, w); }},
+      {"wind", "drag_x_only", "bool", "false", "drag along x only (the text's reading) instead of the full vector",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.drag_x_only = boolean(n, w); }},
       {"output", "directory", "string", "(required)", "where the run writes; created if missing",
        [](Scene& s, N n, W w) { s.output_directory = text(n, w); }},
       {"output", "series_interval_s", "number", "0.01", "time between rows of series.tsv, seconds",
@@ -205,12 +225,12 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     if (s.setup.box.dimension == 2) s.setup.box.width = 1.3;
   }
   // [bed] layers needs the box: apply [domain] before [bed].
-  const std::vector<std::string> order = {"scene", "domain", "material", "contact", "bed", "output"};
+  const std::vector<std::string> order = {"scene", "domain", "material", "contact", "bed", "wind", "output"};
   for (auto&& [section_name, section_node] : doc) {
     const std::string section(section_name.str());
     if (section == "grain") continue;
     if (std::find(order.begin(), order.end(), section) == order.end())
-      fail(source, "unknown section [" + section + "] (known: [scene] [domain] [material] [contact] [bed] [output] [[grain]])");
+      fail(source, "unknown section [" + section + "] (known: [scene] [domain] [material] [contact] [bed] [wind] [output] [[grain]])");
     if (!section_node.is_table()) fail(source, "'" + section + "' must be a section, written [" + section + "]");
   }
   for (const std::string& section : order) {
@@ -232,6 +252,7 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     }
   }
   if (const auto* g = doc.get("grain")) read_grain_list(s, *g, source);
+  if (doc["wind"].as_table()) s.wind_on = true;  // a [wind] section, even an empty one, asks for wind
 
   // Cross-key rules.
   if (s.output_directory.empty()) fail(source + ": [output] directory", "is required");
@@ -247,6 +268,7 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     fail(source + ": [[grain]]", "explicit grains need [bed] source = \"grains\"");
   try {
     s.setup.validate();
+    if (s.wind_on) s.wind.validate();
   } catch (const std::invalid_argument& e) {
     fail(source, e.what());
   }

@@ -10,6 +10,7 @@
 #include "../bed.hpp"
 #include "../simulation.hpp"
 #include "../units.hpp"
+#include "../wind/wind_field.hpp"
 
 namespace saltation {
 
@@ -34,6 +35,9 @@ struct Scene {
   double settle_kinetic_energy = 1e-3;
   bool zero_velocities = true;
   std::vector<ExplicitGrain> grains;
+
+  bool wind_on = false;  // a [wind] section switches the wind on; without it the wind costs nothing
+  WindSetup wind;
 
   std::filesystem::path output_directory;
   double series_interval_s = 0.01;

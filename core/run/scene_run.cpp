@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "../io/grain_file.hpp"
 #include "../io/snapshots.hpp"
 #include "../random.hpp"
+#include "../wind/flux.hpp"
 #include "progress.hpp"
 
 namespace saltation {
@@ -125,8 +127,19 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   // The grains of a resumed run come from the checkpoint; a bed is only built for a fresh run.
   Simulation sim(scene.setup, options.resume ? resumed.state.grains : initial_grains(scene, log));
   Random random(scene.seed);
+  WindField* wind = nullptr;
+  if (scene.wind_on) {
+    auto field = std::make_unique<WindField>(scene.wind, scene.material, scene.setup.box);
+    wind = field.get();
+    sim.add_field(std::move(field));
+    sim.set_bed_height(wind->bed_height());
+  }
   std::filesystem::create_directories(dir);
   write_header(log, scene, sim.grains().size(), total_steps);
+  if (wind)
+    log << "  wind: theta = " << wind->shields() << ", u* = " << wind->shear_velocity_m_s() << " m/s ("
+        << wind->shear_velocity() << " reduced), feedback " << (scene.wind.feedback ? "on" : "off") << ", h0 = "
+        << wind->bed_height() << " D\n";
 
   // series.tsv grows as <dir>/series.tsv.partial and is renamed when the run completes.
   const std::filesystem::path series_file = dir / "series.tsv";
@@ -139,8 +152,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   AtomicTextFile series(series_file, /*append=*/options.resume);
   series.stream() << std::setprecision(10);
   if (!options.resume)
-    series.stream() << "# t_s\tsteps\tkinetic_energy_per_grain\tmax_overlap_D\tcontacts\tlid_hits\n"
-                    << "# kinetic energy in m_mean g D_mean; overlap in D_mean; contacts: grain-grain pairs\n";
+    series.stream() << "# t_s\tsteps\tkinetic_energy_per_grain\tmax_overlap_D\tcontacts\tlid_hits"
+                    << (wind ? "\tflux_kg_m_s\tflux_dimensionless\tbed_height_D" : "") << "\n"
+                    << "# kinetic energy in m_mean g D_mean; overlap in D_mean; contacts: grain-grain pairs"
+                    << (wind ? "; flux q = sum m v_x / A with A = bed_area (MODEL.md §5)" : "") << "\n";
   SnapshotWriter snapshots(dir, scene.material.length_scale(), scene.material.time_scale(),
                            options.resume ? resumed.snapshots_written : 0);
 
@@ -149,7 +164,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   auto write_row = [&] {
     series.stream() << sim.time() * scene.material.time_scale() << '\t' << sim.steps() << '\t'
                     << sim.grains().kinetic_energy() / (mean_mass * n) << '\t' << sim.last_step().max_overlap << '\t'
-                    << sim.last_step().contacts << '\t' << sim.lid_hits() << '\n';
+                    << sim.last_step().contacts << '\t' << sim.lid_hits();
+    if (wind) {
+      const double q = flux(sim.grains(), scene.setup.box, scene.material);
+      series.stream() << '\t' << q << '\t' << dimensionless_flux(q, scene.material) << '\t' << wind->bed_height();
+    }
+    series.stream() << '\n';
   };
   auto write_checkpoint_now = [&] {
     series.flush();
@@ -169,6 +189,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   Progress progress("run", static_cast<double>(total_steps), scene.progress);
   while (sim.steps() < stop) {
     sim.step();
+    if (wind) sim.set_bed_height(wind->bed_height());  // h0 of this step for the next step's contacts
     const std::uint64_t s = sim.steps();
     if (s % series_every == 0) write_row();
     if (snapshot_every && s % snapshot_every == 0) snapshots.write(sim.grains(), sim.time());
