@@ -71,6 +71,11 @@ TEST(Scene, BadScenesAreRefusedWithAMessageNamingTheProblem) {
   const std::vector<Bad> all = {
       {"unknown key", scene("tau_c = 0.05\nstifness = 3.0\n"), "scene.toml: [contact] stifness: unknown key"},
       {"unknown section", scene() + "\n[wnid]\nu_star = 0.3\n", "scene.toml: unknown section [wnid]"},
+      {"wind without a strength", scene() + "\n[wind]\nfeedback = true\n", "set exactly one of shields and shear_velocity_m_s"},
+      {"wind with both strengths", scene() + "\n[wind]\nshields = 0.1\nshear_velocity_m_s = 0.5\n", "both are set"},
+      {"negative shields", scene() + "\n[wind]\nshields = -0.1\n", "[wind] shields: value -0.1 is out of range"},
+      {"unknown bed-height rule", scene() + "\n[wind]\nshields = 0.1\nbed_height_rule = \"guess\"\n",
+       "[wind] bed_height_rule: value \"guess\" is not one of"},
       {"wrong type: string for a number", scene("tau_c = \"0.05\"\n"), "[contact] tau_c: must be a number"},
       {"wrong type: number for a bool", scene("tau_c = 0.05\n", grains_source, out + "progress = 1\n"),
        "[output] progress: must be true or false"},
