@@ -67,13 +67,13 @@ void write_check_table(const std::filesystem::path& file, const std::vector<Chec
 
 void print_check_table(std::ostream& out, const std::string& title, const std::vector<Check>& checks) {
   std::size_t misses = 0;
-  out << "\n" << title << "\n" << std::left << std::setw(22) << "quantity" << std::setw(26) << "source"
+  out << "\n" << title << "\n" << std::left << std::setw(34) << "quantity" << std::setw(26) << "source"
       << std::right << std::setw(12) << "reference" << std::setw(12) << "ours" << std::setw(12) << "tolerance"
       << "  status\n";
   for (const Check& c : checks) {
     const bool ok = c.pass();
     misses += !ok;
-    out << std::left << std::setw(22) << c.quantity << std::setw(26) << c.source << std::right << std::setprecision(4)
+    out << std::left << std::setw(34) << c.quantity << std::setw(26) << c.source << std::right << std::setprecision(4)
         << std::setw(12) << c.reference << std::setw(12) << c.ours << std::setw(12) << c.tolerance << "  "
         << (ok ? "pass" : "MISS  <-- off by " + [&] {
              std::ostringstream s;

@@ -140,6 +140,7 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
     if (t.kind == "sweep") {
       sweep.push_back({t.theta, q, e, sustained});
       values["q_theta_" + theta_tag(t.theta)] = q, values["q_error_theta_" + theta_tag(t.theta)] = e;
+      values["q_literal_theta_" + theta_tag(t.theta)] = q * literal;
     }
     if (t.kind == "grains") values["flux_1000_over_500_theta_" + theta_tag(t.theta)] = q;
   }
