@@ -5,6 +5,9 @@ set datafile separator "\t"
 set datafile commentschars "#"
 set termoption noenhanced
 
+stats dir.'/profiles.tsv' using 4 nooutput
+blocks = STATS_blocks - 1  # one block per sustained theta (stats counts the empty block after the last)
+
 do for [term in "pngcairo svg"] {
   ext = (term eq "svg") ? "svg" : "png"
   if (term eq "svg") { set terminal svg size 800,560 dynamic } else { set terminal pngcairo size 800,560 }
@@ -28,11 +31,11 @@ do for [term in "pngcairo svg"] {
   set output dir.'/wind_profiles.'.ext
   set title "modified wind profiles (Bagnold focus, thesis: ~0.5 cm above the bed)"
   set xlabel "u (m/s)"; set ylabel "height above bed (cm)"; set key bottom right; set yrange [0:2]
-  plot for [b=0:20] dir.'/profiles.tsv' index b using 4:($3*0.02) with lines notitle
+  plot for [b=0:blocks-1] dir.'/profiles.tsv' index b using 4:($3*0.02) with lines notitle
   unset yrange
   set output dir.'/momentum_transfer.'.ext
   set title "momentum transfer from the wind (thesis fig. 4.10)"
   set xlabel "momentum transfer (N/m^3)"; set ylabel "height above bed (D)"; set yrange [-2:40]
-  plot for [b=0:20] dir.'/profiles.tsv' index b using 5:3 with lines notitle
+  plot for [b=0:blocks-1] dir.'/profiles.tsv' index b using 5:3 with lines notitle
   unset yrange
 }
