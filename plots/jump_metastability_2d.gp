@@ -11,6 +11,7 @@ blocks = STATS_blocks - 1  # one block per sustained theta (stats counts the emp
 do for [term in "pngcairo svg"] {
   ext = (term eq "svg") ? "svg" : "png"
   if (term eq "svg") { set terminal svg size 800,560 dynamic } else { set terminal pngcairo size 800,560 }
+  set termoption noenhanced
 
   # fig. 4.2: flux series
   set output dir.'/flux_series.'.ext
