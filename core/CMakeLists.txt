@@ -24,8 +24,9 @@ add_library(saltation_core ${SALTATION_CORE_SOURCES})
 target_include_directories(saltation_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus)
-# GCC 12 + Eigen with AVX-512 reports a false -Wmaybe-uninitialized inside avx512fintrin.h.
-set_source_files_properties(contact/time_step.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# GCC 12 reports a false -Wmaybe-uninitialized inside avx512fintrin.h for Eigen (time_step.cpp)
+# and for the pair kernel's intrinsics (instantiated in simulation.cpp).
+set_source_files_properties(contact/time_step.cpp simulation.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 # The scene runner, placed at the top of the build tree: build/saltation scene.toml
 

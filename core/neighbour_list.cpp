@@ -164,15 +164,4 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   for (std::uint32_t k = 0; k < pairs; ++k) incoming[fill[partners[k]]++] = k;
 }
 
-bool NeighbourList::needs_rebuild(const Grains& grains) const {
-  if (x_ref.size() != grains.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
-  double worst = 0.0;
-  for (std::size_t i = 0; i < grains.size(); ++i) {
-    const double dx = grains.x[i] - x_ref[i], dy = grains.y[i] - y_ref[i], dz = grains.z[i] - z_ref[i];
-    worst = std::max(worst, dx * dx + dy * dy + dz * dz);
-  }
-  return worst > limit;
-}
-
 }  // namespace saltation

@@ -29,10 +29,9 @@ class NeighbourList {
   // used after a checkpoint restore, so that the resumed run sees exactly the same list.
   void rebuild_from_reference(const Grains& grains, const Box& box);
 
-  // True once a grain has moved more than skin/2 since the build (periodic wrap is applied only
+  // True once a grain has moved more than skin/2 since the build, from the largest squared
+  // displacement since then (the caller's drift pass computes it; periodic wrap is applied only
   // at builds, so plain differences are displacements).
-  bool needs_rebuild(const Grains& grains) const;
-  // The same test from the largest squared displacement, computed by the caller's own pass.
   bool needs_rebuild(double max_displacement2) const { return max_displacement2 > 0.25 * skin_ * skin_; }
 
   double skin() const { return skin_; }

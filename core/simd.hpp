@@ -1,9 +1,9 @@
 // SIMD lanes for the pair kernel: GCC vector types, so that the contact law is written once, as
 // ordinary arithmetic, and runs on one pair (double) or on a pack of pairs (Pack).
 //
-// Width follows the build's instruction set: 8 lanes with AVX-512, 4 with AVX2, and none
-// otherwise (the kernel then runs its scalar loop only). IEEE arithmetic in every lane, so a pair
-// gets the same force in a lane as in the scalar loop.
+// Width follows the build's instruction set: 8 lanes with AVX-512, none otherwise (the kernel
+// then runs its scalar loop only; the per-grain force sums still use AVX2 where it exists).
+// IEEE arithmetic in every lane, so a pair gets the same force in a lane as in the scalar loop.
 #pragma once
 
 #include <immintrin.h>
@@ -25,20 +25,6 @@ inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm512_sqrt_pd(reinterp
 inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
   return reinterpret_cast<Pack>(_mm512_cvtepi32_pd(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
 }
-#elif defined(__AVX2__)
-inline constexpr int width = 4;
-using Pack = double __attribute__((vector_size(32)));
-using Mask = std::int64_t __attribute__((vector_size(32)));
-inline Pack gather(const double* base, const std::uint32_t* index) {
-  return reinterpret_cast<Pack>(
-      _mm256_i32gather_pd(base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(index)), 8));
-}
-inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
-inline Pack widen(const std::int8_t* p) {
-  std::int32_t four;
-  __builtin_memcpy(&four, p, 4);
-  return reinterpret_cast<Pack>(_mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(four))));
-}
 #else
 inline constexpr int width = 1;
 #endif
@@ -47,6 +33,9 @@ inline constexpr int width = 1;
 struct alignas(64) Record {
   double v[8];
 };
+inline Record make_record(double x, double y, double z, double vx, double vy, double vz) {
+  return {{x, y, z, 0.0, vx, vy, vz, 0.0}};
+}
 // One pair force on one grain, fx fy fz 0.
 struct alignas(32) Slot {
   double v[4];
@@ -117,13 +106,12 @@ inline void store_slots(Slot* slots, Pack fx, Pack fy, Pack fz) {
 }
 #endif
 
-#if defined(__AVX2__)
+#if defined(__AVX512F__)
 inline Pack load(const double* p) {
   Pack v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(double* p, Pack v) { __builtin_memcpy(p, &v, sizeof v); }
 inline Pack select(Mask m, Pack a, Pack b) { return m ? a : b; }
 inline Pack max(Pack a, Pack b) { return a > b ? a : b; }
 inline int count(Mask m) {  // lanes set

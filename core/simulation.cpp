@@ -7,19 +7,12 @@
 
 #include "contact/pair_forces.hpp"
 #include "contact/time_step.hpp"
+#include "require.hpp"
 #include "threads.hpp"
 #include "walls.hpp"
 
 namespace saltation {
 
-namespace {
-void require(bool ok, const std::string& key, double value, const std::string& range) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << key << " = " << value << " is out of range: " << range;
-  throw std::invalid_argument(msg.str());
-}
-}  // namespace
 
 void SimulationSetup::validate() const {
   require(box.dimension == 2 || box.dimension == 3, "dimension", box.dimension, "2 or 3");
@@ -140,7 +133,7 @@ void Simulation::step() {
     lid_hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
     const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
     max_displacement2 = std::max(max_displacement2, dx * dx + dy * dy + dz * dz);
-    records[i] = {{x[i], y[i], z[i], 0.0, vx[i], vy[i], vz[i], 0.0}};
+    records[i] = simd::make_record(x[i], y[i], z[i], vx[i], vy[i], vz[i]);
   }
   lid_hits_ += lid_hits;
   const bool rebuild = list_.needs_rebuild(max_displacement2);

@@ -5,14 +5,11 @@
 #include <memory>
 
 #include "random.hpp"
+#include "run/steps.hpp"
 
 namespace saltation::cases {
 
 namespace {
-std::uint64_t steps_for(double seconds, double dt_s) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / dt_s)));
-}
-
 void accumulate(SliceProfiles& sum, const SliceProfiles& p) {
   if (sum.y_D.empty()) {
     sum = p;
@@ -43,10 +40,10 @@ SaltationRunResult run_saltation(const SaltationRunSetup& s, const Grains& bed) 
   if (s.trigger) drop_trigger_grains(sim.grains(), wind->bed_height(), *s.trigger, random);
 
   const double dt_s = s.setup.time_step() * m.time_scale();
-  const std::uint64_t total = steps_for(s.duration_s, dt_s), sample_every = steps_for(s.sample_interval_s, dt_s);
-  const std::uint64_t perturb_every = s.perturbation ? steps_for(s.perturbation->interval_s, dt_s) : 0;
-  const std::uint64_t profile_every = steps_for(s.profile_interval_s, dt_s);
-  const std::uint64_t profile_from = s.profile_from_s >= 0 ? steps_for(s.profile_from_s, dt_s) : total + 1;
+  const std::uint64_t total = steps_in(s.duration_s, dt_s), sample_every = steps_in(s.sample_interval_s, dt_s);
+  const std::uint64_t perturb_every = s.perturbation ? steps_in(s.perturbation->interval_s, dt_s) : 0;
+  const std::uint64_t profile_every = steps_in(s.profile_interval_s, dt_s);
+  const std::uint64_t profile_from = s.profile_from_s >= 0 ? steps_in(s.profile_from_s, dt_s) : total + 1;
   const double area = s.flux_area_D2 > 0 ? s.flux_area_D2 : s.setup.box.bed_area();
 
   SaltationRunResult r;

@@ -42,7 +42,7 @@ struct PairForces {
 
 // Packs the records of grains [begin, end).
 inline void pack_records(const Grains& g, std::vector<simd::Record>& records, std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) records[i] = {{g.x[i], g.y[i], g.z[i], 0.0, g.vx[i], g.vy[i], g.vz[i], 0.0}};
+  for (std::size_t i = begin; i < end; ++i) records[i] = simd::make_record(g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i]);
 }
 
 // The force on the first grain of one pair (or of a pack of pairs, T = simd::Pack), from the
@@ -76,7 +76,7 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
   ContactTally tally;
   std::size_t k = begin;
 #if defined(__AVX512F__)
-  using simd::Pack, simd::load, simd::store, simd::widen;
+  using simd::Pack, simd::load, simd::widen;
   constexpr std::size_t W = simd::width;
   const simd::Record* records = out.records.data();
   Pack max_overlap{};

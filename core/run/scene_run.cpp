@@ -14,15 +14,11 @@
 #include "../random.hpp"
 #include "../wind/flux.hpp"
 #include "progress.hpp"
+#include "steps.hpp"
 
 namespace saltation {
 
 namespace {
-
-// Steps between two outputs of period `interval_s`, at least one.
-std::uint64_t steps_per(double interval_s, double dt_s) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval_s / dt_s)));
-}
 
 void check_file_box(const Scene& scene, const Box& file_box, const std::filesystem::path& file) {
   const Box& b = scene.setup.box;
@@ -109,9 +105,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const std::filesystem::path checkpoint_file = dir / "checkpoint.h5";
   const double dt_s = scene.time_step_s();
   const auto total_steps = static_cast<std::uint64_t>(std::llround(scene.duration_s / dt_s));
-  const std::uint64_t series_every = steps_per(scene.series_interval_s, dt_s);
+  const std::uint64_t series_every = steps_in(scene.series_interval_s, dt_s);
   const std::uint64_t snapshot_every =
-      scene.snapshot_interval_s > 0 ? steps_per(scene.snapshot_interval_s, dt_s) : 0;
+      scene.snapshot_interval_s > 0 ? steps_in(scene.snapshot_interval_s, dt_s) : 0;
 
   Checkpoint resumed;
   if (options.resume) {

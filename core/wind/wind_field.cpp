@@ -1,5 +1,7 @@
 #include "wind_field.hpp"
 
+#include "../require.hpp"
+
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
@@ -10,11 +12,9 @@
 namespace saltation {
 
 namespace {
-void require(bool ok, const std::string& key, double value, const std::string& range) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "[wind] " << key << " = " << value << " is out of range: " << range;
-  throw std::invalid_argument(msg.str());
+// Wind keys are named with their section.
+void require_wind(bool ok, const std::string& key, double value, const std::string& range) {
+  require(ok, "[wind] " + key, value, range);
 }
 
 constexpr double state_tag = 20260101.0;  // marks a wind state; bump when the layout changes
@@ -25,21 +25,21 @@ void WindSetup::validate() const {
   if (has_theta == has_u)
     throw std::invalid_argument(std::string("[wind] set exactly one of shields and shear_velocity_m_s (") +
                                 (has_theta ? "both are set" : "neither is set") + ")");
-  if (has_theta) require(shields >= 0 && std::isfinite(shields), "shields", shields, ">= 0 (0: still air)");
+  if (has_theta) require_wind(shields >= 0 && std::isfinite(shields), "shields", shields, ">= 0 (0: still air)");
   if (has_u)
-    require(shear_velocity_m_s >= 0 && std::isfinite(shear_velocity_m_s), "shear_velocity_m_s",
+    require_wind(shear_velocity_m_s >= 0 && std::isfinite(shear_velocity_m_s), "shear_velocity_m_s",
             shear_velocity_m_s, ">= 0 m/s (0: still air)");
-  require(sweeps_per_step >= 1, "sweeps_per_step", sweeps_per_step, ">= 1 (the thesis uses 4)");
-  require(relaxation > 0 && relaxation <= 1, "relaxation", relaxation, "0 < w <= 1 (the thesis uses 0.01)");
-  require(initial_sweeps >= 0, "initial_sweeps", initial_sweeps, ">= 0 (the thesis uses 100000)");
-  require(bed_packing_ratio > 0 && bed_packing_ratio < 1, "bed_packing_ratio", bed_packing_ratio, "0 < ratio < 1");
-  require(wind_threshold > 0 && wind_threshold < 1, "wind_threshold", wind_threshold, "0 < threshold < 1 (u / u*)");
+  require_wind(sweeps_per_step >= 1, "sweeps_per_step", sweeps_per_step, ">= 1 (the thesis uses 4)");
+  require_wind(relaxation > 0 && relaxation <= 1, "relaxation", relaxation, "0 < w <= 1 (the thesis uses 0.01)");
+  require_wind(initial_sweeps >= 0, "initial_sweeps", initial_sweeps, ">= 0 (the thesis uses 100000)");
+  require_wind(bed_packing_ratio > 0 && bed_packing_ratio < 1, "bed_packing_ratio", bed_packing_ratio, "0 < ratio < 1");
+  require_wind(wind_threshold > 0 && wind_threshold < 1, "wind_threshold", wind_threshold, "0 < threshold < 1 (u / u*)");
   if (bed_height_rule == BedHeightRule::wind_threshold && !feedback)
     throw std::invalid_argument(
         "[wind] bed_height_rule = wind_threshold needs feedback = true: without grain stress the wind "
         "exceeds the threshold right above h0, so the rule cannot find the bed");
-  require(lift_ratio >= 0 && std::isfinite(lift_ratio), "lift_ratio", lift_ratio, ">= 0 (C_l / C_d; 0.425 in L2866)");
-  require(roughness_D > 0 && roughness_D < 1, "roughness_D", roughness_D, "0 < y0 < 1 D_mean (1/30 in L4501)");
+  require_wind(lift_ratio >= 0 && std::isfinite(lift_ratio), "lift_ratio", lift_ratio, ">= 0 (C_l / C_d; 0.425 in L2866)");
+  require_wind(roughness_D > 0 && roughness_D < 1, "roughness_D", roughness_D, "0 < y0 < 1 D_mean (1/30 in L4501)");
 }
 
 double WindSetup::shear_velocity(const Material& m) const {
