@@ -29,7 +29,7 @@ double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-SimulationSetup standard_setup(const Box& box) {
+SimulationSetup standard_setup(const Box& box, double skin = 0.1) {
   SimulationSetup s;
   s.box = box;
   s.contact.contact_time = 0.05;
@@ -37,7 +37,7 @@ SimulationSetup standard_setup(const Box& box) {
   s.contact.restitution_wall = 0.7;
   s.steps_per_contact = 50;
   s.gravity = 1.0;
-  s.neighbour_skin = 0.1;
+  s.neighbour_skin = skin;
   return s;
 }
 
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_bed: particle-steps per second of the standard bed scene"};
   int threads = 1, replicate = 1;
   std::string grain_file, bed_store = "build/beds";
-  double seconds = 10.0;
+  double seconds = 10.0, skin = 0.1;
   std::uint64_t warmup = 200, fixed_steps = 0;
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
   app.add_option("--grains", grain_file, "grain file (diameter x y z per line, '# box:' header)");
@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "wall time to measure for (after warm-up)")->check(CLI::PositiveNumber);
   app.add_option("--warmup", warmup, "steps run before timing");
   app.add_option("--steps", fixed_steps, "run exactly this many timed steps (then print a state checksum)");
+  app.add_option("--skin", skin, "Verlet-list skin in D_mean (speed only: the same contacts are found)")
+      ->check(CLI::Range(0.01, 2.0));
   app.add_option("--bed-store", bed_store, "where the generated standard bed is kept");
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
@@ -92,7 +94,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  Simulation sim(standard_setup(box), std::move(grains));
+  Simulation sim(standard_setup(box, skin), std::move(grains));
   sim.run(warmup);
   const auto builds_before = sim.neighbours().builds();
   using clock = std::chrono::steady_clock;

@@ -92,11 +92,15 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   const double gravity = setup_.gravity;
   const SpringDashpot wall = wall_law_;
   const double kick_here = fields_.empty() ? then_kick : 0.0;
+  // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
+  const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall : SpringDashpot{};
   double wall_depth = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : wall_depth)
   for (std::size_t i = 0; i < n; ++i) {
     const double depth = g.radius[i] - g.y[i];
-    double fx = 0.0, fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i], fz = 0.0;
+    const double drag = bottom_wall_drag(wall_tangent, g.mass[i], depth);
+    double fx = drag * g.vx[i], fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i],
+           fz = drag * g.vz[i];
     gather_pair_force(list_, pair_forces_, i, fx, fy, fz);
     g.fx[i] = fx, g.fy[i] = fy, g.fz[i] = fz;
     const double k = kick_here * g.inv_mass[i];

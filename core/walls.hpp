@@ -19,6 +19,18 @@ inline double bottom_wall_force(const SpringDashpot& wall, double mass, double d
   return depth > 0.0 ? mass * (wall.stiffness * depth - wall.damping * vy) : 0.0;
 }
 
+// The mirror image moves with the grain along the wall, so it cannot hold a bed back: a bed of
+// frictionless grains slides on it as a whole under the grains' impacts (cases/jump_metastability_2d
+// README, "bed creep"). The thesis also describes the wall as returning a grain "with velocity
+// -e_w v" (L1714-1716), the whole velocity. Read as a wall at rest whose dashpot acts on the full
+// velocity (eq. 2.17), a touching grain also feels F_t = -m g v_t along the wall, with the same
+// damping rate g as the normal force: its tangential velocity decays by e_w^2 over one contact
+// time. Returns that factor -m g for a grain touching the wall (zero above it); the caller
+// multiplies by v_x and v_z. Optional (ContactClasses::wall_tangential_damping).
+inline double bottom_wall_drag(const SpringDashpot& wall, double mass, double depth) {
+  return depth > 0.0 ? -mass * wall.damping : 0.0;
+}
+
 // The lid at y = height reflects a grain elastically. It is meant to be out of reach: the count of
 // reflections is reported so a run can tell when it was not.
 // Returns true (and mirrors the grain back below the lid) when it has crossed it. Written with

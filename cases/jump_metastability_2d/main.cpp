@@ -38,12 +38,34 @@ namespace {
 
 constexpr double flux_floor = 1e-4;  // SaltationStop's default: "no saltation" below it
 
-SimulationSetup setup_2d(const JumpPreset& p, const Material& m) {
+// How this case departs from MODEL.md's defaults, and the options that change the model for
+// exploring it (README "Model choices of this case"). The defaults are the case's own choices.
+struct Variant {
+  // The wall damps the grains' velocity along it (walls.hpp): without it the frictionless bed
+  // slides on the mirror wall at ~2.6 cm/s at every theta (README, "bed creep").
+  bool wall_tangential_damping = true;
+  // The thesis' h0 rule (wind first above 0.1 u*, L2133-2140) instead of MODEL.md's packing rule:
+  // with the packing rule the top grains stick out half into the log-law wind, and the wind
+  // alone moves the bed at theta = 0.02, where the thesis needs its trigger (README).
+  bool thesis_bed_height = true;
+  double tau_c = 0;        // > 0: instead of the preset's
+  double restitution = 0;  // > 0: e of every grain pair instead of 0.7
+  bool drag_x_only = false, lift = false, no_trigger = false;
+  bool changed() const {
+    return !wall_tangential_damping || !thesis_bed_height || tau_c > 0 || restitution > 0 || drag_x_only || lift ||
+           no_trigger;
+  }
+};
+
+SimulationSetup setup_2d(const JumpPreset& p, const Material& m, const Variant& v = {}) {
   SimulationSetup s;
+  s.contact.wall_tangential_damping = v.wall_tangential_damping;
   s.box = Box{2, 75.0, 250.0, 1.3};
   s.contact.contact_time = p.tau_c;
   s.contact.restitution_bed = s.contact.restitution_midair = 0.7;  // e not stated: the 2D baseline (MODEL.md §6)
   s.contact.restitution_wall = 0.2;                                 // L2729
+  if (v.tau_c > 0) s.contact.contact_time = v.tau_c;
+  if (v.restitution > 0) s.contact.restitution_bed = s.contact.restitution_midair = v.restitution;
   s.steps_per_contact = p.steps_per_contact;
   s.gravity = m.reduced_gravity();
   // Speed only: saltating grains move up to 0.1 D per step, and with the bed's 0.1 D skin the pair
@@ -130,9 +152,10 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
   for (const Task& t : tasks) {
     if (std::find(p.series.begin(), p.series.end(), t.theta) != p.series.end() && t.kind == "sweep")
       write_series(out / "series" / ("theta_" + theta_tag(t.theta) + ".tsv"), t);
-    if (t.kind != "sweep" && t.kind != "grains") continue;
-    const SaturatedFlux s = saturated_flux(t.result.t_s, t.result.flux, p.transient_s);
+    if (t.kind != "sweep" && t.kind != "grains" && t.kind != "h0_packing") continue;
     const bool sustained = !t.result.stopped;
+    // A run that stopped (and ended early) has no stationary state to average: its flux is 0.
+    const SaturatedFlux s = sustained ? saturated_flux(t.result.t_s, t.result.flux, p.transient_s) : SaturatedFlux{};
     const double q = sustained ? s.mean : 0.0, e = sustained ? s.error : 0.0;
     table.stream() << t.theta << '\t' << q << '\t' << e << '\t' << q * literal << '\t' << sustained << '\t' << t.kind
                    << '\t' << (t.result.stopped ? t.result.stopped_since_s : NAN) << '\t' << s.correlation_time << '\t'
@@ -143,11 +166,13 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
       values["q_literal_theta_" + theta_tag(t.theta)] = q * literal;
     }
     if (t.kind == "grains") values["flux_1000_over_500_theta_" + theta_tag(t.theta)] = q;
+    if (t.kind == "h0_packing") values["flux_packing_rule_over_thesis_rule_theta_" + theta_tag(t.theta)] = q;
   }
   table.commit();
+  // Ratios to the sweep run at the same theta (fig. 4.3; the h0 rule, MODEL.md §3).
   for (const Point& pt : sweep)
-    if (values.count("flux_1000_over_500_theta_" + theta_tag(pt.theta)) && pt.q > 0)
-      values["flux_1000_over_500_theta_" + theta_tag(pt.theta)] /= pt.q;
+    for (const char* key : {"flux_1000_over_500_theta_", "flux_packing_rule_over_thesis_rule_theta_"})
+      if (values.count(key + theta_tag(pt.theta)) && pt.q > 0) values[key + theta_tag(pt.theta)] /= pt.q;
 
   // 2. Fit q~ = q~0 + A (theta - theta_c) theta^1/2 to the sustained points (GSL).
   std::vector<double> x, y, sigma;
@@ -280,9 +305,29 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "runs at a time (each on one thread)");
   app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
   app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
+  Variant variant;
+  std::vector<double> only_theta;
+  double duration_override = 0;
+  bool mirror_wall = false, packing_bed_height = false;
+  app.add_flag("--mirror-wall", mirror_wall, "the wall as the mirror image alone: no damping along it (MODEL.md §2)");
+  app.add_flag("--packing-bed-height", packing_bed_height, "h0 by MODEL.md's packing rule instead of the thesis' wind rule");
+  app.add_option("--tau-c", variant.tau_c, "contact time t_c / sqrt(D/g), instead of the preset's")->check(CLI::Range(0.001, 1.0));
+  app.add_option("--restitution", variant.restitution, "e of every grain pair, instead of 0.7")->check(CLI::Range(0.01, 1.0));
+  app.add_flag("--drag-x-only", variant.drag_x_only, "drag on the horizontal relative velocity only (thesis text)");
+  app.add_flag("--lift", variant.lift, "shear lift, C_l = 0.425 C_d (eq. 2.39)");
+  app.add_flag("--no-trigger", variant.no_trigger, "no grains dropped at t = 0: does the wind alone start transport?");
+  app.add_option("--theta", only_theta, "run only flux runs at these theta (no checks against the preset's reference)")
+      ->delimiter(',');
+  app.add_option("--duration", duration_override, "seconds per flux run, instead of the preset's")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  variant.wall_tangential_damping = !mirror_wall, variant.thesis_bed_height = !packing_bed_height;
   try {
-    const JumpPreset p = jump_preset(preset_name);
+    JumpPreset p = jump_preset(preset_name);
+    if (duration_override > 0) p.duration_s = duration_override, p.transient_s = std::min(p.transient_s, 0.4 * duration_override);
+    if (!only_theta.empty()) {
+      p.sweep = p.series = only_theta;
+      p.grain_check.clear(), p.bed_height_check.clear(), p.perturbed.clear(), p.settling.clear();
+    }
     const fs::path out = out_dir;
     fs::create_directories(out);
     std::map<std::string, double> values;
@@ -298,6 +343,7 @@ int main(int argc, char** argv) {
       std::vector<Task> tasks;
       for (double th : p.sweep) tasks.push_back({"sweep", th, 1, false, {}});
       for (double th : p.grain_check) tasks.push_back({"grains", th, 1, true, {}});
+      for (double th : p.bed_height_check) tasks.push_back({"h0_packing", th, 1, false, {}});
       for (double th : p.perturbed) tasks.push_back({"perturbed", th, 2, false, {}}), tasks.push_back({"unperturbed", th, 2, false, {}});
       for (double th : p.settling)
         for (std::uint64_t s = 0; s < p.settling_seeds; ++s) tasks.push_back({"settling", th, 100 + s, false, {}});
@@ -305,8 +351,12 @@ int main(int argc, char** argv) {
         Task& t = tasks[k];
         SaltationRunSetup s;
         s.material = m;
-        s.setup = setup_2d(p, m);
+        s.setup = setup_2d(p, m, variant);
         s.wind.shields = t.theta;
+        s.wind.drag_x_only = variant.drag_x_only, s.wind.lift = variant.lift;
+        const bool thesis_rule = t.kind == "h0_packing" ? false : variant.thesis_bed_height;
+        if (thesis_rule) s.wind.bed_height_rule = BedHeightRule::wind_threshold;
+        if (variant.no_trigger) s.trigger.reset();
         s.seed = t.seed;
         s.duration_s = t.kind == "settling" ? p.settling_limit_s
                        : (t.kind == "perturbed" || t.kind == "unperturbed") ? p.perturbed_duration_s : p.duration_s;
@@ -335,7 +385,11 @@ int main(int argc, char** argv) {
     print_check_table(std::cout, "jump_metastability_2d [" + p.name + "] against the thesis (check.tsv)", targets);
     const fs::path regression = fs::path(reference_dir) / (p.name + ".tsv");
     int status = 0;
-    if (fs::exists(regression)) {
+    const bool custom = !only_theta.empty() || duration_override > 0 || variant.changed();
+    if (custom) {
+      std::cout << "custom run (--theta, --duration or a model option): the regression reference of preset "
+                << p.name << " does not apply\n";
+    } else if (fs::exists(regression)) {
       const auto checks = compare(read_references(regression), values);
       write_check_table(out / "regression_check.tsv", checks);
       print_check_table(std::cout, "jump_metastability_2d [" + p.name + "] against its regression reference", checks);

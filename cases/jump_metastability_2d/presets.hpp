@@ -18,6 +18,7 @@ struct JumpPreset {
   std::vector<double> sweep;         // theta of the flux sweep (fig. 4.5)
   std::vector<double> series;        // theta whose q~(t) is drawn (fig. 4.2)
   std::vector<double> grain_check;   // theta run again with twice the grains (fig. 4.3)
+  std::vector<double> bed_height_check;  // theta run again with MODEL.md's packing rule for h0
   std::vector<double> perturbed;     // theta below theta_c run with perturbations (fig. 4.6)
   double perturbed_duration_s = 10;
   std::vector<double> settling;      // theta below theta_c for the settling times (fig. 4.7)
@@ -32,27 +33,32 @@ inline JumpPreset jump_preset(const std::string& name) {
     // A few minutes on two cores: the jump (flux off below, on above), a coarse fit, one
     // perturbed theta and a small settling ensemble. Short runs: statistical errors ~10-20%.
     p.duration_s = 4, p.transient_s = 1.5;
-    p.sweep = {0.03, 0.05, 0.07, 0.10, 0.14, 0.20};
+    // The sweep reaches below the thesis' range: this model's own jump lies near theta = 0.015
+    // (README), and the perturbed and settling runs sit below it, as the thesis' do below its own.
+    p.sweep = {0.01, 0.02, 0.03, 0.05, 0.07, 0.10, 0.14, 0.20};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {};
-    p.perturbed = {0.035, 0.042}, p.perturbed_duration_s = 4;
-    p.settling = {0.040, 0.044}, p.settling_seeds = 3, p.settling_limit_s = 4;
+    p.bed_height_check = {0.10, 0.20};
+    p.perturbed = {0.008, 0.012}, p.perturbed_duration_s = 4;
+    p.settling = {0.012, 0.015}, p.settling_seeds = 3, p.settling_limit_s = 4;
   } else if (name == "paper") {
     // The figures of ch. 4.1 with errors of a few percent, in about an hour on two cores.
     p.duration_s = 15, p.transient_s = 4;
-    p.sweep = {0.03, 0.04, 0.045, 0.05, 0.055, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
+    p.sweep = {0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
-    p.perturbed = {0.030, 0.034, 0.038, 0.042, 0.046}, p.perturbed_duration_s = 15;
-    p.settling = {0.036, 0.040, 0.043, 0.046}, p.settling_seeds = 10, p.settling_limit_s = 30;
+    p.bed_height_check = {0.07, 0.14, 0.32};
+    p.perturbed = {0.006, 0.008, 0.010, 0.012, 0.014}, p.perturbed_duration_s = 15;
+    p.settling = {0.010, 0.012, 0.014, 0.016}, p.settling_seeds = 10, p.settling_limit_s = 30;
   } else if (name == "thesis") {
     // The thesis' own scale: 60 runs per settling point (fig. 4.7), long flux runs.
     p.duration_s = 40, p.transient_s = 5;
-    p.sweep = {0.03, 0.04, 0.045, 0.048, 0.05, 0.052, 0.055, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
+    p.sweep = {0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.07, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
-    p.perturbed = {0.030, 0.034, 0.036, 0.038, 0.040, 0.042, 0.046}, p.perturbed_duration_s = 30;
-    p.settling = {0.034, 0.038, 0.040, 0.043, 0.046}, p.settling_seeds = 60, p.settling_limit_s = 60;
+    p.bed_height_check = {0.07, 0.14, 0.32};
+    p.perturbed = {0.004, 0.006, 0.008, 0.010, 0.012, 0.014, 0.016}, p.perturbed_duration_s = 30;
+    p.settling = {0.008, 0.010, 0.012, 0.014, 0.016}, p.settling_seeds = 60, p.settling_limit_s = 60;
   } else {
     throw std::invalid_argument("PRESET = " + name + " is not a preset of jump_metastability_2d (ci, paper, thesis)");
   }

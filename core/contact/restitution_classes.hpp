@@ -20,6 +20,9 @@ struct ContactClasses {
   double restitution_midair = 0.7;       // e: pairs above the bed
   bool midair_collisions = true;         // false: mid-air pairs pass through each other
   double restitution_wall = 0.5;         // e_w: grain and its mirror image at y = 0
+  // true: the wall's dashpot also damps the grain's tangential velocity (walls.hpp), so that a
+  // frictionless bed cannot slide on it. false: the mirror image alone, normal force only.
+  bool wall_tangential_damping = false;
 
   // Uniform when every pair has the same law: then the bed height is not needed in the pair loop.
   bool uniform() const { return midair_collisions && restitution_midair == restitution_bed; }

@@ -89,6 +89,43 @@ TEST(Wall, GrainAtRestSitsAtItsStaticOverlap) {
   }
 }
 
+// With wall_tangential_damping, a grain resting on the wall and sliding along it feels
+// F_t = -m g_w v_t (walls.hpp), so its tangential velocity decays as exp(-g_w t): by e_w^2 over
+// one contact time. Velocity Verlet applies the damping with the velocity of the half step, a
+// per-step factor 1 - g dt + O((g dt)^2) instead of exp(-g dt): after n steps |ln(v/v0) + g t|
+// is about n (g dt)^2 / 2; the tolerance is twice that, g t * g dt. Off, nothing acts along the
+// wall: the velocity stays exactly v0. A grain above the wall never feels it.
+TEST(Wall, TangentialDampingBrakesSlidingGrainsOnly) {
+  for (const double e_w : {0.2, 0.5, 0.9}) {
+    for (const bool damped : {true, false}) {
+      SimulationSetup setup = tall_box(1.0);
+      setup.contact.restitution_wall = e_w;
+      setup.contact.wall_tangential_damping = damped;
+      const double g_w = setup.contact.wall().damping, static_depth = setup.gravity / setup.contact.wall().stiffness;
+      Grains grains;
+      grains.add(1.0, 2.0, 0.5 - static_depth, 5.0, 0.1, 0.0, -0.05);  // resting on the wall, sliding
+      grains.add(1.0, 6.0, 30.0, 5.0, 0.1, 0.0, -0.05);                // in flight: never touches it here
+      Simulation sim(setup, std::move(grains));
+      const auto n = static_cast<std::uint64_t>(setup.steps_per_contact);  // one contact time
+      sim.run(n);
+      const Grains& out = sim.grains();
+      const std::size_t resting = out.id[0] == 0 ? 0 : 1, flying = 1 - resting;
+      const double t = sim.time();
+      if (damped) {
+        const double tol = g_w * t * g_w * sim.dt();
+        EXPECT_NEAR(std::log(out.vx[resting] / 0.1), -g_w * t, tol) << "e_w = " << e_w;
+        EXPECT_NEAR(std::log(out.vz[resting] / -0.05), -g_w * t, tol) << "e_w = " << e_w;
+        EXPECT_NEAR(std::exp(-g_w * setup.contact.contact_time), e_w * e_w, 1e-12);
+      } else {
+        EXPECT_EQ(out.vx[resting], 0.1);
+        EXPECT_EQ(out.vz[resting], -0.05);
+      }
+      EXPECT_EQ(out.vx[flying], 0.1);
+      EXPECT_EQ(out.vz[flying], -0.05);
+    }
+  }
+}
+
 // The lid reflects a grain elastically: the speed is unchanged (a sign flip, no rounding), the
 // grain stays below the lid, and each reflection is counted.
 TEST(Lid, ReflectsElasticallyAndCounts) {
