@@ -3,3 +3,6 @@
 add_executable(bench_bed bench_bed.cpp)
 target_link_libraries(bench_bed PRIVATE saltation_core CLI11::CLI11)
 set_target_properties(bench_bed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(bench_saltation bench_saltation.cpp)
+target_link_libraries(bench_saltation PRIVATE saltation_core CLI11::CLI11)
+set_target_properties(bench_saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

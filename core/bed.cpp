@@ -28,6 +28,8 @@ std::string BedRecipe::key() const {
     << " N=" << grains << " sigma=" << diameter_sigma_rel << " seed=" << seed << " tau_c=" << c.contact_time
     << " e=" << c.restitution_bed << " e_w=" << c.restitution_wall << " n_c=" << setup.steps_per_contact
     << " g=" << setup.gravity << " skin=" << setup.neighbour_skin << " ke=" << kinetic_energy << " window=" << window;
+  // Added with the option; absent when off, so the beds stored before it keep their names.
+  if (c.wall_tangential_damping) k << " wall_tangential_damping=1";
   return k.str();
 }
 

@@ -33,7 +33,7 @@ inline JumpPreset jump_preset(const std::string& name) {
     // A few minutes on two cores: the jump (flux off below, on above), a coarse fit, one
     // perturbed theta and a small settling ensemble. Short runs: statistical errors ~10-20%.
     p.duration_s = 4, p.transient_s = 1.5;
-    // The sweep reaches below the thesis' range: this model's own jump lies near theta = 0.015
+    // The sweep reaches below the thesis' range: this model's own jump lies near theta = 0.01
     // (README), and the perturbed and settling runs sit below it, as the thesis' do below its own.
     p.sweep = {0.01, 0.02, 0.03, 0.05, 0.07, 0.10, 0.14, 0.20};
     p.series = {0.03, 0.05, 0.07, 0.10};
@@ -44,7 +44,7 @@ inline JumpPreset jump_preset(const std::string& name) {
   } else if (name == "paper") {
     // The figures of ch. 4.1 with errors of a few percent, in about an hour on two cores.
     p.duration_s = 15, p.transient_s = 4;
-    p.sweep = {0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
+    p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
     p.bed_height_check = {0.07, 0.14, 0.32};
@@ -53,7 +53,7 @@ inline JumpPreset jump_preset(const std::string& name) {
   } else if (name == "thesis") {
     // The thesis' own scale: 60 runs per settling point (fig. 4.7), long flux runs.
     p.duration_s = 40, p.transient_s = 5;
-    p.sweep = {0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.07, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
+    p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.07, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
     p.bed_height_check = {0.07, 0.14, 0.32};

@@ -1,0 +1,138 @@
+// bench_saltation: speed of a saltating scene (issue #4), in particle-steps per second, and the
+// share of a step that the wind (feedback and drag) takes.
+//
+// Scene: the thesis' 2D setting of ch. 4.1 (jump_metastability_2d): 500 grains on a bed 75 D long,
+// e = 0.7, e_w = 0.2, tau_c = 0.05, dt = t_c/50, the wind at theta with Ungar-Haff feedback (4
+// sweeps a step), the damped wall and the thesis' h0 rule, five trigger grains. The scene first
+// runs `--develop` seconds so that saltation is under way, then is timed. `--height` sets the
+// domain height: the same scene 250 D and 1000 D tall shows what the empty air costs.
+//
+// The last line is always `particle-steps/s: <number> threads: <n>`.
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "bed.hpp"
+#include "bed_excitation.hpp"
+#include "random.hpp"
+#include "simulation.hpp"
+#include "units.hpp"
+#include "wind/wind_field.hpp"
+
+using namespace saltation;
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+// Runs the wind and adds up the wall time it takes: the wind's share of a step.
+class TimedField : public ForceField {
+ public:
+  explicit TimedField(std::unique_ptr<WindField> wind) : wind_(std::move(wind)) {}
+  std::string name() const override { return wind_->name(); }
+  void add_forces(Grains& g, const Box& box, double time) override {
+    const auto start = clock_type::now();
+    wind_->add_forces(g, box, time);
+    seconds += std::chrono::duration<double>(clock_type::now() - start).count();
+  }
+  std::vector<double> state() const override { return wind_->state(); }
+  void restore(const std::vector<double>& s) override { wind_->restore(s); }
+  const WindField& wind() const { return *wind_; }
+  double seconds = 0.0;
+
+ private:
+  std::unique_ptr<WindField> wind_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_saltation: particle-steps per second of a saltating 2D scene, and the wind's share"};
+  int threads = 1;
+  double theta = 0.1, height = 250.0, develop_s = 1.0, seconds = 10.0, skin = 0.6;
+  std::string bed_store = "build/beds";
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
+  app.add_option("--theta", theta, "Shields number of the wind")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--height", height, "domain height in D_mean (the thesis: 250)")->check(CLI::Range(30.0, 100000.0));
+  app.add_option("--develop", develop_s, "seconds run before timing, for saltation to develop")->check(CLI::NonNegativeNumber);
+  app.add_option("--seconds", seconds, "wall time to measure for")->check(CLI::PositiveNumber);
+  app.add_option("--skin", skin, "Verlet-list skin in D_mean")->check(CLI::Range(0.01, 1.0));
+  app.add_option("--bed-store", bed_store, "where settled beds are kept");
+  CLI11_PARSE(app, argc, argv);
+  omp_set_num_threads(threads);
+
+  const Material m;
+  SimulationSetup s;
+  s.box = Box{2, 75.0, height, 1.3};
+  s.contact.contact_time = 0.05;
+  s.contact.restitution_bed = s.contact.restitution_midair = 0.7;
+  s.contact.restitution_wall = 0.2;
+  s.contact.wall_tangential_damping = true;
+  s.steps_per_contact = 50;
+  s.gravity = m.reduced_gravity();
+  s.neighbour_skin = skin;
+  Grains bed;
+  try {
+    BedRecipe recipe;
+    recipe.setup = s;
+    recipe.setup.box.height = 250.0;  // the bed does not depend on the air above it: one stored bed
+    recipe.setup.neighbour_skin = 0.6;
+    recipe.grains = 500;
+    recipe.seed = 1;
+    SettleReport report;
+    bed = settled_bed(recipe, bed_store, report);
+  } catch (const std::exception& e) {
+    std::cerr << "bench_saltation: error: " << e.what() << "\n";
+    return 2;
+  }
+  for (auto* v : {&bed.vx, &bed.vy, &bed.vz}) std::fill(v->begin(), v->end(), 0.0);
+
+  Simulation sim(s, std::move(bed));
+  WindSetup w;
+  w.shields = theta;
+  w.bed_height_rule = BedHeightRule::wind_threshold;
+  auto timed = std::make_unique<TimedField>(std::make_unique<WindField>(w, m, s.box));
+  TimedField* field = timed.get();
+  sim.add_field(std::move(timed));
+  sim.set_bed_height(field->wind().bed_height());
+  Random random(1);
+  drop_trigger_grains(sim.grains(), field->wind().bed_height(), Trigger{}, random);
+
+  const double dt_s = sim.dt() * m.time_scale();
+  const auto develop_steps = static_cast<std::uint64_t>(develop_s / dt_s);
+  for (std::uint64_t k = 0; k < develop_steps; ++k) sim.step(), sim.set_bed_height(field->wind().bed_height());
+
+  field->seconds = 0.0;
+  const auto builds_before = sim.neighbours().builds();
+  const auto start = clock_type::now();
+  std::uint64_t steps = 0;
+  double elapsed = 0.0, airborne = 0.0, top = 0.0;
+  std::uint64_t samples = 0;
+  while (elapsed < seconds) {
+    for (int k = 0; k < 500; ++k) sim.step(), sim.set_bed_height(field->wind().bed_height());
+    steps += 500;
+    // Airborne: centre more than 1 D above h0 (sampled every 500 steps, outside the timing's bulk).
+    const Grains& g = sim.grains();
+    const double h0 = field->wind().bed_height();
+    std::size_t up = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) up += g.y[i] > h0 + 1.0, top = std::max(top, g.y[i]);
+    airborne += static_cast<double>(up) / static_cast<double>(g.size()), ++samples;
+    elapsed = std::chrono::duration<double>(clock_type::now() - start).count();
+  }
+  const double n = static_cast<double>(sim.grains().size());
+  std::printf("scene: 2D, %zu grains, %g x %g D, theta %g (u* %.3f m/s), feedback on, damped wall, thesis h0 rule\n",
+              sim.grains().size(), s.box.length, s.box.height, theta, m.shear_velocity_from_shields(theta));
+  std::printf("airborne (centre > h0 + 1 D): %.1f%% of the grains on average; highest grain %.0f D; h0 %.2f D\n",
+              100.0 * airborne / static_cast<double>(samples), top, field->wind().bed_height());
+  std::printf("list builds: %llu in %llu steps (skin %g D)\n",
+              static_cast<unsigned long long>(sim.neighbours().builds() - builds_before),
+              static_cast<unsigned long long>(steps), skin);
+  std::printf("wind (feedback + drag): %.1f%% of the step\n", 100.0 * field->seconds / elapsed);
+  std::printf("ns per particle-step: %.3f\n", 1e9 * elapsed / (n * static_cast<double>(steps)));
+  std::printf("particle-steps/s: %.4g threads: %d\n", n * static_cast<double>(steps) / elapsed, threads);
+  return 0;
+}
