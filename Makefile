@@ -48,12 +48,16 @@ clean:
 # Cases: make <case> [PRESET=ci|paper|thesis]; make <case>-check re-checks results without running.
 PRESET ?= ci
 CASES := jump_metastability_2d
-.PHONY: $(CASES) $(addsuffix -check,$(CASES))
+.PHONY: $(CASES) $(addsuffix -check,$(CASES)) jump_metastability_2d-trade
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
 	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds || status=$$?; \
 	gnuplot -e "dir='$(BUILD)/cases/$@/$(PRESET)'" plots/$@.gp && \
 	echo "figures (PNG, SVG): $(BUILD)/cases/$@/$(PRESET)/*.png *.svg"; exit $${status:-0}
+# The speed-accuracy trade of the 2D case (resumable; the table goes to cases/.../results/trade/).
+jump_metastability_2d-trade: deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target jump_metastability_2d
+	bash cases/jump_metastability_2d/trade.sh $(BUILD)
 $(addsuffix -check,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
 	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \

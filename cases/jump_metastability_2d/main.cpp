@@ -48,12 +48,15 @@ struct Variant {
   // with the packing rule the top grains stick out half into the log-law wind, and the wind
   // alone moves the bed at theta = 0.02, where the thesis needs its trigger (README).
   bool thesis_bed_height = true;
-  double tau_c = 0;        // > 0: instead of the preset's
-  double restitution = 0;  // > 0: e of every grain pair instead of 0.7
+  double tau_c = 0;               // > 0: instead of the preset's
+  double steps_per_contact = 0;   // > 0: instead of the preset's
+  double restitution = 0;         // > 0: e of every grain pair instead of 0.7
+  std::size_t grains = 0;         // > 0: instead of the preset's
+  std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
   bool drag_x_only = false, lift = false, no_trigger = false;
   bool changed() const {
-    return !wall_tangential_damping || !thesis_bed_height || tau_c > 0 || restitution > 0 || drag_x_only || lift ||
-           no_trigger;
+    return !wall_tangential_damping || !thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
+           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger;
   }
 };
 
@@ -66,7 +69,7 @@ SimulationSetup setup_2d(const JumpPreset& p, const Material& m, const Variant& 
   s.contact.restitution_wall = 0.2;                                 // L2729
   if (v.tau_c > 0) s.contact.contact_time = v.tau_c;
   if (v.restitution > 0) s.contact.restitution_bed = s.contact.restitution_midair = v.restitution;
-  s.steps_per_contact = p.steps_per_contact;
+  s.steps_per_contact = v.steps_per_contact > 0 ? v.steps_per_contact : p.steps_per_contact;
   s.gravity = m.reduced_gravity();
   // Speed only: saltating grains move up to 0.1 D per step, and with the bed's 0.1 D skin the pair
   // list was rebuilt every few steps (half the run time). 0.6 D: 1.7x faster at theta = 0.1 (a
@@ -75,16 +78,16 @@ SimulationSetup setup_2d(const JumpPreset& p, const Material& m, const Variant& 
   return s;
 }
 
-Grains bed_2d(const JumpPreset& p, const Material& m, std::size_t grains, const fs::path& store) {
+Grains bed_2d(const JumpPreset& p, const Material& m, const Variant& v, std::size_t grains, const fs::path& store) {
   BedRecipe r;
-  r.setup = setup_2d(p, m);
+  r.setup = setup_2d(p, m, v);
   r.grains = grains;
   r.diameter_sigma_rel = m.diameter_sigma_rel;
   r.seed = 1;
   SettleReport report;
   Grains g = settled_bed(r, store, report);
   std::cerr << "bed: " << g.size() << " grains " << (report.from_store ? "reused" : "settled") << "\n";
-  for (auto* v : {&g.vx, &g.vy, &g.vz}) std::fill(v->begin(), v->end(), 0.0);  // "initially at rest"
+  for (auto* velocity : {&g.vx, &g.vy, &g.vz}) std::fill(velocity->begin(), velocity->end(), 0.0);  // "initially at rest"
   return g;
 }
 
@@ -312,6 +315,10 @@ int main(int argc, char** argv) {
   app.add_flag("--mirror-wall", mirror_wall, "the wall as the mirror image alone: no damping along it (MODEL.md §2)");
   app.add_flag("--packing-bed-height", packing_bed_height, "h0 by MODEL.md's packing rule instead of the thesis' wind rule");
   app.add_option("--tau-c", variant.tau_c, "contact time t_c / sqrt(D/g), instead of the preset's")->check(CLI::Range(0.001, 1.0));
+  app.add_option("--steps-per-contact", variant.steps_per_contact, "n_c = t_c / dt, instead of the preset's")
+      ->check(CLI::Range(5.0, 10000.0));
+  app.add_option("--grains", variant.grains, "grains in the bed, instead of the preset's")->check(CLI::Range(50, 100000));
+  app.add_option("--seed", variant.sweep_seed, "seed of the flux runs (trigger heights), instead of 1");
   app.add_option("--restitution", variant.restitution, "e of every grain pair, instead of 0.7")->check(CLI::Range(0.01, 1.0));
   app.add_flag("--drag-x-only", variant.drag_x_only, "drag on the horizontal relative velocity only (thesis text)");
   app.add_flag("--lift", variant.lift, "shear lift, C_l = 0.425 C_d (eq. 2.39)");
@@ -324,6 +331,7 @@ int main(int argc, char** argv) {
   try {
     JumpPreset p = jump_preset(preset_name);
     if (duration_override > 0) p.duration_s = duration_override, p.transient_s = std::min(p.transient_s, 0.4 * duration_override);
+    if (variant.grains > 0) p.grains = variant.grains;
     if (!only_theta.empty()) {
       p.sweep = p.series = only_theta;
       p.grain_check.clear(), p.bed_height_check.clear(), p.perturbed.clear(), p.settling.clear();
@@ -338,10 +346,10 @@ int main(int argc, char** argv) {
       std::cerr << "jump_metastability_2d, preset " << p.name << ": theta " << p.sweep.front() << " to "
                 << p.sweep.back() << " (u* " << m.shear_velocity_from_shields(p.sweep.front()) << " to "
                 << m.shear_velocity_from_shields(p.sweep.back()) << " m/s)\n";
-      const Grains bed = bed_2d(p, m, p.grains, bed_store);
-      const Grains bed_double = p.grain_check.empty() ? Grains{} : bed_2d(p, m, 2 * p.grains, bed_store);
+      const Grains bed = bed_2d(p, m, variant, p.grains, bed_store);
+      const Grains bed_double = p.grain_check.empty() ? Grains{} : bed_2d(p, m, variant, 2 * p.grains, bed_store);
       std::vector<Task> tasks;
-      for (double th : p.sweep) tasks.push_back({"sweep", th, 1, false, {}});
+      for (double th : p.sweep) tasks.push_back({"sweep", th, variant.sweep_seed, false, {}});
       for (double th : p.grain_check) tasks.push_back({"grains", th, 1, true, {}});
       for (double th : p.bed_height_check) tasks.push_back({"h0_packing", th, 1, false, {}});
       for (double th : p.perturbed) tasks.push_back({"perturbed", th, 2, false, {}}), tasks.push_back({"unperturbed", th, 2, false, {}});

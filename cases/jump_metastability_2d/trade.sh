@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The speed-accuracy trade of jump_metastability_2d (README, "Speed-accuracy trade"): flux runs at
+# theta = 0.05, 0.10, 0.20 with one knob changed at a time from the base setting (tau_c 0.05,
+# n_c 50, 8 s runs, 500 grains, seed 1), each run's cost and saturated flux collected into one table.
+# Resumable: a setting whose results.tsv exists is not run again.
+# Usage: cases/jump_metastability_2d/trade.sh [build-dir] [table]
+set -euo pipefail
+build=${1:-build}
+table=${2:-cases/jump_metastability_2d/results/trade/trade.tsv}
+out=$build/cases/jump_metastability_2d/trade
+case_bin=$build/bin/jump_metastability_2d
+thetas=0.05,0.10,0.20
+# name | knob | value | arguments
+settings=(
+  "base|base|-|--duration 8"
+  "tau_c_0.1|tau_c|0.1|--duration 8 --tau-c 0.1"
+  "tau_c_0.02|tau_c|0.02|--duration 8 --tau-c 0.02"
+  "tau_c_0.01|tau_c|0.01|--duration 8 --tau-c 0.01"
+  "n_c_25|steps_per_contact|25|--duration 8 --steps-per-contact 25"
+  "n_c_100|steps_per_contact|100|--duration 8 --steps-per-contact 100"
+  "duration_4|duration_s|4|--duration 4"
+  "duration_16|duration_s|16|--duration 16"
+  "grains_1000|grains|1000|--duration 8 --grains 1000"
+  "seed_2|seed|2|--duration 8 --seed 2"
+  "seed_3|seed|3|--duration 8 --seed 3"
+)
+for s in "${settings[@]}"; do
+  IFS='|' read -r name knob value args <<<"$s"
+  if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
+  echo "trade: running $name ($args)"
+  # shellcheck disable=SC2086
+  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" --theta $thetas $args >"$out.$name.log" 2>&1 ||
+    { echo "trade: $name failed, see $out.$name.log"; exit 1; }
+done
+mkdir -p "$(dirname "$table")"
+tmp=$table.partial
+{
+  echo "# jump_metastability_2d speed-accuracy trade: one knob changed at a time from the base setting"
+  echo "# (tau_c 0.05, n_c 50, 8 s runs with 1.5 s transient, 500 grains, seed 1); q = saturated q~ (A = L_x W),"
+  echo "# err = its block standard error; cost = particle-steps and run seconds of the three runs (one thread each)."
+  echo "# $(date -u +%Y-%m-%d) $(git rev-parse --short HEAD 2>/dev/null || echo '?') $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+  printf 'name\tknob\tvalue\tparticle_steps\trun_seconds\tq_0.050\terr_0.050\tq_0.100\terr_0.100\tq_0.200\terr_0.200\n'
+  for s in "${settings[@]}"; do
+    IFS='|' read -r name knob value args <<<"$s"
+    awk -v name="$name" -v knob="$knob" -v value="$value" -F'\t' '
+      { v[$1] = $2 }
+      END {
+        printf "%s\t%s\t%s\t%.4g\t%.1f", name, knob, value, v["cost_particle_steps"], v["cost_run_seconds"]
+        n = split("0.050 0.100 0.200", th, " ")
+        for (k = 1; k <= n; ++k) printf "\t%.5g\t%.2g", v["q_theta_" th[k]], v["q_error_theta_" th[k]]
+        printf "\n"
+      }' "$out/$name/results.tsv"
+  done
+} >"$tmp"
+mv "$tmp" "$table"
+echo "trade: table in $table"
+column -t -s $'\t' "$table" | sed -n '5,$p'
