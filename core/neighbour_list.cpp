@@ -101,38 +101,48 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
   // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
   // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once.
   struct Offset { int dx, dy, dz; };
-  std::vector<Offset> stencil;
+  Offset stencil[13];
+  int stencil_size = 0;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dz = (g.nz > 1 ? -1 : 0); dz <= (g.nz > 1 ? 1 : 0); ++dz)
       for (int dx = -1; dx <= 1; ++dx) {
         const bool after = dy > 0 || (dy == 0 && (dz > 0 || (dz == 0 && dx > 0)));
-        if (after) stencil.push_back({dx, dy, dz});
+        if (after) stencil[stencil_size++] = {dx, dy, dz};
       }
 
-  const double Lx = box.length, inv_Lx = box.inv_length();
-  const double Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
+  const double Lx = box.length, Lz = box.width_periodic();
   start.assign(n + 1, 0);
   partners.clear();
-  auto try_pair = [&](std::size_t i, std::size_t j) {
-    const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx);
-    const double dy = y[i] - y[j];
-    const double dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
-    const double reach = radius[i] + radius[j] + skin_;
-    if (dx * dx + dy * dy + dz * dz < reach * reach) partners.push_back(static_cast<std::uint32_t>(j));
+  // Candidates in a neighbour cell across a periodic edge are seen through the image that the
+  // edge implies (shift_x = +-L_x): cells are at least one reach wide and at least three per
+  // period, so that image is the nearest one for any pair within reach.
+  auto try_cell = [&](std::uint32_t i, std::uint32_t j_begin, std::uint32_t j_end, double shift_x, double shift_z) {
+    const double xi = x[i] + shift_x, yi = y[i], zi = z[i] + shift_z, ri = radius[i] + skin_;
+    for (std::uint32_t j = j_begin; j < j_end; ++j) {
+      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], reach = ri + radius[j];
+      if (dx * dx + dy * dy + dz * dz < reach * reach) partners.push_back(j);
+    }
   };
   for (int iy = 0; iy < g.ny; ++iy)
     for (int iz = 0; iz < g.nz; ++iz)
       for (int ix = 0; ix < g.nx; ++ix) {
         const int c = (iy * g.nz + iz) * g.nx + ix;
         for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-          for (std::uint32_t j = i + 1; j < cell_start_[c + 1]; ++j) try_pair(i, j);
-          for (const Offset& o : stencil) {
+          try_cell(i, i + 1, cell_start_[c + 1], 0.0, 0.0);
+          for (int k = 0; k < stencil_size; ++k) {
+            const Offset& o = stencil[k];
             const int jy = iy + o.dy;
             if (jy < 0 || jy >= g.ny) continue;  // no periodicity in y
-            const int jx = (ix + o.dx + g.nx) % g.nx;
-            const int jz = (iz + o.dz + g.nz) % g.nz;
+            int jx = ix + o.dx, jz = iz + o.dz;
+            double shift_x = 0.0, shift_z = 0.0;
+            if (jx < 0) jx += g.nx, shift_x = Lx;
+            else if (jx >= g.nx) jx -= g.nx, shift_x = -Lx;
+            if (g.nz > 1) {
+              if (jz < 0) jz += g.nz, shift_z = Lz;
+              else if (jz >= g.nz) jz -= g.nz, shift_z = -Lz;
+            }
             const int d = (jy * g.nz + jz) * g.nx + jx;
-            for (std::uint32_t j = cell_start_[d]; j < cell_start_[d + 1]; ++j) try_pair(i, j);
+            try_cell(i, cell_start_[d], cell_start_[d + 1], shift_x, shift_z);
           }
           start[i + 1] = static_cast<std::uint32_t>(partners.size());
         }
@@ -144,7 +154,6 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   const std::size_t n = grains.size(), pairs = partners.size();
   const double inv_Lx = box.inv_length(), inv_Lz = box.inv_width_periodic();
   first.resize(pairs), image_x.resize(pairs), image_z.resize(pairs);
-  touch.resize(pairs), reduced_mass.resize(pairs);
   incoming_start.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
@@ -154,8 +163,6 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
       // the nearest until the next build (no grain moves more than skin/2 in between).
       image_x[k] = static_cast<std::int8_t>(-std::nearbyint((x_ref[i] - x_ref[j]) * inv_Lx));
       image_z[k] = static_cast<std::int8_t>(-std::nearbyint((z_ref[i] - z_ref[j]) * inv_Lz));
-      touch[k] = grains.radius[i] + grains.radius[j];
-      reduced_mass[k] = grains.mass[i] * grains.mass[j] / (grains.mass[i] + grains.mass[j]);
       ++incoming_start[j + 1];
     }
   for (std::size_t i = 0; i < n; ++i) incoming_start[i + 1] += incoming_start[i];

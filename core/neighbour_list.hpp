@@ -42,11 +42,9 @@ class NeighbourList {
   std::vector<std::uint32_t> partners;  // size = pairs
 
   // The same pairs as flat arrays for the pair-force kernel (pair k = first[k], partners[k]), with
-  // what stays constant between builds: the periodic image (dx = x_i - x_j + image_x[k] L_x, the
-  // same for z), the contact distance R_i + R_j and the reduced mass m_i m_j / (m_i + m_j).
+  // the periodic image, constant between builds: dx = x_i - x_j + image_x[k] L_x, the same for z.
   std::vector<std::uint32_t> first;
   std::vector<std::int8_t> image_x, image_z;
-  std::vector<double> touch, reduced_mass;
   // The pairs in which grain i is the second grain, as pair indices in ascending order:
   // incoming[incoming_start[i] .. incoming_start[i + 1]). With them each grain sums its pair
   // forces in a fixed order (its own pairs, then these), whatever the number of threads.

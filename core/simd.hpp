@@ -29,12 +29,13 @@ inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
 inline constexpr int width = 1;
 #endif
 
-// One grain's position and velocity, x y z 0 vx vy vz 0, in one cache line.
+// One grain as the pair kernel reads it, x y z R vx vy vz 1/m, in one cache line.
 struct alignas(64) Record {
   double v[8];
 };
-inline Record make_record(double x, double y, double z, double vx, double vy, double vz) {
-  return {{x, y, z, 0.0, vx, vy, vz, 0.0}};
+inline Record make_record(double x, double y, double z, double radius, double vx, double vy, double vz,
+                          double inv_mass) {
+  return {{x, y, z, radius, vx, vy, vz, inv_mass}};
 }
 // One pair force on one grain, fx fy fz 0.
 struct alignas(32) Slot {
@@ -62,13 +63,18 @@ inline void add_slots(const Slot* slots, std::uint32_t own_begin, std::uint32_t 
 }
 
 #if defined(__AVX512F__)
-// For W = 8 pairs (i[l], j[l]): the columns dx, dy, dz, dvx, dvy, dvz of the record differences
-// records[i[l]] - records[j[l]], by an 8 x 8 transpose (the two unused columns are skipped).
+// For W = 8 pairs (i[l], j[l]): from the records of their grains, by an 8 x 8 transpose, the
+// columns dx, dy, dz, dvx, dvy, dvz of the differences records[i[l]] - records[j[l]], and the
+// sums R_i + R_j (touch) and 1/m_i + 1/m_j (inverse_mass_sum) of the two constant lanes.
 inline void record_differences(const Record* records, const std::uint32_t* i, const std::uint32_t* j, Pack& dx,
-                               Pack& dy, Pack& dz, Pack& dvx, Pack& dvy, Pack& dvz) {
+                               Pack& dy, Pack& dz, Pack& dvx, Pack& dvy, Pack& dvz, Pack& touch,
+                               Pack& inverse_mass_sum) {
+  constexpr __mmask8 sum_lanes = 0x88;  // lanes 3 (R) and 7 (1/m) are added, the others subtracted
   __m512d r[8];
-  for (int l = 0; l < 8; ++l)
-    r[l] = _mm512_sub_pd(_mm512_load_pd(records[i[l]].v), _mm512_load_pd(records[j[l]].v));
+  for (int l = 0; l < 8; ++l) {
+    const __m512d a = _mm512_load_pd(records[i[l]].v), b = _mm512_load_pd(records[j[l]].v);
+    r[l] = _mm512_mask_add_pd(_mm512_sub_pd(a, b), sum_lanes, a, b);
+  }
   __m512d t[8];
   for (int l = 0; l < 4; ++l) {
     t[2 * l] = _mm512_unpacklo_pd(r[2 * l], r[2 * l + 1]);
@@ -80,12 +86,15 @@ inline void record_differences(const Record* records, const std::uint32_t* i, co
   const __m512d s0 = _mm512_permutex2var_pd(t[0], lo2, t[2]), s4 = _mm512_permutex2var_pd(t[4], lo2, t[6]);
   const __m512d s1 = _mm512_permutex2var_pd(t[1], lo2, t[3]), s5 = _mm512_permutex2var_pd(t[5], lo2, t[7]);
   const __m512d s2 = _mm512_permutex2var_pd(t[0], hi2, t[2]), s6 = _mm512_permutex2var_pd(t[4], hi2, t[6]);
+  const __m512d s3 = _mm512_permutex2var_pd(t[1], hi2, t[3]), s7 = _mm512_permutex2var_pd(t[5], hi2, t[7]);
   dx = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s0, lo4, s4));
   dvx = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s0, hi4, s4));
   dy = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s1, lo4, s5));
   dvy = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s1, hi4, s5));
   dz = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s2, lo4, s6));
   dvz = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s2, hi4, s6));
+  touch = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s3, lo4, s7));
+  inverse_mass_sum = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s3, hi4, s7));
 }
 
 // For W = 8 pairs: their forces F = (fx, fy, fz)[l] to slots[l], l = 0..7.

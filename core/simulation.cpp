@@ -137,7 +137,7 @@ void Simulation::step() {
     lid_hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
     const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
     max_displacement2 = std::max(max_displacement2, dx * dx + dy * dy + dz * dz);
-    records[i] = simd::make_record(x[i], y[i], z[i], vx[i], vy[i], vz[i]);
+    records[i] = simd::make_record(x[i], y[i], z[i], radius[i], vx[i], vy[i], vz[i], inv_mass[i]);
   }
   lid_hits_ += lid_hits;
   const bool rebuild = list_.needs_rebuild(max_displacement2);

@@ -42,7 +42,9 @@ inline JumpPreset jump_preset(const std::string& name) {
     p.perturbed = {0.008, 0.012}, p.perturbed_duration_s = 4;
     p.settling = {0.012, 0.015}, p.settling_seeds = 3, p.settling_limit_s = 4;
   } else if (name == "paper") {
-    // The figures of ch. 4.1 with errors of a few percent, in about an hour on two cores.
+    // The figures of ch. 4.1 with errors of a few percent. tau_c = 0.02: the flux is within 3% of
+    // the stiff limit there, 12-16% below it at 0.05 (README, "Speed-accuracy trade").
+    p.tau_c = 0.02;
     p.duration_s = 15, p.transient_s = 4;
     p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
     p.series = {0.03, 0.05, 0.07, 0.10};
@@ -52,6 +54,7 @@ inline JumpPreset jump_preset(const std::string& name) {
     p.settling = {0.010, 0.012, 0.014, 0.016}, p.settling_seeds = 10, p.settling_limit_s = 30;
   } else if (name == "thesis") {
     // The thesis' own scale: 60 runs per settling point (fig. 4.7), long flux runs.
+    p.tau_c = 0.02;
     p.duration_s = 40, p.transient_s = 5;
     p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.07, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
     p.series = {0.03, 0.05, 0.07, 0.10};

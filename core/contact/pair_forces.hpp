@@ -32,9 +32,9 @@ struct ContactTally {
 };
 
 // The kernel's working memory: the force on the first grain of each pair, by pair index (fx fy fz 0),
-// and a copy of the grains' positions and velocities packed one grain per 64-byte record
-// (x y z 0 vx vy vz 0), so that the SIMD loop loads a pair's two records with two aligned loads
-// instead of twelve gathers, which are slow on current x86 cores.
+// and a copy of the grains packed one grain per 64-byte record (x y z R vx vy vz 1/m), so that the
+// SIMD loop loads a pair's two records with two aligned loads instead of gathers, which are slow
+// on current x86 cores, and finds the pair's constants R_i + R_j and m_ij there too.
 struct PairForces {
   std::vector<simd::Slot> slots;
   std::vector<simd::Record> records;
@@ -42,11 +42,13 @@ struct PairForces {
 
 // Packs the records of grains [begin, end).
 inline void pack_records(const Grains& g, std::vector<simd::Record>& records, std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) records[i] = simd::make_record(g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i]);
+  for (std::size_t i = begin; i < end; ++i)
+    records[i] = simd::make_record(g.x[i], g.y[i], g.z[i], g.radius[i], g.vx[i], g.vy[i], g.vz[i], g.inv_mass[i]);
 }
 
 // The force on the first grain of one pair (or of a pack of pairs, T = simd::Pack), from the
-// separation d = r_i - r_j, the relative velocity, the heights, R_i + R_j and the reduced mass.
+// separation d = r_i - r_j, the relative velocity, the heights, R_i + R_j and the reduced mass
+// m_ij = 1 / (1/m_i + 1/m_j).
 // Pairs out of contact get zero force and zero overlap.
 template <class T, class ClassRule>
 inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T dvz, T y_i, T y_j, T touch,
@@ -71,25 +73,24 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
   const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
   const std::uint32_t *first = list.first.data(), *second = list.partners.data();
   const std::int8_t *image_x = list.image_x.data(), *image_z = list.image_z.data();
-  const double *touch = list.touch.data(), *reduced_mass = list.reduced_mass.data();
+  const double *radius = g.radius.data(), *inv_mass = g.inv_mass.data();
   simd::Slot* slots = out.slots.data();
   ContactTally tally;
   std::size_t k = begin;
 #if defined(__AVX512F__)
-  using simd::Pack, simd::load, simd::widen;
+  using simd::Pack, simd::widen;
   constexpr std::size_t W = simd::width;
   const simd::Record* records = out.records.data();
   Pack max_overlap{};
   for (; k + W <= end; k += W) {
     const std::uint32_t *i = first + k, *j = second + k;
-    Pack dx, dy, dz, dvx, dvy, dvz;  // r_i - r_j and v_i - v_j of the W pairs
-    simd::record_differences(records, i, j, dx, dy, dz, dvx, dvy, dvz);
+    Pack dx, dy, dz, dvx, dvy, dvz, touch, inverse_mass_sum;  // r_i - r_j, v_i - v_j, R_i + R_j, 1/m_i + 1/m_j
+    simd::record_differences(records, i, j, dx, dy, dz, dvx, dvy, dvz, touch, inverse_mass_sum);
     dx += Lx * widen(image_x + k), dz += Lz * widen(image_z + k);
     Pack y_i{}, y_j{};
     if constexpr (ClassRule::needs_heights) y_i = simd::gather(y, i), y_j = simd::gather(y, j);
     Pack f_x, f_y, f_z, overlap;
-    pair_force(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, load(touch + k), load(reduced_mass + k), f_x, f_y, f_z,
-               overlap);
+    pair_force(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z, overlap);
     simd::store_slots(slots + k, f_x, f_y, f_z);
     max_overlap = simd::max(max_overlap, overlap);
     tally.contacts += simd::count(overlap > 0.0);
@@ -100,7 +101,8 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
     const std::uint32_t i = first[k], j = second[k];
     double overlap, f_x, f_y, f_z;
     pair_force(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k], vx[i] - vx[j],
-               vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], touch[k], reduced_mass[k], f_x, f_y, f_z, overlap);
+               vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], radius[i] + radius[j], 1.0 / (inv_mass[i] + inv_mass[j]), f_x,
+               f_y, f_z, overlap);
     slots[k] = {{f_x, f_y, f_z, 0.0}};
     tally.max_overlap = std::max(tally.max_overlap, overlap);
     tally.contacts += overlap > 0.0;
