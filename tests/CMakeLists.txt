@@ -32,10 +32,13 @@ saltation_test(flux_test unit unit/flux_test.cpp)
 # The case helpers: the reference checker can fail.
 saltation_test(checks_test unit unit/checks_test.cpp)
 target_link_libraries(checks_test PRIVATE saltation_cases)
+saltation_test(run_store_test unit unit/run_store_test.cpp)
+target_link_libraries(run_store_test PRIVATE saltation_cases)
 
 # Reference cases, short presets (label refcheck): the gate is the regression reference of the
 # preset; the thesis targets are reported in check.tsv and the output, loudly when missed.
 add_test(NAME jump_metastability_2d.ci
          COMMAND jump_metastability_2d --preset ci --out ${CMAKE_BINARY_DIR}/cases/jump_metastability_2d/ci
-                 --reference ${CMAKE_SOURCE_DIR}/reference/jump_metastability_2d --bed-store ${CMAKE_BINARY_DIR}/beds)
+                 --reference ${CMAKE_SOURCE_DIR}/reference/jump_metastability_2d --bed-store ${CMAKE_BINARY_DIR}/beds
+                 --fresh)
 set_tests_properties(jump_metastability_2d.ci PROPERTIES LABELS refcheck TIMEOUT 1800)

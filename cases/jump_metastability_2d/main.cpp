@@ -25,6 +25,7 @@
 #include "bed.hpp"
 #include "common/checks.hpp"
 #include "common/fit.hpp"
+#include "common/run_store.hpp"
 #include "common/saltation_run.hpp"
 #include "common/work_queue.hpp"
 #include "io/atomic_file.hpp"
@@ -89,6 +90,23 @@ Grains bed_2d(const JumpPreset& p, const Material& m, const Variant& v, std::siz
   std::cerr << "bed: " << g.size() << " grains " << (report.from_store ? "reused" : "settled") << "\n";
   for (auto* velocity : {&g.vx, &g.vy, &g.vz}) std::fill(velocity->begin(), velocity->end(), 0.0);  // "initially at rest"
   return g;
+}
+
+// The canonical text of everything that sets one run (the key of its stored result).
+std::string run_key(const SaltationRunSetup& s, std::size_t grains) {
+  const ContactClasses& c = s.setup.contact;
+  const WindSetup& w = s.wind;
+  std::ostringstream k;
+  k.precision(17);
+  k << "jump_metastability_2d run v1 build=" << executable_fingerprint() << " grains=" << grains << " theta=" << w.shields << " seed=" << s.seed
+    << " duration=" << s.duration_s << " tau_c=" << c.contact_time << " n_c=" << s.setup.steps_per_contact
+    << " e=" << c.restitution_bed << "/" << c.restitution_midair << " e_w=" << c.restitution_wall
+    << " wall_damping=" << c.wall_tangential_damping << " skin=" << s.setup.neighbour_skin
+    << " h0_rule=" << static_cast<int>(w.bed_height_rule) << " drag_x_only=" << w.drag_x_only << " lift=" << w.lift
+    << " trigger=" << s.trigger.has_value() << " perturbation=" << s.perturbation.has_value()
+    << " stop_when_settled=" << s.stop_when_settled << " profile_from=" << s.profile_from_s
+    << " box=" << s.setup.box.length << "x" << s.setup.box.height;
+  return k.str();
 }
 
 // One run of the case's plan.
@@ -306,6 +324,8 @@ int main(int argc, char** argv) {
   app.add_option("--reference", reference_dir, "directory of targets.tsv and <preset>.tsv");
   app.add_option("--bed-store", bed_store, "where settled beds are kept");
   app.add_option("--workers", workers, "runs at a time (each on one thread)");
+  bool fresh = false;
+  app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in <out>/runs/");
   app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
   app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
   Variant variant;
@@ -355,8 +375,7 @@ int main(int argc, char** argv) {
       for (double th : p.perturbed) tasks.push_back({"perturbed", th, 2, false, {}}), tasks.push_back({"unperturbed", th, 2, false, {}});
       for (double th : p.settling)
         for (std::uint64_t s = 0; s < p.settling_seeds; ++s) tasks.push_back({"settling", th, 100 + s, false, {}});
-      run_all(tasks.size(), workers, [&](std::size_t k) {
-        Task& t = tasks[k];
+      auto setup_of = [&](const Task& t) {
         SaltationRunSetup s;
         s.material = m;
         s.setup = setup_2d(p, m, variant);
@@ -372,7 +391,29 @@ int main(int argc, char** argv) {
         s.stop_when_settled = t.kind == "settling" || t.kind == "unperturbed" ||
                               (t.kind == "sweep" && t.theta < 0.06);
         if (t.kind == "sweep") s.profile_from_s = p.transient_s;
-        t.result = run_saltation(s, t.double_grains ? bed_double : bed);
+        return s;
+      };
+      // Each run is kept in <out>/runs/ under a key of everything that sets it: a preset that was
+      // interrupted resumes where it stopped (--fresh runs everything again).
+      auto stored = [&](const Task& t) {
+        std::ostringstream name;
+        name << t.kind << "_theta" << theta_tag(t.theta) << "_seed" << t.seed << (t.double_grains ? "_x2" : "") << ".tsv";
+        return out / "runs" / name.str();
+      };
+      auto key_of = [&](const Task& t) { return run_key(setup_of(t), (t.double_grains ? bed_double : bed).size()); };
+      std::vector<std::size_t> pending;
+      for (std::size_t k = 0; k < tasks.size(); ++k) {
+        const auto kept = fresh ? std::nullopt : load_run(stored(tasks[k]), key_of(tasks[k]));
+        if (kept) tasks[k].result = *kept;
+        else pending.push_back(k);
+      }
+      if (pending.size() < tasks.size())
+        std::cerr << "reusing " << tasks.size() - pending.size() << " of " << tasks.size() << " runs kept in "
+                  << (out / "runs").string() << " (--fresh to run them again)\n";
+      run_all(pending.size(), workers, [&](std::size_t q) {
+        Task& t = tasks[pending[q]];
+        t.result = run_saltation(setup_of(t), t.double_grains ? bed_double : bed);
+        save_run(stored(t), key_of(t), t.result);
       }, "jump_metastability_2d/" + p.name);
       double particle_steps = 0, wall = 0, overlap = 0, lid = 0;
       for (const Task& t : tasks) {
