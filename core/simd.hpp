@@ -123,10 +123,8 @@ inline Pack load(const double* p) {
 }
 inline Pack select(Mask m, Pack a, Pack b) { return m ? a : b; }
 inline Pack max(Pack a, Pack b) { return a > b ? a : b; }
-inline int count(Mask m) {  // lanes set
-  int n = 0;
-  for (int l = 0; l < width; ++l) n += m[l] != 0;
-  return n;
+inline int count(Mask m) {  // lanes set: one mask extraction and a popcount, not a loop over lanes
+  return __builtin_popcount(_mm512_test_epi64_mask(reinterpret_cast<__m512i>(m), reinterpret_cast<__m512i>(m)));
 }
 inline double max_lane(Pack v) {
   double m = v[0];
