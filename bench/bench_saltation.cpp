@@ -1,24 +1,26 @@
 // bench_saltation: speed of a saltating scene (issue #4), in particle-steps per second, and the
 // share of a step that the wind (feedback and drag) takes.
 //
-// Scene: the thesis' 2D setting of ch. 4.1 (jump_metastability_2d): 500 grains on a bed 75 D long,
-// e = 0.7, e_w = 0.2, tau_c = 0.05, dt = t_c/50, the wind at theta with Ungar-Haff feedback (4
-// sweeps a step), the damped wall and the thesis' h0 rule, five trigger grains. The scene first
-// runs `--develop` seconds so that saltation is under way, then is timed. `--height` sets the
-// domain height: the same scene 250 D and 1000 D tall shows what the empty air costs.
+// The scene is a scene file (default scenes/saltation_2d.toml: the thesis' 2D setting of ch. 4.1
+// with the choices of jump_metastability_2d, at theta = 0.1), plus the case's trigger of five
+// dropped grains. It first runs `--develop` seconds so that saltation is under way, then is timed.
+// `--height` raises the domain after the bed is made: the same scene 250 D and 1000 D tall shows
+// what the empty air costs.
 //
 // The last line is always `particle-steps/s: <number> threads: <n>`.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
-#include "bed.hpp"
 #include "bed_excitation.hpp"
+#include "io/scene.hpp"
 #include "random.hpp"
+#include "run/scene_run.hpp"
 #include "simulation.hpp"
 #include "units.hpp"
 #include "wind/wind_field.hpp"
@@ -53,53 +55,42 @@ class TimedField : public ForceField {
 int main(int argc, char** argv) {
   CLI::App app{"bench_saltation: particle-steps per second of a saltating 2D scene, and the wind's share"};
   int threads = 1;
-  double theta = 0.1, height = 250.0, develop_s = 1.0, seconds = 10.0, skin = 0.6;
-  std::string bed_store = "build/beds";
+  std::string scene_file = "scenes/saltation_2d.toml";
+  double theta = NAN, height = NAN, skin = NAN, develop_s = 1.0, seconds = 10.0;
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
-  app.add_option("--theta", theta, "Shields number of the wind")->check(CLI::Range(0.005, 1.0));
-  app.add_option("--height", height, "domain height in D_mean (the thesis: 250)")->check(CLI::Range(30.0, 100000.0));
+  app.add_option("--scene", scene_file, "the scene (a [wind] section is required)");
+  app.add_option("--theta", theta, "Shields number of the wind, instead of the scene's")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--height", height, "domain height in D_mean, instead of the scene's")->check(CLI::Range(30.0, 100000.0));
+  app.add_option("--skin", skin, "Verlet-list skin in D_mean, instead of the scene's")->check(CLI::Range(0.01, 1.0));
   app.add_option("--develop", develop_s, "seconds run before timing, for saltation to develop")->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "wall time to measure for")->check(CLI::PositiveNumber);
-  app.add_option("--skin", skin, "Verlet-list skin in D_mean")->check(CLI::Range(0.01, 1.0));
-  app.add_option("--bed-store", bed_store, "where settled beds are kept");
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
 
-  const Material m;
-  SimulationSetup s;
-  s.box = Box{2, 75.0, height, 1.3};
-  s.contact.contact_time = 0.05;
-  s.contact.restitution_bed = s.contact.restitution_midair = 0.7;
-  s.contact.restitution_wall = 0.2;
-  s.contact.wall_tangential_damping = true;
-  s.steps_per_contact = 50;
-  s.gravity = m.reduced_gravity();
-  s.neighbour_skin = skin;
+  Scene scene;
   Grains bed;
   try {
-    BedRecipe recipe;
-    recipe.setup = s;
-    recipe.setup.box.height = 250.0;  // the bed does not depend on the air above it: one stored bed
-    recipe.setup.neighbour_skin = 0.6;
-    recipe.grains = 500;
-    recipe.seed = 1;
-    SettleReport report;
-    bed = settled_bed(recipe, bed_store, report);
+    scene = read_scene_file(scene_file);
+    if (!scene.wind_on) throw std::invalid_argument(scene_file + " has no [wind] section: nothing saltates");
+    scene.progress = false;
+    bed = initial_grains(scene, std::cerr);  // settled (or reused) for the scene as written
   } catch (const std::exception& e) {
     std::cerr << "bench_saltation: error: " << e.what() << "\n";
     return 2;
   }
-  for (auto* v : {&bed.vx, &bed.vy, &bed.vz}) std::fill(v->begin(), v->end(), 0.0);
+  // The bed does not depend on the air above it or on the skin: those change only the run.
+  if (!std::isnan(height)) scene.setup.box.height = height;
+  if (!std::isnan(skin)) scene.setup.neighbour_skin = skin;
+  if (!std::isnan(theta)) scene.wind.shields = theta, scene.wind.shear_velocity_m_s = NAN;
+  const Material& m = scene.material;
+  const SimulationSetup& s = scene.setup;
 
   Simulation sim(s, std::move(bed));
-  WindSetup w;
-  w.shields = theta;
-  w.bed_height_rule = BedHeightRule::wind_threshold;
-  auto timed = std::make_unique<TimedField>(std::make_unique<WindField>(w, m, s.box));
+  auto timed = std::make_unique<TimedField>(std::make_unique<WindField>(scene.wind, m, s.box));
   TimedField* field = timed.get();
   sim.add_field(std::move(timed));
   sim.set_bed_height(field->wind().bed_height());
-  Random random(1);
+  Random random(scene.seed);
   drop_trigger_grains(sim.grains(), field->wind().bed_height(), Trigger{}, random);
 
   const double dt_s = sim.dt() * m.time_scale();
@@ -124,13 +115,14 @@ int main(int argc, char** argv) {
     elapsed = std::chrono::duration<double>(clock_type::now() - start).count();
   }
   const double n = static_cast<double>(sim.grains().size());
-  std::printf("scene: 2D, %zu grains, %g x %g D, theta %g (u* %.3f m/s), feedback on, damped wall, thesis h0 rule\n",
-              sim.grains().size(), s.box.length, s.box.height, theta, m.shear_velocity_from_shields(theta));
+  std::printf("scene: %s, %dD, %zu grains, %g x %g D, theta %.3g (u* %.3f m/s), five trigger grains\n",
+              scene_file.c_str(), s.box.dimension, sim.grains().size(), s.box.length, s.box.height,
+              field->wind().shields(), field->wind().shear_velocity_m_s());
   std::printf("airborne (centre > h0 + 1 D): %.1f%% of the grains on average; highest grain %.0f D; h0 %.2f D\n",
               100.0 * airborne / static_cast<double>(samples), top, field->wind().bed_height());
   std::printf("list builds: %llu in %llu steps (skin %g D)\n",
               static_cast<unsigned long long>(sim.neighbours().builds() - builds_before),
-              static_cast<unsigned long long>(steps), skin);
+              static_cast<unsigned long long>(steps), s.neighbour_skin);
   std::printf("wind (feedback + drag): %.1f%% of the step\n", 100.0 * field->seconds / elapsed);
   std::printf("ns per particle-step: %.3f\n", 1e9 * elapsed / (n * static_cast<double>(steps)));
   std::printf("particle-steps/s: %.4g threads: %d\n", n * static_cast<double>(steps) / elapsed, threads);

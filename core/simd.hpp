@@ -116,11 +116,6 @@ inline void store_slots(Slot* slots, Pack fx, Pack fy, Pack fz) {
 #endif
 
 #if defined(__AVX512F__)
-inline Pack load(const double* p) {
-  Pack v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
 inline Pack select(Mask m, Pack a, Pack b) { return m ? a : b; }
 inline Pack max(Pack a, Pack b) { return a > b ? a : b; }
 inline int count(Mask m) {  // lanes set: one mask extraction and a popcount, not a loop over lanes

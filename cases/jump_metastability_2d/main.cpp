@@ -49,10 +49,10 @@ struct Variant {
   // with the packing rule the top grains stick out half into the log-law wind, and the wind
   // alone moves the bed at theta = 0.02, where the thesis needs its trigger (README).
   bool thesis_bed_height = true;
-  double tau_c = 0;               // > 0: instead of the preset's
-  double steps_per_contact = 0;   // > 0: instead of the preset's
+  double tau_c = 0;               // > 0: instead of the preset's (applied to the preset)
+  double steps_per_contact = 0;   // > 0: instead of the preset's (applied to the preset)
   double restitution = 0;         // > 0: e of every grain pair instead of 0.7
-  std::size_t grains = 0;         // > 0: instead of the preset's
+  std::size_t grains = 0;         // > 0: instead of the preset's (applied to the preset)
   std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
   bool drag_x_only = false, lift = false, no_trigger = false;
   bool changed() const {
@@ -68,9 +68,8 @@ SimulationSetup setup_2d(const JumpPreset& p, const Material& m, const Variant& 
   s.contact.contact_time = p.tau_c;
   s.contact.restitution_bed = s.contact.restitution_midair = 0.7;  // e not stated: the 2D baseline (MODEL.md §6)
   s.contact.restitution_wall = 0.2;                                 // L2729
-  if (v.tau_c > 0) s.contact.contact_time = v.tau_c;
   if (v.restitution > 0) s.contact.restitution_bed = s.contact.restitution_midair = v.restitution;
-  s.steps_per_contact = v.steps_per_contact > 0 ? v.steps_per_contact : p.steps_per_contact;
+  s.steps_per_contact = p.steps_per_contact;
   s.gravity = m.reduced_gravity();
   // Speed only: saltating grains move up to 0.1 D per step, and with the bed's 0.1 D skin the pair
   // list was rebuilt every few steps (half the run time). 0.6 D: 1.7x faster at theta = 0.1 (a
@@ -351,7 +350,11 @@ int main(int argc, char** argv) {
   try {
     JumpPreset p = jump_preset(preset_name);
     if (duration_override > 0) p.duration_s = duration_override, p.transient_s = std::min(p.transient_s, 0.4 * duration_override);
+    // Overrides of the preset's sizes replace them in the preset itself, so that everything
+    // downstream (setups, beds, run keys) reads one place.
     if (variant.grains > 0) p.grains = variant.grains;
+    if (variant.tau_c > 0) p.tau_c = variant.tau_c;
+    if (variant.steps_per_contact > 0) p.steps_per_contact = variant.steps_per_contact;
     if (!only_theta.empty()) {
       p.sweep = p.series = only_theta;
       p.grain_check.clear(), p.bed_height_check.clear(), p.perturbed.clear(), p.settling.clear();
