@@ -120,17 +120,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(steps));
   // CPU time per particle-step (summed over threads): tells a busy machine from a slow step.
   if (fixed_steps) {
-    // FNV-1a over the positions and velocities in id order: equal checksums, equal states.
-    const Grains& g = sim.grains();
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::uint32_t i : g.order_by_id())
-      for (double v : {g.x[i], g.y[i], g.z[i], g.vx[i], g.vy[i], g.vz[i]}) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &v, sizeof bits);
-        h = (h ^ bits) * 1099511628211ull;
-      }
     std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
-                static_cast<unsigned long long>(h));
+                static_cast<unsigned long long>(sim.grains().state_checksum()));
   }
   std::printf("ns per particle-step: %.3f wall, %.3f cpu (cpu/wall = %.2f)\n", 1e9 / rate,
               1e9 * cpu / (n * static_cast<double>(steps)), cpu / elapsed);

@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--skin", skin, "Verlet-list skin in D_mean, instead of the scene's")->check(CLI::Range(0.01, 1.0));
   app.add_option("--develop", develop_s, "seconds run before timing, for saltation to develop")->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "wall time to measure for")->check(CLI::PositiveNumber);
+  std::uint64_t fixed_steps = 0;
+  app.add_option("--steps", fixed_steps, "run exactly this many timed steps (a multiple of 500), then print a state checksum")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   omp_set_num_threads(threads);
 
@@ -103,7 +106,7 @@ int main(int argc, char** argv) {
   std::uint64_t steps = 0;
   double elapsed = 0.0, airborne = 0.0, top = 0.0;
   std::uint64_t samples = 0;
-  while (elapsed < seconds) {
+  while (fixed_steps ? steps < fixed_steps : elapsed < seconds) {
     for (int k = 0; k < 500; ++k) sim.step(), sim.set_bed_height(field->wind().bed_height());
     steps += 500;
     // Airborne: centre more than 1 D above h0 (sampled every 500 steps, outside the timing's bulk).
@@ -124,6 +127,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(sim.neighbours().builds() - builds_before),
               static_cast<unsigned long long>(steps), s.neighbour_skin);
   std::printf("wind (feedback + drag): %.1f%% of the step\n", 100.0 * field->seconds / elapsed);
+  if (fixed_steps)
+    std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
+                static_cast<unsigned long long>(sim.grains().state_checksum()));
   std::printf("ns per particle-step: %.3f\n", 1e9 * elapsed / (n * static_cast<double>(steps)));
   std::printf("particle-steps/s: %.4g threads: %d\n", n * static_cast<double>(steps) / elapsed, threads);
   return 0;

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fnv1a.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/hdf5.hpp"
@@ -113,10 +114,10 @@ Grains settle_bed(const BedRecipe& r, SettleReport& report, const std::function<
 
 namespace {
 std::string hash_name(const std::string& key, int dimension) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
-  for (unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  Fnv1a h;
+  h.add(key);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "bed-%dd-%016llx.h5", dimension, static_cast<unsigned long long>(h));
+  std::snprintf(buf, sizeof buf, "bed-%dd-%016llx.h5", dimension, static_cast<unsigned long long>(h.value()));
   return buf;
 }
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <numeric>
 
+#include "fnv1a.hpp"
 #include "units.hpp"
 
 namespace saltation {
@@ -49,6 +50,13 @@ double Grains::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < size(); ++i) e += mass[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
   return 0.5 * e;
+}
+
+std::uint64_t Grains::state_checksum() const {
+  Fnv1a h;
+  for (std::uint32_t i : order_by_id())
+    for (double v : {x[i], y[i], z[i], vx[i], vy[i], vz[i]}) h.add(v);
+  return h.value();
 }
 
 double Grains::total_mass() const { return std::accumulate(mass.begin(), mass.end(), 0.0); }

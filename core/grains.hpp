@@ -33,6 +33,9 @@ struct Grains {
 
   double kinetic_energy() const;  // sum of m v^2 / 2
   double total_mass() const;
+  // FNV-1a over the positions and velocities in id order: equal checksums, bit-equal states
+  // (whatever the memory order the pair list chose).
+  std::uint64_t state_checksum() const;
 };
 
 }  // namespace saltation

@@ -57,28 +57,63 @@ void Simulation::add_field(std::unique_ptr<ForceField> field) {
 }
 
 namespace {
-// v += (dt/2) F / m. Takes the arrays afresh: a rebuild of the pair list reorders (reallocates) them.
-void half_kick(Grains& g, double half_dt) {
-  const std::size_t n = g.size();
+// The loops over grains are functions of a block [begin, end) that take the arrays as their own
+// locals: the compiler then knows that a store to v cannot move the arrays, and vectorises with
+// plain loads (through a lambda's captures it reloaded them, with gathers, 4x slower).
+
+// v += (dt/2) F / m for grains [begin, end).
+void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
   double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
   const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
-#pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp simd
+  for (std::size_t i = begin; i < end; ++i) {
     const double k = half_dt * inv_mass[i];
     vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
   }
 }
+
+struct DriftTally {
+  double max_displacement2 = 0.0;  // largest squared displacement since the pair list was built
+  std::uint64_t lid_hits = 0;
+
+  static DriftTally combine(const DriftTally& a, const DriftTally& b) {
+    return {std::max(a.max_displacement2, b.max_displacement2), a.lid_hits + b.lid_hits};
+  }
+};
+
+// Half kick and drift of grains [begin, end), with what must see the new positions in the same
+// pass: the lid, the displacement since the pair list was built, and the kernel's packed records.
+DriftTally kick_and_drift(Grains& g, const NeighbourList& list, simd::Record* records, double dt, double lid,
+                          std::size_t begin, std::size_t end) {
+  const double half = 0.5 * dt;
+  double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
+  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
+  const double *radius = g.radius.data();
+  const double *x_ref = list.x_ref.data(), *y_ref = list.y_ref.data(), *z_ref = list.z_ref.data();
+  double moved2 = 0.0;
+  std::uint64_t hits = 0;
+#pragma omp simd reduction(max : moved2) reduction(+ : hits)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double k = half * inv_mass[i];
+    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
+    x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+    hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
+    const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
+    moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+    records[i] = simd::make_record(x[i], y[i], z[i], radius[i], vx[i], vy[i], vz[i], inv_mass[i]);
+  }
+  return {moved2, hits};
+}
+
+double larger(double a, double b) { return std::max(a, b); }
 }  // namespace
 
 void Simulation::compute_forces(bool records_packed, double then_kick) {
   Grains& g = grains_;
   if (!records_packed) {
     pair_forces_.records.resize(g.size());
-#pragma omp parallel
-    {
-      const auto [begin, end] = thread_share(g.size());
-      pack_records(g, pair_forces_.records, begin, end);
-    }
+    for_blocks(g.size(), 1, [&](std::size_t begin, std::size_t end) { pack_records(g, pair_forces_.records, begin, end); });
   }
   const ContactTally pairs = setup_.contact.uniform()
                                  ? compute_pair_forces(g, list_, setup_.box, UniformContact{bed_law_}, pair_forces_)
@@ -94,21 +129,27 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   const double kick_here = fields_.empty() ? then_kick : 0.0;
   // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
   const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall : SpringDashpot{};
-  double wall_depth = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : wall_depth)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double depth = g.radius[i] - g.y[i];
-    const double drag = bottom_wall_drag(wall_tangent, g.mass[i], depth);
-    double fx = drag * g.vx[i], fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i],
-           fz = drag * g.vz[i];
-    gather_pair_force(list_, pair_forces_, i, fx, fy, fz);
-    g.fx[i] = fx, g.fy[i] = fy, g.fz[i] = fz;
-    const double k = kick_here * g.inv_mass[i];
-    g.vx[i] += k * fx, g.vy[i] += k * fy, g.vz[i] += k * fz;
-    wall_depth = std::max(wall_depth, depth);
-  }
+  const double wall_depth = for_blocks(
+      n, 1,
+      [&](std::size_t begin, std::size_t end) {
+        double deepest = 0.0;
+        for (std::size_t i = begin; i < end; ++i) {
+          const double depth = g.radius[i] - g.y[i];
+          const double drag = bottom_wall_drag(wall_tangent, g.mass[i], depth);
+          double fx = drag * g.vx[i], fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i],
+                 fz = drag * g.vz[i];
+          gather_pair_force(list_, pair_forces_, i, fx, fy, fz);
+          g.fx[i] = fx, g.fy[i] = fy, g.fz[i] = fz;
+          const double k = kick_here * g.inv_mass[i];
+          g.vx[i] += k * fx, g.vy[i] += k * fy, g.vz[i] += k * fz;
+          deepest = std::max(deepest, depth);
+        }
+        return deepest;
+      },
+      larger);
   for (auto& field : fields_) field->add_forces(g, setup_.box, time_);
-  if (!fields_.empty() && then_kick > 0.0) half_kick(g, then_kick);
+  if (!fields_.empty() && then_kick > 0.0)
+    for_blocks(n, simd::width, [&](std::size_t begin, std::size_t end) { half_kick(g, then_kick, begin, end); });
   tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
   tally_.contacts = pairs.contacts;
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
@@ -117,33 +158,18 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
 
 void Simulation::step() {
   Grains& g = grains_;
-  const std::size_t n = g.size();
-  const double h = dt_, half = 0.5 * dt_, lid = setup_.box.height;
-  double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
-  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
-  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
-  const double *radius = g.radius.data();
-  const double *x_ref = list_.x_ref.data(), *y_ref = list_.y_ref.data(), *z_ref = list_.z_ref.data();
   simd::Record* records = pair_forces_.records.data();
-  // Half kick and drift, with what must see the new positions in the same pass: the lid, the
-  // largest displacement since the pair list was built, and the kernel's packed records.
-  double max_displacement2 = 0.0;
-  std::uint64_t lid_hits = 0;
-#pragma omp parallel for simd schedule(static) reduction(max : max_displacement2) reduction(+ : lid_hits)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double k = half * inv_mass[i];
-    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
-    x[i] += h * vx[i], y[i] += h * vy[i], z[i] += h * vz[i];
-    lid_hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
-    const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
-    max_displacement2 = std::max(max_displacement2, dx * dx + dy * dy + dz * dz);
-    records[i] = simd::make_record(x[i], y[i], z[i], radius[i], vx[i], vy[i], vz[i], inv_mass[i]);
-  }
+  const auto [max_displacement2, lid_hits] = for_blocks(
+      g.size(), simd::width,
+      [&](std::size_t begin, std::size_t end) {
+        return kick_and_drift(g, list_, records, dt_, setup_.box.height, begin, end);
+      },
+      DriftTally::combine);
   lid_hits_ += lid_hits;
   const bool rebuild = list_.needs_rebuild(max_displacement2);
   if (rebuild) list_.build(g, setup_.box);  // reorders the grains: the pointers above are stale now
-  time_ = static_cast<double>(steps_ + 1) * h;  // no accumulated round-off in t
-  compute_forces(/*records_packed=*/!rebuild, /*then_kick=*/half);
+  time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
+  compute_forces(/*records_packed=*/!rebuild, /*then_kick=*/0.5 * dt_);
   ++steps_;
 }
 

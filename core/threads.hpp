@@ -1,13 +1,20 @@
 // Sharing work among OpenMP threads so that results never depend on the thread count: every
 // parallel loop in the core writes per-grain or per-pair results only, and each thread takes a
 // contiguous block of indices (a cache-friendly split; the order of any sum is fixed elsewhere).
+//
+// The loops go through `for_blocks`, which calls the loop body directly, with no OpenMP region,
+// when the run has one thread. libgomp ends every region, even one of a single thread, with a
+// futex wake-up system call; in this project's VM a system call costs about a microsecond, and a
+// step of a 500-grain scene has five regions in about 30 microseconds.
 #pragma once
 
 #include <omp.h>
 
 #include <algorithm>
 #include <cstddef>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace saltation {
 
@@ -20,6 +27,38 @@ inline std::pair<std::size_t, std::size_t> thread_share(std::size_t n, std::size
   const std::size_t blocks = (n + align - 1) / align;
   const std::size_t begin = blocks * t / threads * align, end = blocks * (t + 1) / threads * align;
   return {std::min(begin, n), std::min(end, n)};
+}
+
+// Runs body(begin, end) on every thread's block of the n items (thread_share(n, align)), or on
+// [0, n) directly when there is one thread or fewer than `min_parallel` items. A body that returns
+// a value (a tally) has the blocks' values folded with combine(a, b) in thread order, starting
+// from the first block's, so that the fold is the same on every run with that thread count; the
+// tallies folded here (maxima, counts) do not depend on the thread count at all.
+template <class Body, class Combine = std::nullptr_t>
+auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = nullptr, std::size_t min_parallel = 0) {
+  using Tally = decltype(body(std::size_t{0}, std::size_t{0}));
+  const int threads = omp_get_max_threads();
+  if (threads == 1 || n < min_parallel) return body(std::size_t{0}, n);
+  if constexpr (std::is_void_v<Tally>) {
+#pragma omp parallel num_threads(threads)
+    {
+      const auto [begin, end] = thread_share(n, align);
+      body(begin, end);
+    }
+  } else {
+    std::vector<Tally> tallies(static_cast<std::size_t>(threads));
+    int team = threads;
+#pragma omp parallel num_threads(threads)
+    {
+      const auto [begin, end] = thread_share(n, align);
+      tallies[static_cast<std::size_t>(omp_get_thread_num())] = body(begin, end);
+#pragma omp single nowait
+      team = omp_get_num_threads();
+    }
+    Tally total = tallies[0];
+    for (int t = 1; t < team; ++t) total = combine(total, tallies[static_cast<std::size_t>(t)]);
+    return total;
+  }
 }
 
 }  // namespace saltation

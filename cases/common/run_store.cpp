@@ -8,6 +8,7 @@
 #include <vector>
 #include <cstdlib>
 
+#include "fnv1a.hpp"
 #include "io/atomic_file.hpp"
 
 namespace saltation::cases {
@@ -23,13 +24,11 @@ constexpr const char* format_line = "# saltation run v1";
 std::string executable_fingerprint() {
   static const std::string fingerprint = [] {
     std::ifstream exe("/proc/self/exe", std::ios::binary);
-    std::uint64_t h = 1469598103934665603ull;
+    Fnv1a h;
     char buffer[1 << 16];
-    while (exe.read(buffer, sizeof buffer) || exe.gcount() > 0) {
-      for (std::streamsize k = 0; k < exe.gcount(); ++k) h = (h ^ static_cast<unsigned char>(buffer[k])) * 1099511628211ull;
-    }
+    while (exe.read(buffer, sizeof buffer) || exe.gcount() > 0) h.add(buffer, static_cast<std::size_t>(exe.gcount()));
     std::ostringstream s;
-    s << std::hex << std::setw(16) << std::setfill('0') << h;
+    s << std::hex << std::setw(16) << std::setfill('0') << h.value();
     return s.str();
   }();
   return fingerprint;

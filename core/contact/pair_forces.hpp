@@ -29,6 +29,10 @@ namespace saltation {
 struct ContactTally {
   double max_overlap = 0.0;  // largest xi seen, in D_mean
   std::size_t contacts = 0;  // pairs in contact this step
+
+  static ContactTally combine(const ContactTally& a, const ContactTally& b) {
+    return {std::max(a.max_overlap, b.max_overlap), a.contacts + b.contacts};
+  }
 };
 
 // The kernel's working memory: the force on the first grain of each pair, by pair index (fx fy fz 0),
@@ -116,15 +120,10 @@ ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, con
                                  PairForces& out) {
   const std::size_t pairs = list.pair_count();
   out.slots.resize(pairs);
-  double max_overlap = 0.0;
-  std::size_t contacts = 0;
-#pragma omp parallel reduction(max : max_overlap) reduction(+ : contacts)
-  {
-    const auto [begin, end] = thread_share(pairs, simd::width);
-    const ContactTally t = compute_pair_force_range(g, list, box, rule, out, begin, end);
-    max_overlap = std::max(max_overlap, t.max_overlap), contacts += t.contacts;
-  }
-  return {max_overlap, contacts};
+  return for_blocks(
+      pairs, simd::width,
+      [&](std::size_t begin, std::size_t end) { return compute_pair_force_range(g, list, box, rule, out, begin, end); },
+      ContactTally::combine);
 }
 
 // Adds grain i's pair forces to (fx, fy, fz): + its own pairs, - the pairs it is second in.

@@ -2,6 +2,8 @@
 
 #include <toml++/toml.h>
 
+#include "../fnv1a.hpp"
+
 #include <fstream>
 #include <functional>
 #include <map>
@@ -194,9 +196,9 @@ void read_grain_list(Scene& s, const toml::node& node, const std::string& source
 }  // namespace
 
 std::string Scene::fingerprint() const {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a of the scene text
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  return std::to_string(h);
+  Fnv1a h;  // of the scene text
+  h.add(text);
+  return std::to_string(h.value());
 }
 
 BedRecipe Scene::bed_recipe() const {

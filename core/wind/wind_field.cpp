@@ -58,31 +58,35 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
   partial_drag_.assign(4 * filled_.size(), 0.0), partial_filled_.assign(4 * filled_.size(), 0.0);
 }
 
-// Drag (and lift) on every grain from the current profile; sink(i, fx, fy, fz) receives it.
-// Each thread takes a block aligned to the SIMD width, so that a grain's force is computed the
-// same way whatever the thread count (threads.hpp).
+// Drag (and lift) on grains [begin, end) from the current profile; sink(i, fx, fy, fz) receives
+// it. The arrays are this function's locals, so that the loop vectorises with plain loads
+// (simulation.cpp says why).
 template <bool Lift, bool Log, class Sink>
-void WindField::for_each_drag(const Grains& g, Sink sink) const {
+void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const {
   const WindProfile& p = profile_;
   const DragLaw law = drag_;
   const double transverse = setup_.drag_x_only ? 0.0 : 1.0, ratio = setup_.lift_ratio;
   const double *y = g.y.data(), *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data(), *radius = g.radius.data();
-  const std::size_t n = g.size();
-  // Below ~2000 grains the loop (a few ns per grain) is shorter than a fork and join of threads.
-#pragma omp parallel if (n >= 2000)
-  {
-    const auto [begin, end] = thread_share(n, 8);
 #pragma omp simd
-    for (std::size_t i = begin; i < end; ++i) {
-      const double sx = vx[i] - p.at<Log>(y[i]), sy = vy[i], sz = vz[i];  // v_r = v - u x^
-      const double speed2 = sx * sx + sy * sy + sz * sz;
-      const double diameter = 2.0 * radius[i];
-      const double k = law.factor(diameter, speed2);  // F_d = -k v_r (eq. 2.36)
-      double fy = -transverse * k * sy;
-      if constexpr (Lift) fy += DragLaw::lift(ratio, diameter, k, sx, speed2, p.shear_at<Log>(y[i]));
-      sink(i, -k * sx, fy, -transverse * k * sz);
-    }
+  for (std::size_t i = begin; i < end; ++i) {
+    const double sx = vx[i] - p.at<Log>(y[i]), sy = vy[i], sz = vz[i];  // v_r = v - u x^
+    const double speed2 = sx * sx + sy * sy + sz * sz;
+    const double diameter = 2.0 * radius[i];
+    const double k = law.factor(diameter, speed2);  // F_d = -k v_r (eq. 2.36)
+    double fy = -transverse * k * sy;
+    if constexpr (Lift) fy += DragLaw::lift(ratio, diameter, k, sx, speed2, p.shear_at<Log>(y[i]));
+    sink(i, -k * sx, fy, -transverse * k * sz);
   }
+}
+
+// Every grain, each thread taking a block aligned to the SIMD width, so that a grain's force is
+// computed the same way whatever the thread count (threads.hpp). Below ~2000 grains the loop (a
+// few ns per grain) is shorter than a fork and join of threads.
+template <bool Lift, bool Log, class Sink>
+void WindField::for_each_drag(const Grains& g, Sink sink) const {
+  for_blocks(
+      g.size(), 8, [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log>(g, sink, begin, end); }, nullptr,
+      /*min_parallel=*/2000);
 }
 
 template <class Sink>

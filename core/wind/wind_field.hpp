@@ -84,6 +84,8 @@ class WindField : public ForceField {
 
  private:
   template <bool Lift, bool Log, class Sink>
+  void drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const;
+  template <bool Lift, bool Log, class Sink>
   void for_each_drag(const Grains& g, Sink sink) const;
   template <class Sink>
   void dispatch_drag(const Grains& g, Sink sink) const;

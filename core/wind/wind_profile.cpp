@@ -52,28 +52,48 @@ double WindProfile::relax(double h0, double area, double keep) {
   if (u_star_ == 0.0) return 0.0;  // still air: the profile is zero and stays so
   update_ell();
   // tau_g at the nodes: the drag of the cells at and above each node, per bed area (eq. 2.34).
+  // Above the highest cell holding drag (top_) it is zero: only the nodes that held stress at the
+  // last update are cleared there, so that the empty height of a tall domain costs nothing.
   const std::size_t n = u_.size();
   const double inv_area = 1.0 / area;
+  const std::size_t stressed = std::min(top_, n - 2);  // nodes above it carry no stress
+  std::fill(tau_.begin() + static_cast<std::ptrdiff_t>(stressed) + 1,
+            tau_.begin() + static_cast<std::ptrdiff_t>(std::max(stressed, stressed_top_)) + 1, 0.0);
   double above = 0.0;
-  for (std::size_t j = n; j-- > 0;) {
-    if (j < n - 1) above += drag_[j] * inv_area;
+  for (std::size_t j = stressed + 1; j-- > 0;) {
+    above += drag_[j] * inv_area;
     tau_[j] = above;
   }
+  stressed_top_ = stressed;
   // Integrate du/dy = u_tau / (kappa (y - h0 + y0)) upward from u(h0) = 0 as log law minus deficit.
   const auto j0 = std::min(static_cast<std::size_t>(std::max(h0_, 0.0)), n - 1);  // node at or below h0
   double change = 0.0;
   for (std::size_t j = 0; j <= j0; ++j) change = std::max(change, std::abs(u_[j])), u_[j] = 0.0;
-  if (j0 + 1 < n) {
-    const double tau_h0 = tau_[j0 + 1] + drag_[j0] * inv_area * (static_cast<double>(j0 + 1) - h0_);
-    double shear_below = local_shear(tau_h0), ell_below = 0.0, deficit = 0.0;
-    for (std::size_t j = j0 + 1; j < n; ++j) {
-      const double shear = local_shear(tau_[j]);
-      deficit += (u_star_ - 0.5 * (shear_below + shear)) * (ell_[j] - ell_below);
-      const double target = node_value(ell_[j], deficit);
-      change = std::max(change, std::abs(target - u_[j]));
-      u_[j] = target + keep * (u_[j] - target);  // eq. 2.35, n sweeps at once
-      shear_below = shear, ell_below = ell_[j];
-    }
+  if (j0 + 1 >= n) {
+    build_cells();
+    return change;
+  }
+  // Up to the first node whose cell below carries no stress, one node after the other (the
+  // deficit is a running sum); from there on u_tau = u* exactly, the deficit stays what it is,
+  // and the nodes are independent: one vectorised pass.
+  const std::size_t free_from = std::max(j0 + 1, std::min(stressed + 2, n));
+  const double tau_h0 = tau_[j0 + 1] + drag_[j0] * inv_area * (static_cast<double>(j0 + 1) - h0_);
+  double shear_below = local_shear(tau_h0), ell_below = 0.0, deficit = 0.0;
+  for (std::size_t j = j0 + 1; j < free_from; ++j) {
+    const double shear = local_shear(tau_[j]);
+    deficit += (u_star_ - 0.5 * (shear_below + shear)) * (ell_[j] - ell_below);
+    const double target = node_value(ell_[j], deficit);
+    change = std::max(change, std::abs(target - u_[j]));
+    u_[j] = target + keep * (u_[j] - target);  // eq. 2.35, n sweeps at once
+    shear_below = shear, ell_below = ell_[j];
+  }
+  double* u = u_.data();
+  const double* ell = ell_.data();
+#pragma omp simd reduction(max : change)
+  for (std::size_t j = free_from; j < n; ++j) {
+    const double target = node_value(ell[j], deficit);
+    change = std::max(change, std::abs(target - u[j]));
+    u[j] = target + keep * (u[j] - target);
   }
   build_cells();
   return change;
@@ -89,22 +109,34 @@ void WindProfile::raise_bed(double h) {
 
 void WindProfile::build_cells() {
   const std::size_t cells = drag_.size();
-  for (std::size_t k = 0; k < cells; ++k) {
+  // In the bed and in the cell holding its surface, case by case; above, each cell runs from
+  // its lower node to its upper one, in one vectorised pass.
+  std::size_t k = 0;
+  for (; k < cells && static_cast<double>(k) <= h0_; ++k) {
     const double y_low = static_cast<double>(k), y_high = y_low + 1.0;
     if (y_high <= h0_) {  // inside the bed: no wind
       base_x_[k] = base_u_[k] = slope_[k] = 0.0;
       continue;
     }
-    // From the lower node, or from (h0, 0) in the cell that holds the bed surface.
-    const bool surface = y_low <= h0_;
-    const double x_low = log_interpolation_ ? (surface ? 0.0 : ell_[k]) : (surface ? h0_ : y_low);
+    // The cell that holds the bed surface runs from (h0, 0).
+    const double x_low = log_interpolation_ ? 0.0 : h0_;
     const double x_high = log_interpolation_ ? ell_[k + 1] : y_high;
-    const double u_low = surface ? 0.0 : u_[k];
     base_x_[k] = x_low;
-    base_u_[k] = u_low;
-    const double rise = u_[k + 1] - u_low;
-    if (!log_interpolation_ && !surface) slope_[k] = rise;  // a full cell is 1 D wide
-    else slope_[k] = x_high > x_low ? rise / (x_high - x_low) : 0.0;
+    base_u_[k] = 0.0;
+    slope_[k] = x_high > x_low ? u_[k + 1] / (x_high - x_low) : 0.0;
+  }
+  const double *u = u_.data(), *ell = ell_.data();
+  double *base_x = base_x_.data(), *base_u = base_u_.data(), *slope = slope_.data();
+  if (log_interpolation_) {
+#pragma omp simd
+    for (std::size_t c = k; c < cells; ++c) {
+      base_x[c] = ell[c], base_u[c] = u[c];
+      slope[c] = ell[c + 1] > ell[c] ? (u[c + 1] - u[c]) / (ell[c + 1] - ell[c]) : 0.0;
+    }
+  } else {
+#pragma omp simd
+    for (std::size_t c = k; c < cells; ++c)  // a full cell is 1 D wide
+      base_x[c] = static_cast<double>(c), base_u[c] = u[c], slope[c] = u[c + 1] - u[c];
   }
 }
 
@@ -126,6 +158,7 @@ void WindProfile::restore(const std::vector<double>& s, std::size_t& offset) {
   h0_ = s[offset++];
   std::copy_n(s.begin() + static_cast<std::ptrdiff_t>(offset), n, u_.begin()), offset += n;
   std::copy_n(s.begin() + static_cast<std::ptrdiff_t>(offset), n, tau_.begin()), offset += n;
+  stressed_top_ = n - 1;
   update_ell();
   build_cells();
 }

@@ -137,6 +137,7 @@ class WindProfile {
   bool log_interpolation_ = false;
   double h0_ = 0.0, ell_h0_ = NAN;
   std::size_t last_cell_ = 0, top_ = 0;
+  std::size_t stressed_top_ = 0;  // highest node whose tau_ may be non-zero
   std::vector<double> u_, tau_, ell_;        // per node
   std::vector<double> drag_;                 // per cell
   std::vector<double> base_x_, base_u_, slope_;  // per cell: u = base_u + slope max(0, x - base_x)

@@ -220,7 +220,8 @@ TEST(WindDrag, FieldAppliesDragAndLiftAtTheGrain) {
 
 // The drag, the binning and the profile do not depend on the number of threads (threads.hpp):
 // the same grains on 1 and 2 threads give the same forces and the same profile, to the bit.
-// 333 grains, so that the threads' blocks and the SIMD remainder both have odd sizes.
+// 2333 grains: above the 2000 below which the drag stays on one thread (wind_field.cpp), and odd,
+// so that the threads' blocks and the SIMD remainder both have odd sizes.
 TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
   const Material m;
   const Box box = box_2d(30.0, 60.0);
@@ -230,7 +231,8 @@ TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     Grains g;
-    for (int i = 0; i < 333; ++i) g.add(0.8 + 0.001 * i, 0.09 * i, 0.5 + 0.03 * i, 0.0, 0.01 * (i % 17), 0.02 * (i % 5));
+    for (int i = 0; i < 2333; ++i)
+      g.add(0.8 + 0.0001 * i, 0.0129 * i, 0.5 + 0.03 * (i % 333), 0.0, 0.01 * (i % 17), 0.02 * (i % 5));
     WindField wind(w, m, box);
     for (int k = 0; k < 20; ++k) wind.add_forces(g, box, 0.0);
     return std::pair{g.fx, wind.state()};
