@@ -6,3 +6,8 @@ set_target_properties(bench_bed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 add_executable(bench_saltation bench_saltation.cpp)
 target_link_libraries(bench_saltation PRIVATE saltation_core CLI11::CLI11)
 set_target_properties(bench_saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# The saltation benchmark on the core built without the optional physics: `make bench` builds it,
+# bench/off_costs_nothing.sh runs the two side by side.
+add_executable(bench_saltation_bare EXCLUDE_FROM_ALL bench_saltation.cpp)
+target_link_libraries(bench_saltation_bare PRIVATE saltation_core_bare CLI11::CLI11)
+set_target_properties(bench_saltation_bare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -7,6 +7,11 @@
 // `--height` raises the domain after the bed is made: the same scene 250 D and 1000 D tall shows
 // what the empty air costs.
 //
+// The step loop is the case's (cases/common/saltation_run.cpp): the step, h0, and the test for a
+// perturbation. `--perturbation C` switches it on (probability C per surface grain per second),
+// `--lift` the shear lift. Built as bench_saltation_bare (optional_physics.hpp) it has neither,
+// and bench/off_costs_nothing.sh compares the two with both switched off.
+//
 // The last line is always `particle-steps/s: <number> threads: <n>`.
 #include <CLI/CLI.hpp>
 #include <omp.h>
@@ -18,6 +23,7 @@
 #include <memory>
 
 #include "bed_excitation.hpp"
+#include "optional_physics.hpp"
 #include "io/scene.hpp"
 #include "random.hpp"
 #include "run/scene_run.hpp"
@@ -65,6 +71,11 @@ int main(int argc, char** argv) {
   app.add_option("--develop", develop_s, "seconds run before timing, for saltation to develop")->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "wall time to measure for")->check(CLI::PositiveNumber);
   std::uint64_t fixed_steps = 0;
+  double perturbation = 0.0;
+  bool lift = false;
+  app.add_option("--perturbation", perturbation, "perturb the bed: probability per surface grain per second (0: off)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--lift", lift, "shear lift on (C_l = 0.425 C_d)");
   app.add_option("--steps", fixed_steps, "run exactly this many timed steps (a multiple of 500), then print a state checksum")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -85,11 +96,24 @@ int main(int argc, char** argv) {
   if (!std::isnan(height)) scene.setup.box.height = height;
   if (!std::isnan(skin)) scene.setup.neighbour_skin = skin;
   if (!std::isnan(theta)) scene.wind.shields = theta, scene.wind.shear_velocity_m_s = NAN;
+  if (lift) scene.wind.lift = true;
+  if (!optional_physics_built && perturbation > 0) {
+    std::cerr << "bench_saltation: error: --perturbation " << perturbation
+              << ", but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)\n";
+    return 2;
+  }
   const Material& m = scene.material;
   const SimulationSetup& s = scene.setup;
 
   Simulation sim(s, std::move(bed));
-  auto timed = std::make_unique<TimedField>(std::make_unique<WindField>(scene.wind, m, s.box));
+  std::unique_ptr<WindField> wind;
+  try {
+    wind = std::make_unique<WindField>(scene.wind, m, s.box);
+  } catch (const std::exception& e) {
+    std::cerr << "bench_saltation: error: " << e.what() << "\n";
+    return 2;
+  }
+  auto timed = std::make_unique<TimedField>(std::move(wind));
   TimedField* field = timed.get();
   sim.add_field(std::move(timed));
   sim.set_bed_height(field->wind().bed_height());
@@ -97,8 +121,18 @@ int main(int argc, char** argv) {
   drop_trigger_grains(sim.grains(), field->wind().bed_height(), Trigger{}, random);
 
   const double dt_s = sim.dt() * m.time_scale();
+  const std::uint64_t perturb_every = perturbation > 0 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(1.0 / dt_s)) : 0;
+  std::uint64_t step_count = 0;
+  auto step = [&] {  // one step of the case's loop
+    sim.step();
+    sim.set_bed_height(field->wind().bed_height());
+    ++step_count;
+    if constexpr (optional_physics_built)
+      if (perturb_every && step_count % perturb_every == 0)
+        perturb_surface(sim.grains(), field->wind().bed_height(), perturbation, random);
+  };
   const auto develop_steps = static_cast<std::uint64_t>(develop_s / dt_s);
-  for (std::uint64_t k = 0; k < develop_steps; ++k) sim.step(), sim.set_bed_height(field->wind().bed_height());
+  for (std::uint64_t k = 0; k < develop_steps; ++k) step();
 
   field->seconds = 0.0;
   const auto builds_before = sim.neighbours().builds();
@@ -107,7 +141,7 @@ int main(int argc, char** argv) {
   double elapsed = 0.0, airborne = 0.0, top = 0.0;
   std::uint64_t samples = 0;
   while (fixed_steps ? steps < fixed_steps : elapsed < seconds) {
-    for (int k = 0; k < 500; ++k) sim.step(), sim.set_bed_height(field->wind().bed_height());
+    for (int k = 0; k < 500; ++k) step();
     steps += 500;
     // Airborne: centre more than 1 D above h0 (sampled every 500 steps, outside the timing's bulk).
     const Grains& g = sim.grains();
@@ -121,6 +155,9 @@ int main(int argc, char** argv) {
   std::printf("scene: %s, %dD, %zu grains, %g x %g D, theta %.3g (u* %.3f m/s), five trigger grains\n",
               scene_file.c_str(), s.box.dimension, sim.grains().size(), s.box.length, s.box.height,
               field->wind().shields(), field->wind().shear_velocity_m_s());
+  std::printf("build: %s; lift %s, perturbation %s\n",
+              optional_physics_built ? "with the optional physics" : "without the optional physics (bare)",
+              scene.wind.lift ? "on" : "off", perturb_every ? "on" : "off");
   std::printf("airborne (centre > h0 + 1 D): %.1f%% of the grains on average; highest grain %.0f D; h0 %.2f D\n",
               100.0 * airborne / static_cast<double>(samples), top, field->wind().bed_height());
   std::printf("list builds: %llu in %llu steps (skin %g D)\n",

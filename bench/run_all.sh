@@ -19,5 +19,8 @@ for t in 1 2; do
   run "3D bed 18,000 (4 x along x)" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t
   run "2D bed 500 (LAMMPS bed)" --grains "$here/beds/bed2d_500.txt" --threads $t
   run "3D standard bed (generated)" --bed-store "$build/beds" --threads $t
-  run "2D saltation, theta 0.1, 250 D" "$build/bench/bench_saltation" --threads $t --bed-store "$build/beds"
+  run "2D saltation, theta 0.1, 250 D" "$build/bench/bench_saltation" --threads $t --seconds 5
+  run "2D saltation, theta 0.1, 1000 D" "$build/bench/bench_saltation" --threads $t --seconds 5 --height 1000
 done
+# What the optional physics costs when it is off (issue #4: within 2%).
+bash "$here/off_costs_nothing.sh" "$build" 3 | tail -1

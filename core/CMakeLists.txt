@@ -28,7 +28,13 @@ target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 Op
 # and for the pair kernel's intrinsics (instantiated in simulation.cpp).
 set_source_files_properties(contact/time_step.cpp simulation.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
-# The scene runner, placed at the top of the build tree: build/saltation scene.toml
+# The same core built without the optional physics (optional_physics.hpp), for the benchmark
+# that shows what switching it off at run time costs. Built only by `make bench`.
+add_library(saltation_core_bare EXCLUDE_FROM_ALL ${SALTATION_CORE_SOURCES})
+target_include_directories(saltation_core_bare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(saltation_core_bare PUBLIC SALTATION_OPTIONAL_PHYSICS=0)
+target_link_libraries(saltation_core_bare PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
+                      tomlplusplus::tomlplusplus)
 
 # The scene runner, placed at the top of the build tree: build/saltation scene.toml
 add_executable(saltation app/saltation.cpp)

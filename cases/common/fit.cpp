@@ -1,12 +1,14 @@
 #include "fit.hpp"
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_fit.h>
 #include <gsl/gsl_matrix.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace saltation::cases {
 
@@ -56,6 +58,15 @@ FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const 
   gsl_matrix_free(covariance);
   gsl_multifit_nlinear_free(w);
   return r;
+}
+
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size() || x.size() < 3)
+    throw std::runtime_error("fit_line: needs three or more (x, y) points, got " + std::to_string(x.size()) + " x and " +
+                             std::to_string(y.size()) + " y");
+  double c0, c1, cov00, cov01, cov11, sumsq;
+  gsl_fit_linear(x.data(), 1, y.data(), 1, x.size(), &c0, &c1, &cov00, &cov01, &cov11, &sumsq);
+  return {c0, c1, std::sqrt(cov11)};
 }
 
 }  // namespace saltation::cases

@@ -20,4 +20,13 @@ struct FitResult {
 FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma,
               const std::function<double(double, const std::vector<double>&)>& model, std::vector<double> start);
 
+struct LineFit {
+  double intercept = 0.0, slope = 0.0;
+  double slope_error = 0.0;  // from the scatter of the points about the line (no error bars)
+};
+
+// Unweighted straight line y ~ intercept + slope x (gsl_fit_linear). Throws std::runtime_error
+// with fewer than three points (the scatter needs one degree of freedom).
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
+
 }  // namespace saltation::cases

@@ -117,11 +117,33 @@ struct Task {
   SaltationRunResult result;
 };
 
+// theta as written in keys and file names: three decimals, four when a planned theta needs them.
 std::string theta_tag(double theta) {
+  const bool fine = std::abs(theta * 1000.0 - std::round(theta * 1000.0)) > 1e-9;
   std::ostringstream s;
-  s << std::fixed << std::setprecision(3) << theta;
+  s << std::fixed << std::setprecision(fine ? 4 : 3) << theta;
   return s.str();
 }
+
+// The jump as the flux sweep brackets it: the lowest theta where saltation was sustained and the
+// highest where it died (0 when none died). Its centre is this model's theta_c, model-free.
+struct JumpBracket {
+  double lowest_sustained = INFINITY, highest_dead = 0.0;
+  double centre() const { return 0.5 * (lowest_sustained + highest_dead); }
+};
+
+JumpBracket bracket_jump(const std::vector<Task>& tasks) {
+  JumpBracket b;
+  for (const Task& t : tasks) {
+    if (t.kind != "sweep") continue;
+    if (t.result.stopped) b.highest_dead = std::max(b.highest_dead, t.theta);
+    else b.lowest_sustained = std::min(b.lowest_sustained, t.theta);
+  }
+  return b;
+}
+
+// A theta at `fraction` of theta_c, rounded to 1e-4 so that it has a short name.
+double below_jump(double fraction, double theta_c) { return std::round(1e4 * fraction * theta_c) * 1e-4; }
 
 void write_series(const fs::path& file, const Task& t) {
   AtomicTextFile out(file);
@@ -196,18 +218,13 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
 
   // 2. Fit q~ = q~0 + A (theta - theta_c) theta^1/2 to the sustained points (GSL).
   std::vector<double> x, y, sigma;
-  double lowest_sustained = INFINITY, highest_dead = 0.0;
-  for (const Point& pt : sweep) {
-    if (pt.sustained) {
-      x.push_back(pt.theta), y.push_back(pt.q), sigma.push_back(std::max(pt.error, 0.05 * pt.q));
-      lowest_sustained = std::min(lowest_sustained, pt.theta);
-    } else {
-      highest_dead = std::max(highest_dead, pt.theta);
-    }
-  }
+  for (const Point& pt : sweep)
+    if (pt.sustained) x.push_back(pt.theta), y.push_back(pt.q), sigma.push_back(std::max(pt.error, 0.05 * pt.q));
+  const JumpBracket jump = bracket_jump(tasks);
+  const double lowest_sustained = jump.lowest_sustained, highest_dead = jump.highest_dead;
   values["theta_lowest_sustained"] = lowest_sustained;
   values["theta_highest_dead"] = highest_dead;
-  double theta_c = 0.5 * (lowest_sustained + highest_dead);
+  const double theta_c = jump.centre();
   if (x.size() >= 3) {
     const auto model = [](double th, const std::vector<double>& q) { return q[0] + q[1] * (th - q[2]) * std::sqrt(th); };
     const FitResult f = fit(x, y, sigma, model, {0.01, 1.5, theta_c});
@@ -286,24 +303,38 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
   AtomicTextFile prof(out / "profiles.tsv");
   prof.stream() << "# time-averaged slice profiles of the sustained sweep runs; blocks separated by blank lines\n"
                 << "# theta\ty_D\ty_above_bed_D\twind_m_s\tmomentum_transfer_N_m3\tpacking_fraction\tflux_kg_m2_s\tmean_vx_m_s\n";
-  double previous_peak = -1;
-  int growing = 1;
+  // The peak "slightly above the particle bed" (L3057): the largest momentum transfer within
+  // 10 D above h0, on the profile smoothed over three slices (one slice holds a few grains at a
+  // time; the smoothing takes the slice-to-slice noise down by sqrt 3).
+  constexpr double peak_window_D = 10.0;
+  std::vector<double> peak_theta, peak_value;
   for (const Task* t : profiled) {
     const SliceProfiles& sp = t->result.profiles;
-    double peak_y = 0, peak = -INFINITY;
-    for (std::size_t k = 0; k < sp.y_D.size(); ++k) {
-      prof.stream() << t->theta << '\t' << sp.y_D[k] << '\t' << sp.y_D[k] - t->result.bed_height_D << '\t' << sp.wind[k]
-                    << '\t' << sp.momentum_transfer[k] << '\t' << sp.packing_fraction[k] << '\t' << sp.flux[k] << '\t'
+    double peak_y = NAN, peak = -INFINITY;
+    const std::size_t n = sp.y_D.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const double above = sp.y_D[k] - t->result.bed_height_D;
+      prof.stream() << t->theta << '\t' << sp.y_D[k] << '\t' << above << '\t' << sp.wind[k] << '\t'
+                    << sp.momentum_transfer[k] << '\t' << sp.packing_fraction[k] << '\t' << sp.flux[k] << '\t'
                     << sp.mean_vx[k] << '\n';
-      if (sp.momentum_transfer[k] > peak) peak = sp.momentum_transfer[k], peak_y = sp.y_D[k] - t->result.bed_height_D;
+      if (above <= 0.0 || above > peak_window_D || k == 0 || k + 1 >= n) continue;
+      const double smooth = (sp.momentum_transfer[k - 1] + sp.momentum_transfer[k] + sp.momentum_transfer[k + 1]) / 3.0;
+      if (smooth > peak) peak = smooth, peak_y = above;
     }
     prof.stream() << "\n\n";
     values["momentum_peak_height_D_theta_" + theta_tag(t->theta)] = peak_y;
-    if (previous_peak >= 0 && peak < previous_peak) growing = 0;
-    previous_peak = peak;
+    values["momentum_peak_N_m3_theta_" + theta_tag(t->theta)] = peak;
+    if (std::isfinite(peak)) peak_theta.push_back(t->theta), peak_value.push_back(peak);
   }
   prof.commit();
-  values["momentum_peak_grows_with_theta"] = growing;
+  // "Grows with theta": the least-squares slope of the peak against theta is positive by more than
+  // twice its standard error (from the scatter about the line: the profiles carry no error bars).
+  if (peak_theta.size() >= 3) {
+    const LineFit line = fit_line(peak_theta, peak_value);
+    values["momentum_peak_slope_N_m3"] = line.slope;
+    values["momentum_peak_slope_error_N_m3"] = line.slope_error;
+    values["momentum_peak_grows_with_theta"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
+  }
   const auto crossings = crossing_heights(profiled, m);
   values["bagnold_focus_cm"] = median(crossings);
   values["bagnold_crossings"] = static_cast<double>(crossings.size());
@@ -357,7 +388,7 @@ int main(int argc, char** argv) {
     if (variant.steps_per_contact > 0) p.steps_per_contact = variant.steps_per_contact;
     if (!only_theta.empty()) {
       p.sweep = p.series = only_theta;
-      p.grain_check.clear(), p.bed_height_check.clear(), p.perturbed.clear(), p.settling.clear();
+      p.grain_check.clear(), p.bed_height_check.clear(), p.perturbed_of_theta_c.clear(), p.settling_of_theta_c.clear();
     }
     const fs::path out = out_dir;
     fs::create_directories(out);
@@ -375,9 +406,6 @@ int main(int argc, char** argv) {
       for (double th : p.sweep) tasks.push_back({"sweep", th, variant.sweep_seed, false, {}});
       for (double th : p.grain_check) tasks.push_back({"grains", th, 1, true, {}});
       for (double th : p.bed_height_check) tasks.push_back({"h0_packing", th, 1, false, {}});
-      for (double th : p.perturbed) tasks.push_back({"perturbed", th, 2, false, {}}), tasks.push_back({"unperturbed", th, 2, false, {}});
-      for (double th : p.settling)
-        for (std::uint64_t s = 0; s < p.settling_seeds; ++s) tasks.push_back({"settling", th, 100 + s, false, {}});
       auto setup_of = [&](const Task& t) {
         SaltationRunSetup s;
         s.material = m;
@@ -404,20 +432,42 @@ int main(int argc, char** argv) {
         return out / "runs" / name.str();
       };
       auto key_of = [&](const Task& t) { return run_key(setup_of(t), (t.double_grains ? bed_double : bed).size()); };
-      std::vector<std::size_t> pending;
-      for (std::size_t k = 0; k < tasks.size(); ++k) {
-        const auto kept = fresh ? std::nullopt : load_run(stored(tasks[k]), key_of(tasks[k]));
-        if (kept) tasks[k].result = *kept;
-        else pending.push_back(k);
+      // Runs tasks[from, end), reusing what is kept.
+      auto run_tasks = [&](std::size_t from, const std::string& stage) {
+        std::vector<std::size_t> pending;
+        for (std::size_t k = from; k < tasks.size(); ++k) {
+          const auto kept = fresh ? std::nullopt : load_run(stored(tasks[k]), key_of(tasks[k]));
+          if (kept) tasks[k].result = *kept;
+          else pending.push_back(k);
+        }
+        if (pending.size() < tasks.size() - from)
+          std::cerr << "reusing " << tasks.size() - from - pending.size() << " of " << tasks.size() - from
+                    << " runs kept in " << (out / "runs").string() << " (--fresh to run them again)\n";
+        run_all(pending.size(), workers, [&](std::size_t q) {
+          Task& t = tasks[pending[q]];
+          t.result = run_saltation(setup_of(t), t.double_grains ? bed_double : bed);
+          save_run(stored(t), key_of(t), t.result);
+        }, "jump_metastability_2d/" + p.name + " " + stage);
+      };
+      run_tasks(0, "flux runs");
+      // The metastable runs, below the jump that the sweep has just bracketed.
+      const std::size_t metastable_from = tasks.size();
+      const JumpBracket jump = bracket_jump(tasks);
+      if (!p.perturbed_of_theta_c.empty() || !p.settling_of_theta_c.empty()) {
+        std::cerr << "jump bracketed by the sweep: saltation dies at theta <= " << jump.highest_dead
+                  << ", lives at theta >= " << jump.lowest_sustained << "; theta_c ~ " << jump.centre()
+                  << "; the perturbed and settling runs are placed below it\n";
+        if (!std::isfinite(jump.centre()))
+          throw std::runtime_error("saltation died at every theta of the sweep: no jump to place the metastable runs below");
       }
-      if (pending.size() < tasks.size())
-        std::cerr << "reusing " << tasks.size() - pending.size() << " of " << tasks.size() << " runs kept in "
-                  << (out / "runs").string() << " (--fresh to run them again)\n";
-      run_all(pending.size(), workers, [&](std::size_t q) {
-        Task& t = tasks[pending[q]];
-        t.result = run_saltation(setup_of(t), t.double_grains ? bed_double : bed);
-        save_run(stored(t), key_of(t), t.result);
-      }, "jump_metastability_2d/" + p.name);
+      for (double f : p.perturbed_of_theta_c) {
+        const double th = below_jump(f, jump.centre());
+        tasks.push_back({"perturbed", th, 2, false, {}}), tasks.push_back({"unperturbed", th, 2, false, {}});
+      }
+      for (double f : p.settling_of_theta_c)
+        for (std::uint64_t s = 0; s < p.settling_seeds; ++s)
+          tasks.push_back({"settling", below_jump(f, jump.centre()), 100 + s, false, {}});
+      run_tasks(metastable_from, "metastable runs");
       double particle_steps = 0, wall = 0, overlap = 0, lid = 0;
       for (const Task& t : tasks) {
         particle_steps += static_cast<double>(t.result.particle_steps), wall += t.result.wall_seconds;

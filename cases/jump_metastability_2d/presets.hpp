@@ -19,9 +19,12 @@ struct JumpPreset {
   std::vector<double> series;        // theta whose q~(t) is drawn (fig. 4.2)
   std::vector<double> grain_check;   // theta run again with twice the grains (fig. 4.3)
   std::vector<double> bed_height_check;  // theta run again with MODEL.md's packing rule for h0
-  std::vector<double> perturbed;     // theta below theta_c run with perturbations (fig. 4.6)
+  // The metastable runs sit below the jump, at these fractions of this model's theta_c as the
+  // sweep brackets it (the runs are planned once the sweep is done): the thesis puts them below
+  // its own theta_c, and this model's jump lies elsewhere (README), so fixed theta would miss it.
+  std::vector<double> perturbed_of_theta_c;  // run with perturbations, and without (fig. 4.6)
   double perturbed_duration_s = 10;
-  std::vector<double> settling;      // theta below theta_c for the settling times (fig. 4.7)
+  std::vector<double> settling_of_theta_c;   // settling times (fig. 4.7)
   std::size_t settling_seeds = 4;    // thesis: 60
   double settling_limit_s = 10;      // a run that has not stopped by then counts as censored
 };
@@ -39,8 +42,8 @@ inline JumpPreset jump_preset(const std::string& name) {
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {};
     p.bed_height_check = {0.10, 0.20};
-    p.perturbed = {0.008, 0.012}, p.perturbed_duration_s = 4;
-    p.settling = {0.012, 0.015}, p.settling_seeds = 3, p.settling_limit_s = 4;
+    p.perturbed_of_theta_c = {0.5, 0.8}, p.perturbed_duration_s = 4;
+    p.settling_of_theta_c = {0.6, 0.85}, p.settling_seeds = 3, p.settling_limit_s = 4;
   } else if (name == "paper") {
     // The figures of ch. 4.1 with errors of a few percent. tau_c = 0.02: the flux is within 3% of
     // the stiff limit there, 12-16% below it at 0.05 (README, "Speed-accuracy trade").
@@ -50,8 +53,8 @@ inline JumpPreset jump_preset(const std::string& name) {
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
     p.bed_height_check = {0.07, 0.14, 0.32};
-    p.perturbed = {0.006, 0.008, 0.010, 0.012, 0.014}, p.perturbed_duration_s = 15;
-    p.settling = {0.010, 0.012, 0.014, 0.016}, p.settling_seeds = 10, p.settling_limit_s = 30;
+    p.perturbed_of_theta_c = {0.5, 0.6, 0.7, 0.8, 0.9}, p.perturbed_duration_s = 15;
+    p.settling_of_theta_c = {0.5, 0.65, 0.8, 0.9}, p.settling_seeds = 10, p.settling_limit_s = 30;
   } else if (name == "thesis") {
     // The thesis' own scale: 60 runs per settling point (fig. 4.7), long flux runs.
     p.tau_c = 0.02;
@@ -60,8 +63,8 @@ inline JumpPreset jump_preset(const std::string& name) {
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
     p.bed_height_check = {0.07, 0.14, 0.32};
-    p.perturbed = {0.004, 0.006, 0.008, 0.010, 0.012, 0.014, 0.016}, p.perturbed_duration_s = 30;
-    p.settling = {0.008, 0.010, 0.012, 0.014, 0.016}, p.settling_seeds = 60, p.settling_limit_s = 60;
+    p.perturbed_of_theta_c = {0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95}, p.perturbed_duration_s = 30;
+    p.settling_of_theta_c = {0.5, 0.6, 0.7, 0.8, 0.9}, p.settling_seeds = 60, p.settling_limit_s = 60;
   } else {
     throw std::invalid_argument("PRESET = " + name + " is not a preset of jump_metastability_2d (ci, paper, thesis)");
   }

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../optional_physics.hpp"
 #include "../threads.hpp"
 #include "bed_height.hpp"
 
@@ -38,6 +39,8 @@ void WindSetup::validate() const {
     throw std::invalid_argument(
         "[wind] bed_height_rule = wind_threshold needs feedback = true: without grain stress the wind "
         "exceeds the threshold right above h0, so the rule cannot find the bed");
+  if (lift && !optional_physics_built)
+    throw std::invalid_argument("[wind] lift = true, but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)");
   require_wind(lift_ratio >= 0 && std::isfinite(lift_ratio), "lift_ratio", lift_ratio, ">= 0 (C_l / C_d; 0.425 in L2866)");
   require_wind(roughness_D > 0 && roughness_D < 1, "roughness_D", roughness_D, "0 < y0 < 1 D_mean (1/30 in L4501)");
 }
@@ -92,9 +95,14 @@ void WindField::for_each_drag(const Grains& g, Sink sink) const {
 template <class Sink>
 void WindField::dispatch_drag(const Grains& g, Sink sink) const {
   const bool lift = setup_.lift, log = setup_.log_interpolation;
-  if (lift && log) for_each_drag<true, true>(g, sink);
-  else if (lift) for_each_drag<true, false>(g, sink);
-  else if (log) for_each_drag<false, true>(g, sink);
+  if constexpr (optional_physics_built) {
+    if (lift) {
+      if (log) for_each_drag<true, true>(g, sink);
+      else for_each_drag<true, false>(g, sink);
+      return;
+    }
+  }
+  if (log) for_each_drag<false, true>(g, sink);
   else for_each_drag<false, false>(g, sink);
 }
 

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# "A switched-off feature costs nothing" (issue #4): bench_saltation (the core with the optional
+# physics, lift and perturbation switched off at run time) against bench_saltation_bare (the
+# core built without them, optional_physics.hpp), on the same saltating scene, the same number
+# of steps, pinned to one vCPU and interleaved A B A B..., because this VM's vCPUs drift in speed
+# (bench/README.md). The two must end in the same state (same checksum); the last line is the
+# ratio of their median speeds. Usage: bench/off_costs_nothing.sh [build-dir] [rounds] [cpu]
+set -euo pipefail
+build=${1:-build}
+rounds=${2:-5}
+cpu=${3:-0}
+steps=40000
+full=$build/bench/bench_saltation
+bare=$build/bench/bench_saltation_bare
+for p in "$full" "$bare"; do
+  [[ -x $p ]] || { echo "off_costs_nothing: $p is missing: run 'make bench' first" >&2; exit 2; }
+done
+echo "machine: $(nproc) vCPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'); pinned to vCPU $cpu; $steps steps a run"
+declare -a rate_full rate_bare
+sums=""
+for ((r = 1; r <= rounds; ++r)); do
+  for which in full bare; do
+    program=$full; [[ $which == bare ]] && program=$bare
+    out=$(taskset -c "$cpu" "$program" --steps $steps --develop 0.5 2>/dev/null)
+    rate=$(awk '/^particle-steps\/s:/ {print $2}' <<<"$out")
+    sum=$(awk '/^state checksum/ {print $NF}' <<<"$out")
+    sums+="$sum "
+    printf 'round %d %-5s %s particle-steps/s, checksum %s\n' "$r" "$which" "$rate" "$sum"
+    if [[ $which == full ]]; then rate_full+=("$rate"); else rate_bare+=("$rate"); fi
+  done
+done
+distinct=$(tr ' ' '\n' <<<"$sums" | sed '/^$/d' | sort -u | wc -l)
+median() { printf '%s\n' "$@" | sort -g | awk '{a[NR] = $1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
+m_full=$(median "${rate_full[@]}")
+m_bare=$(median "${rate_bare[@]}")
+if [[ $distinct -ne 1 ]]; then
+  echo "off_costs_nothing: the two builds ended in different states ($distinct checksums): they do not run the same physics" >&2
+  exit 1
+fi
+awk -v f="$m_full" -v b="$m_bare" 'BEGIN {
+  printf "same final state in every run; median particle-steps/s: with optional physics (off) %.4g, bare build %.4g\n", f, b
+  printf "off costs: %+.1f%% (the issue allows 2%%)\n", 100 * (b / f - 1) }'
