@@ -106,8 +106,8 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
   else for_each_drag<false, false>(g, sink);
 }
 
-// Bins this step's drag x-forces (the grain stress, eq. 2.34) and the grain volumes (for the
-// packing rule; cheap enough to bin always) by the slice [k, k+1) of their centres. Serial, in
+// Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the grain
+// volumes by the slice [k, k+1) of their centres. Serial, in
 // memory order, so that the order of summation is fixed whatever the thread count. Grain i adds
 // to one of four partial sums per slice (i mod 4), combined in a fixed order afterwards:
 // consecutive grains often share a slice, and four independent chains of additions keep the
@@ -122,11 +122,19 @@ void WindField::bin(const Grains& g) {
   const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
   double *drag = partial_drag_.data(), *filled = partial_filled_.data();
   std::size_t top = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
-    drag[slot] += drag_x[i];
-    filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
-    top = std::max(top, k);
+  if (setup_.bed_height_rule == BedHeightRule::packing) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
+      drag[slot] += drag_x[i];
+      filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
+      top = std::max(top, k);
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
+      drag[slot] += drag_x[i];
+      top = std::max(top, k);
+    }
   }
   profile_.clear_drag();
   std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);

@@ -52,6 +52,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace saltation {
@@ -81,7 +82,9 @@ class WindProfile {
   // Grain stress input: the wind's drag x-force on each grain, binned by the cell of its centre.
   void clear_drag();
   std::size_t cell(double y) const {
-    return std::min(static_cast<std::size_t>(std::max(y, 0.0)), last_cell_);
+    // Through a signed integer: one conversion instruction (to unsigned, x86 needs a branch).
+    // y >= 0 here and below the lid, so the value always fits.
+    return std::min(static_cast<std::size_t>(static_cast<std::int64_t>(std::max(y, 0.0))), last_cell_);
   }
   void add_drag(std::size_t cell_index, double fx) {
     drag_[cell_index] += fx;
