@@ -29,8 +29,17 @@ inline std::pair<std::size_t, std::size_t> thread_share(std::size_t n, std::size
   return {std::min(begin, n), std::min(end, n)};
 }
 
+// Below this many items a loop runs on one thread whatever the thread count: in this project's VM
+// a parallel region costs ~20 us of fork and join on two threads, the work of ~4,000 grains
+// (bench/README.md). Tests that check the thread independence set it to 0.
+inline std::size_t& parallel_threshold() {
+  static std::size_t items = 4096;
+  return items;
+}
+
 // Runs body(begin, end) on every thread's block of the n items (thread_share(n, align)), or on
-// [0, n) directly when there is one thread or fewer than `min_parallel` items. A body that returns
+// [0, n) directly when there is one thread or fewer than `min_parallel` (and than
+// parallel_threshold()) items. A body that returns
 // a value (a tally) has the blocks' values folded with combine(a, b) in thread order, starting
 // from the first block's, so that the fold is the same on every run with that thread count; the
 // tallies folded here (maxima, counts) do not depend on the thread count at all.
@@ -38,7 +47,7 @@ template <class Body, class Combine = std::nullptr_t>
 auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = nullptr, std::size_t min_parallel = 0) {
   using Tally = decltype(body(std::size_t{0}, std::size_t{0}));
   const int threads = omp_get_max_threads();
-  if (threads == 1 || n < min_parallel) return body(std::size_t{0}, n);
+  if (threads == 1 || n < std::max(min_parallel, parallel_threshold())) return body(std::size_t{0}, n);
   if constexpr (std::is_void_v<Tally>) {
 #pragma omp parallel num_threads(threads)
     {

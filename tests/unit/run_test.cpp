@@ -16,6 +16,7 @@
 
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
+#include "threads.hpp"
 #include "support/files.hpp"
 #include "support/gas.hpp"
 #include "support/same_grains.hpp"
@@ -170,6 +171,8 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
   const Grains start = test::random_gas(setup.box, spec);
   Grains end[2];
   const int threads_before = omp_get_max_threads();
+  const std::size_t threshold_before = parallel_threshold();
+  parallel_threshold() = 0;  // 400 grains: small, but the test is about the split
   for (int t = 0; t < 2; ++t) {
     omp_set_num_threads(t + 1);
     Simulation sim(setup, start);
@@ -177,6 +180,7 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
     end[t] = sim.grains();
   }
   omp_set_num_threads(threads_before);
+  parallel_threshold() = threshold_before;
   expect_same_grains(end[0], end[1], "one thread against two");
   EXPECT_EQ(end[0].fx, end[1].fx);
   EXPECT_EQ(end[0].fy, end[1].fy);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bed.hpp"
+#include "threads.hpp"
 #include "simulation.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tolerances.hpp"
@@ -237,7 +238,10 @@ TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
     for (int k = 0; k < 20; ++k) wind.add_forces(g, box, 0.0);
     return std::pair{g.fx, wind.state()};
   };
+  const std::size_t threshold_before = parallel_threshold();
+  parallel_threshold() = 0;
   const auto one = run(1), two = run(2);
+  parallel_threshold() = threshold_before;
   omp_set_num_threads(1);
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
