@@ -1,4 +1,4 @@
-# Figures of jump_metastability_2d (thesis figs. 4.2, 4.5, 4.10).
+# Figures of jump_metastability_2d (thesis figs. 4.2, 4.3, 4.5, 4.6, 4.7, 2.13b, 4.10).
 # Usage: gnuplot -e "dir='build/cases/jump_metastability_2d/ci'" plots/jump_metastability_2d.gp
 if (!exists("dir")) dir = 'build/cases/jump_metastability_2d/ci'
 set datafile separator "\t"
@@ -7,6 +7,11 @@ set termoption noenhanced
 
 stats dir.'/profiles.tsv' using 4 nooutput
 blocks = STATS_blocks - 1  # one block per sustained theta (stats counts the empty block after the last)
+# The theta_c the settling fit used (settling_theta_c: the sweep's bracket; older results: the flux fit's), and its t0 and p.
+result(key) = system("awk -F'\t' '$1 == \"".key."\" {print $2}' ".dir."/results.tsv")
+tc = result("settling_theta_c") ne "" ? real(result("settling_theta_c")) : (result("theta_c_fit") ne "" ? real(result("theta_c_fit")) : real(result("theta_c")))
+has_p = result("p") ne "" && result("p") ne "nan"
+if (has_p) { p = real(result("p")); t0 = real(result("t0_s")) }
 
 do for [term in "pngcairo svg"] {
   ext = (term eq "svg") ? "svg" : "png"
@@ -26,7 +31,30 @@ do for [term in "pngcairo svg"] {
   thesis(x) = x >= 0.048 ? 0.01 + 1.52*(x-0.048)*sqrt(x) : 0
   plot dir.'/saturated_flux.tsv' using (strcol(6) eq "sweep" ? $1 : NaN):2:3 with yerrorbars pt 7 title "ours (A = L_x W)", \
        '' using (strcol(6) eq "sweep" ? $1 : NaN):4 with points pt 6 title "ours (A = 50 x 7.5 D^2)", \
+       '' using (strcol(6) eq "grains" ? $1 : NaN):2:3 with yerrorbars pt 5 title "1000 grains (fig. 4.3)", \
        [0.02:0.45] thesis(x) with lines dt 2 title "thesis fit"
+
+  # fig. 4.6: the metastable window, with and without perturbations (c = 0.2 per second)
+  set output dir.'/metastable.'.ext
+  set title "metastable window (thesis fig. 4.6): flux over the last half of each run"
+  set xlabel "theta"; set ylabel "q~"; set key top left; set logscale y; set yrange [1e-6:*]
+  plot dir.'/saturated_flux.tsv' using (strcol(6) eq "sweep" && $2 > 0 ? $1 : NaN):2 with linespoints pt 7 title "sweep (saturated)", \
+       dir.'/metastable.tsv' using ($2 == 1 ? $1 : NaN):($5 > 0 ? $5 : 1e-6) with points pt 9 ps 1.5 title "perturbed", \
+       '' using ($2 == 0 ? $1 : NaN):($5 > 0 ? $5 : 1e-6) with points pt 4 ps 1.5 title "unperturbed (1e-6: stopped)"
+  unset logscale y; unset yrange
+
+  # fig. 4.7: mean settling time below theta_c, and the fit t_s = t0 (theta/(theta_c - theta))^p
+  set output dir.'/settling.'.ext
+  set title sprintf("settling times (thesis fig. 4.7, p ~ 1.5); theta_c = %.4g", tc)
+  set xlabel "theta / (theta_c - theta)"; set ylabel "mean settling time (s)"; set key top left
+  set logscale xy
+  if (has_p) {
+    plot dir.'/settling.tsv' using ($1 < tc ? $1/(tc-$1) : NaN):2:3 with yerrorbars pt 7 title "ours (censored runs count at the limit)", \
+         t0*x**p with lines title sprintf("fit: t0 = %.3g s, p = %.2f", t0, p)
+  } else {
+    plot dir.'/settling.tsv' using ($1 < tc ? $1/(tc-$1) : NaN):2:3 with yerrorbars pt 7 title "ours (no fit: fewer than two uncensored theta)"
+  }
+  unset logscale xy
 
   # figs. 2.13b, 4.10: wind and momentum-transfer profiles
   set output dir.'/wind_profiles.'.ext

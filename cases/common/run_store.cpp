@@ -51,7 +51,14 @@ void save_run(const std::filesystem::path& file, const std::string& key, const S
   out.commit();
 }
 
-std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, const std::string& key) {
+std::string key_without_build(const std::string& key) {
+  const auto at = key.find("build=");
+  if (at == std::string::npos) return key;
+  const auto end = key.find(' ', at);
+  return key.substr(0, at) + (end == std::string::npos ? "" : key.substr(end + 1));
+}
+
+std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, const std::string& key, bool any_build) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   std::string line;
@@ -79,7 +86,9 @@ std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, co
   next("the format line");
   if (line != format_line) bad(file, n, "not a saltation run file (first line '" + line + "')");
   next("the key");
-  if (line != "key\t" + key) return std::nullopt;  // written by another setting: run again
+  const bool same_key = any_build ? line.rfind("key\t", 0) == 0 && key_without_build(line.substr(4)) == key_without_build(key)
+                                  : line == "key\t" + key;
+  if (!same_key) return std::nullopt;  // written by another setting: run again
   SaltationRunResult r;
   next("the scalars");
   tagged("scalars", 8);

@@ -20,6 +20,12 @@ std::string executable_fingerprint();
 void save_run(const std::filesystem::path& file, const std::string& key, const SaltationRunResult& r);
 // The stored result, or nothing when the file is absent or was written under another key.
 // A file that exists but cannot be read is an error naming the file and the line.
-std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, const std::string& key);
+// `any_build`: keys are compared without their build= fingerprint, so that runs kept by another
+// build are reused: for an analysis that changed while the physics did not (the user says so).
+std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, const std::string& key,
+                                           bool any_build = false);
+
+// The key with its "build=<fingerprint> " token taken out.
+std::string key_without_build(const std::string& key);
 
 }  // namespace saltation::cases

@@ -276,7 +276,11 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
   settle.stream() << "# mean settling time over seeds; censored runs (not stopped by the limit) count at the limit\n"
                   << "# theta\tmean_ts_s\terror_s\truns\tcensored\n";
   std::vector<double> lx, ly, ls;
-  const double tc = values.count("theta_c_fit") ? values["theta_c_fit"] : theta_c;
+  // theta_c of the settling law: the jump as the sweep brackets it, where the time to settle
+  // diverges. (In the thesis the flux fit's theta_c lies at the jump too; here the fit's zero of
+  // the linear part lies well above it, README.)
+  const double tc = theta_c;
+  values["settling_theta_c"] = tc;
   for (const auto& [theta, ts] : times) {
     double mean = 0, var = 0;
     for (double v : ts) mean += v;
@@ -356,6 +360,10 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "runs at a time (each on one thread)");
   bool fresh = false;
   app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in <out>/runs/");
+  bool any_build = false;
+  app.add_flag("--reuse-runs-of-any-build", any_build,
+               "reuse kept runs even if another build of this program computed them: for a changed analysis "
+               "when the physics is unchanged (you vouch for it)");
   app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
   app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
   Variant variant;
@@ -436,13 +444,14 @@ int main(int argc, char** argv) {
       auto run_tasks = [&](std::size_t from, const std::string& stage) {
         std::vector<std::size_t> pending;
         for (std::size_t k = from; k < tasks.size(); ++k) {
-          const auto kept = fresh ? std::nullopt : load_run(stored(tasks[k]), key_of(tasks[k]));
+          const auto kept = fresh ? std::nullopt : load_run(stored(tasks[k]), key_of(tasks[k]), any_build);
           if (kept) tasks[k].result = *kept;
           else pending.push_back(k);
         }
         if (pending.size() < tasks.size() - from)
           std::cerr << "reusing " << tasks.size() - from - pending.size() << " of " << tasks.size() - from
-                    << " runs kept in " << (out / "runs").string() << " (--fresh to run them again)\n";
+                    << " runs kept in " << (out / "runs").string() << " (--fresh to run them again)"
+                    << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
         run_all(pending.size(), workers, [&](std::size_t q) {
           Task& t = tasks[pending[q]];
           t.result = run_saltation(setup_of(t), t.double_grains ? bed_double : bed);

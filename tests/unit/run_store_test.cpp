@@ -63,6 +63,18 @@ TEST(RunStore, AnotherKeyOrNoFileMeansRunAgain) {
   EXPECT_FALSE(load_run(dir.path() / "absent.tsv", "theta=0.1 seed=1").has_value());
 }
 
+// Runs kept by another build are reused only when asked (any_build), and then only if everything
+// but the build fingerprint matches.
+TEST(RunStore, AnyBuildIgnoresOnlyTheFingerprint) {
+  test::TempDir dir("run-store");
+  save_run(dir.path() / "a.tsv", "case v1 build=00aa grains=500 theta=0.1", sample_result());
+  const std::string rebuilt = "case v1 build=00bb grains=500 theta=0.1";
+  EXPECT_FALSE(load_run(dir.path() / "a.tsv", rebuilt).has_value());
+  EXPECT_TRUE(load_run(dir.path() / "a.tsv", rebuilt, /*any_build=*/true).has_value());
+  EXPECT_FALSE(load_run(dir.path() / "a.tsv", "case v1 build=00bb grains=500 theta=0.2", true).has_value());
+  EXPECT_EQ(key_without_build("case v1 build=00aa grains=500"), "case v1 grains=500");
+}
+
 TEST(RunStore, DamagedFileNamesTheLine) {
   test::TempDir dir("run-store");
   const auto file = dir.path() / "a.tsv";
