@@ -7,6 +7,7 @@ set termoption noenhanced
 
 stats dir.'/profiles.tsv' using 4 nooutput
 blocks = STATS_blocks - 1  # one block per sustained theta (stats counts the empty block after the last)
+thetas = system("awk -F'\t' '!/^#/ && NF > 1 {print $1 + 0}' ".dir."/profiles.tsv | uniq | tr '\n' ' '")
 # The theta_c the settling fit used (settling_theta_c: the sweep's bracket; older results: the flux fit's), and its t0 and p.
 result(key) = system("awk -F'\t' '$1 == \"".key."\" {print $2}' ".dir."/results.tsv")
 tc = result("settling_theta_c") ne "" ? real(result("settling_theta_c")) : (result("theta_c_fit") ne "" ? real(result("theta_c_fit")) : real(result("theta_c")))
@@ -60,11 +61,12 @@ do for [term in "pngcairo svg"] {
   set output dir.'/wind_profiles.'.ext
   set title "modified wind profiles (Bagnold focus, thesis: ~0.5 cm above the bed)"
   set xlabel "u (m/s)"; set ylabel "height above bed (cm)"; set key bottom right; set yrange [0:2]
-  plot for [b=0:blocks-1] dir.'/profiles.tsv' index b using 4:($3*0.02) with lines notitle
+  plot for [b=0:blocks-1] dir.'/profiles.tsv' index b using 4:($3*0.02) with lines title "theta ".word(thetas, b+1)
   unset yrange
   set output dir.'/momentum_transfer.'.ext
   set title "momentum transfer from the wind (thesis fig. 4.10)"
   set xlabel "momentum transfer (N/m^3)"; set ylabel "height above bed (D)"; set yrange [-2:40]
-  plot for [b=0:blocks-1] dir.'/profiles.tsv' index b using 5:3 with lines notitle
+  set key top right
+  plot for [b=0:blocks-1] dir.'/profiles.tsv' index b using 5:3 with lines title "theta ".word(thetas, b+1)
   unset yrange
 }

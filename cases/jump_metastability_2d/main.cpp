@@ -45,10 +45,10 @@ struct Variant {
   // The wall damps the grains' velocity along it (walls.hpp): without it the frictionless bed
   // slides on the mirror wall at ~2.6 cm/s at every theta (README, "bed creep").
   bool wall_tangential_damping = true;
-  // The thesis' h0 rule (wind first above 0.1 u*, L2133-2140) instead of MODEL.md's packing rule:
-  // with the packing rule the top grains stick out half into the log-law wind, and the wind
-  // alone moves the bed at theta = 0.02, where the thesis needs its trigger (README).
-  bool thesis_bed_height = true;
+  // The thesis' h0 rule (wind first above 0.1 u*, L2133-2140) instead of MODEL.md's packing rule.
+  // Off by default: as implemented it can only raise h0, and a perturbation drives h0 up to
+  // 35-82 D, which kills saltation (README, "h0").
+  bool thesis_bed_height = false;
   double tau_c = 0;               // > 0: instead of the preset's (applied to the preset)
   double steps_per_contact = 0;   // > 0: instead of the preset's (applied to the preset)
   double restitution = 0;         // > 0: e of every grain pair instead of 0.7
@@ -56,7 +56,7 @@ struct Variant {
   std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
   bool drag_x_only = false, lift = false, no_trigger = false;
   bool changed() const {
-    return !wall_tangential_damping || !thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
+    return !wall_tangential_damping || thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
            grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger;
   }
 };
@@ -194,7 +194,7 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
   for (const Task& t : tasks) {
     if (std::find(p.series.begin(), p.series.end(), t.theta) != p.series.end() && t.kind == "sweep")
       write_series(out / "series" / ("theta_" + theta_tag(t.theta) + ".tsv"), t);
-    if (t.kind != "sweep" && t.kind != "grains" && t.kind != "h0_packing") continue;
+    if (t.kind != "sweep" && t.kind != "grains" && t.kind != "h0_other") continue;
     const bool sustained = !t.result.stopped;
     // A run that stopped (and ended early) has no stationary state to average: its flux is 0.
     const SaturatedFlux s = sustained ? saturated_flux(t.result.t_s, t.result.flux, p.transient_s) : SaturatedFlux{};
@@ -208,12 +208,12 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
       values["q_literal_theta_" + theta_tag(t.theta)] = q * literal;
     }
     if (t.kind == "grains") values["flux_1000_over_500_theta_" + theta_tag(t.theta)] = q;
-    if (t.kind == "h0_packing") values["flux_packing_rule_over_thesis_rule_theta_" + theta_tag(t.theta)] = q;
+    if (t.kind == "h0_other") values["flux_other_h0_rule_over_this_rule_theta_" + theta_tag(t.theta)] = q;
   }
   table.commit();
   // Ratios to the sweep run at the same theta (fig. 4.3; the h0 rule, MODEL.md §3).
   for (const Point& pt : sweep)
-    for (const char* key : {"flux_1000_over_500_theta_", "flux_packing_rule_over_thesis_rule_theta_"})
+    for (const char* key : {"flux_1000_over_500_theta_", "flux_other_h0_rule_over_this_rule_theta_"})
       if (values.count(key + theta_tag(pt.theta)) && pt.q > 0) values[key + theta_tag(pt.theta)] /= pt.q;
 
   // 2. Fit q~ = q~0 + A (theta - theta_c) theta^1/2 to the sustained points (GSL).
@@ -339,6 +339,17 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
     values["momentum_peak_slope_error_N_m3"] = line.slope_error;
     values["momentum_peak_grows_with_theta"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
   }
+  // The same away from the jump (theta >= 2 theta_c), where saltation is fully developed: reported
+  // beside the check, because near the jump the layer is thin and its peak sits lower (README).
+  std::vector<double> far_theta, far_value;
+  for (std::size_t k = 0; k < peak_theta.size(); ++k)
+    if (peak_theta[k] >= 2.0 * theta_c) far_theta.push_back(peak_theta[k]), far_value.push_back(peak_value[k]);
+  if (far_theta.size() >= 3) {
+    const LineFit line = fit_line(far_theta, far_value);
+    values["momentum_peak_slope_above_2_theta_c_N_m3"] = line.slope;
+    values["momentum_peak_slope_above_2_theta_c_error_N_m3"] = line.slope_error;
+    values["momentum_peak_grows_above_2_theta_c"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
+  }
   const auto crossings = crossing_heights(profiled, m);
   values["bagnold_focus_cm"] = median(crossings);
   values["bagnold_crossings"] = static_cast<double>(crossings.size());
@@ -369,9 +380,10 @@ int main(int argc, char** argv) {
   Variant variant;
   std::vector<double> only_theta;
   double duration_override = 0;
-  bool mirror_wall = false, packing_bed_height = false;
+  bool mirror_wall = false;
   app.add_flag("--mirror-wall", mirror_wall, "the wall as the mirror image alone: no damping along it (MODEL.md §2)");
-  app.add_flag("--packing-bed-height", packing_bed_height, "h0 by MODEL.md's packing rule instead of the thesis' wind rule");
+  app.add_flag("--thesis-bed-height", variant.thesis_bed_height,
+               "h0 by the thesis' wind rule (first node above 0.1 u*) instead of MODEL.md's packing rule");
   app.add_option("--tau-c", variant.tau_c, "contact time t_c / sqrt(D/g), instead of the preset's")->check(CLI::Range(0.001, 1.0));
   app.add_option("--steps-per-contact", variant.steps_per_contact, "n_c = t_c / dt, instead of the preset's")
       ->check(CLI::Range(5.0, 10000.0));
@@ -385,7 +397,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--duration", duration_override, "seconds per flux run, instead of the preset's")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  variant.wall_tangential_damping = !mirror_wall, variant.thesis_bed_height = !packing_bed_height;
+  variant.wall_tangential_damping = !mirror_wall;
   try {
     JumpPreset p = jump_preset(preset_name);
     if (duration_override > 0) p.duration_s = duration_override, p.transient_s = std::min(p.transient_s, 0.4 * duration_override);
@@ -413,14 +425,14 @@ int main(int argc, char** argv) {
       std::vector<Task> tasks;
       for (double th : p.sweep) tasks.push_back({"sweep", th, variant.sweep_seed, false, {}});
       for (double th : p.grain_check) tasks.push_back({"grains", th, 1, true, {}});
-      for (double th : p.bed_height_check) tasks.push_back({"h0_packing", th, 1, false, {}});
+      for (double th : p.bed_height_check) tasks.push_back({"h0_other", th, 1, false, {}});
       auto setup_of = [&](const Task& t) {
         SaltationRunSetup s;
         s.material = m;
         s.setup = setup_2d(p, m, variant);
         s.wind.shields = t.theta;
         s.wind.drag_x_only = variant.drag_x_only, s.wind.lift = variant.lift;
-        const bool thesis_rule = t.kind == "h0_packing" ? false : variant.thesis_bed_height;
+        const bool thesis_rule = t.kind == "h0_other" ? !variant.thesis_bed_height : variant.thesis_bed_height;
         if (thesis_rule) s.wind.bed_height_rule = BedHeightRule::wind_threshold;
         if (variant.no_trigger) s.trigger.reset();
         s.seed = t.seed;

@@ -18,7 +18,7 @@ struct JumpPreset {
   std::vector<double> sweep;         // theta of the flux sweep (fig. 4.5)
   std::vector<double> series;        // theta whose q~(t) is drawn (fig. 4.2)
   std::vector<double> grain_check;   // theta run again with twice the grains (fig. 4.3)
-  std::vector<double> bed_height_check;  // theta run again with MODEL.md's packing rule for h0
+  std::vector<double> bed_height_check;  // theta run again with the other h0 rule (the thesis' by default)
   // The metastable runs sit below the jump, at these fractions of this model's theta_c as the
   // sweep brackets it (the runs are planned once the sweep is done): the thesis puts them below
   // its own theta_c, and this model's jump lies elsewhere (README), so fixed theta would miss it.
