@@ -10,6 +10,9 @@ table=${2:-cases/jump_metastability_2d/results/trade/trade.tsv}
 out=$build/cases/jump_metastability_2d/trade
 case_bin=$build/bin/jump_metastability_2d
 thetas=0.05,0.10,0.20
+# The committed table was measured with the thesis' h0 rule, the case's default then; it stays
+# the base here so that the table reproduces (the h0 rule moves q~ by a few percent, README).
+common="--thesis-bed-height"
 # name | knob | value | arguments
 settings=(
   "base|base|-|--duration 8"
@@ -29,7 +32,7 @@ for s in "${settings[@]}"; do
   if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
   echo "trade: running $name ($args)"
   # shellcheck disable=SC2086
-  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" --theta $thetas $args >"$out.$name.log" 2>&1 ||
+  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" --theta $thetas $common $args >"$out.$name.log" 2>&1 ||
     { echo "trade: $name failed, see $out.$name.log"; exit 1; }
 done
 mkdir -p "$(dirname "$table")"
