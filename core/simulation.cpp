@@ -167,7 +167,7 @@ void Simulation::step() {
       DriftTally::combine);
   lid_hits_ += lid_hits;
   const bool rebuild = list_.needs_rebuild(max_displacement2);
-  if (rebuild) list_.build(g, setup_.box);  // reorders the grains: the pointers above are stale now
+  if (rebuild) list_.build(g, setup_.box);  // reorders the grains: the records are packed afresh
   time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
   compute_forces(/*records_packed=*/!rebuild, /*then_kick=*/0.5 * dt_);
   ++steps_;
