@@ -38,16 +38,15 @@ inline std::size_t& parallel_threshold() {
 }
 
 // Runs body(begin, end) on every thread's block of the n items (thread_share(n, align)), or on
-// [0, n) directly when there is one thread or fewer than `min_parallel` (and than
-// parallel_threshold()) items. A body that returns
-// a value (a tally) has the blocks' values folded with combine(a, b) in thread order, starting
+// [0, n) directly when there is one thread or fewer than parallel_threshold() items. A body that
+// returns a value (a tally) has the blocks' values folded with combine(a, b) in thread order, starting
 // from the first block's, so that the fold is the same on every run with that thread count; the
 // tallies folded here (maxima, counts) do not depend on the thread count at all.
 template <class Body, class Combine = std::nullptr_t>
-auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = nullptr, std::size_t min_parallel = 0) {
+auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = nullptr) {
   using Tally = decltype(body(std::size_t{0}, std::size_t{0}));
   const int threads = omp_get_max_threads();
-  if (threads == 1 || n < std::max(min_parallel, parallel_threshold())) return body(std::size_t{0}, n);
+  if (threads == 1 || n < parallel_threshold()) return body(std::size_t{0}, n);
   if constexpr (std::is_void_v<Tally>) {
 #pragma omp parallel num_threads(threads)
     {

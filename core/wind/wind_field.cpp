@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "../optional_physics.hpp"
 #include "../threads.hpp"
@@ -83,13 +84,10 @@ void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::s
 }
 
 // Every grain, each thread taking a block aligned to the SIMD width, so that a grain's force is
-// computed the same way whatever the thread count (threads.hpp). Below ~2000 grains the loop (a
-// few ns per grain) is shorter than a fork and join of threads.
+// computed the same way whatever the thread count (threads.hpp; small scenes stay on one thread).
 template <bool Lift, bool Log, class Sink>
 void WindField::for_each_drag(const Grains& g, Sink sink) const {
-  for_blocks(
-      g.size(), 8, [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log>(g, sink, begin, end); }, nullptr,
-      /*min_parallel=*/2000);
+  for_blocks(g.size(), 8, [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log>(g, sink, begin, end); });
 }
 
 template <class Sink>
@@ -122,20 +120,17 @@ void WindField::bin(const Grains& g) {
   const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
   double *drag = partial_drag_.data(), *filled = partial_filled_.data();
   std::size_t top = 0;
-  if (setup_.bed_height_rule == BedHeightRule::packing) {
+  // The volumes only for the packing rule: the loop is compiled with and without them.
+  auto bin_grains = [&](auto with_volumes) {
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
       drag[slot] += drag_x[i];
-      filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
+      if constexpr (decltype(with_volumes)::value) filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
       top = std::max(top, k);
     }
-  } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
-      drag[slot] += drag_x[i];
-      top = std::max(top, k);
-    }
-  }
+  };
+  if (setup_.bed_height_rule == BedHeightRule::packing) bin_grains(std::true_type{});
+  else bin_grains(std::false_type{});
   profile_.clear_drag();
   std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
   for (std::size_t k = 0; k <= top && n > 0; ++k) {

@@ -221,7 +221,7 @@ TEST(WindDrag, FieldAppliesDragAndLiftAtTheGrain) {
 
 // The drag, the binning and the profile do not depend on the number of threads (threads.hpp):
 // the same grains on 1 and 2 threads give the same forces and the same profile, to the bit.
-// 2333 grains: above the 2000 below which the drag stays on one thread (wind_field.cpp), and odd,
+// The test lowers parallel_threshold() to 0 so that 2 threads do split the work; 2333 grains, odd,
 // so that the threads' blocks and the SIMD remainder both have odd sizes.
 TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
   const Material m;
