@@ -31,6 +31,7 @@ std::string BedRecipe::key() const {
     << " g=" << setup.gravity << " skin=" << setup.neighbour_skin << " ke=" << kinetic_energy << " window=" << window;
   // Added with the option; absent when off, so the beds stored before it keep their names.
   if (c.wall_tangential_damping) k << " wall_tangential_damping=1";
+  if (c.tangential_dashpot) k << " tangential_dashpot=1";
   return k.str();
 }
 

@@ -115,11 +115,15 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
     pair_forces_.records.resize(g.size());
     for_blocks(g.size(), 1, [&](std::size_t begin, std::size_t end) { pack_records(g, pair_forces_.records, begin, end); });
   }
+  // The class rule and the tangential dashpot are chosen here, once per step: the pair loop is
+  // compiled once for each of the four combinations and never tests them.
+  const auto pairs_with = [&](const auto& rule) {
+    return setup_.contact.tangential_dashpot ? compute_pair_forces<true>(g, list_, setup_.box, rule, pair_forces_)
+                                             : compute_pair_forces<false>(g, list_, setup_.box, rule, pair_forces_);
+  };
   const ContactTally pairs = setup_.contact.uniform()
-                                 ? compute_pair_forces(g, list_, setup_.box, UniformContact{bed_law_}, pair_forces_)
-                                 : compute_pair_forces(g, list_, setup_.box,
-                                                       BedOrMidairContact{bed_law_, midair_law_, bed_height_},
-                                                       pair_forces_);
+                                 ? pairs_with(UniformContact{bed_law_})
+                                 : pairs_with(BedOrMidairContact{bed_law_, midair_law_, bed_height_});
   // Per grain: gravity, its pair forces in a fixed order, the bottom wall. Without force fields
   // the step's closing half kick is done in the same pass (then_kick = dt/2), saving one sweep
   // over the grains; with fields it must wait until they have added their forces.

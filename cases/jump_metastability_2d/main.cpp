@@ -55,15 +55,20 @@ struct Variant {
   std::size_t grains = 0;         // > 0: instead of the preset's (applied to the preset)
   std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
   bool drag_x_only = false, lift = false, no_trigger = false;
+  // The grain dashpot acts on the full relative velocity, as eq. 2.17 writes it, not on its normal
+  // part only (MODEL.md §2 Choice): with the normal part only, this model's jump lies at
+  // theta ~ 0.011, a quarter of the thesis' 0.048; with the full velocity at ~0.04 (README, "dashpot").
+  bool tangential_dashpot = true;
   bool changed() const {
     return !wall_tangential_damping || thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
-           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger;
+           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot;
   }
 };
 
 SimulationSetup setup_2d(const JumpPreset& p, const Material& m, const Variant& v = {}) {
   SimulationSetup s;
   s.contact.wall_tangential_damping = v.wall_tangential_damping;
+  s.contact.tangential_dashpot = v.tangential_dashpot;
   s.box = Box{2, 75.0, 250.0, 1.3};
   s.contact.contact_time = p.tau_c;
   s.contact.restitution_bed = s.contact.restitution_midair = 0.7;  // e not stated: the 2D baseline (MODEL.md §6)
@@ -105,6 +110,7 @@ std::string run_key(const SaltationRunSetup& s, std::size_t grains) {
     << " trigger=" << s.trigger.has_value() << " perturbation=" << s.perturbation.has_value()
     << " stop_when_settled=" << s.stop_when_settled << " profile_from=" << s.profile_from_s
     << " box=" << s.setup.box.length << "x" << s.setup.box.height;
+  if (c.tangential_dashpot) k << " tangential_dashpot=1";  // absent when off: older keys stay valid
   return k.str();
 }
 
@@ -391,6 +397,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", variant.sweep_seed, "seed of the flux runs (trigger heights), instead of 1");
   app.add_option("--restitution", variant.restitution, "e of every grain pair, instead of 0.7")->check(CLI::Range(0.01, 1.0));
   app.add_flag("--drag-x-only", variant.drag_x_only, "drag on the horizontal relative velocity only (thesis text)");
+  bool normal_dashpot = false;
+  app.add_flag("--normal-dashpot", normal_dashpot,
+               "grain dashpot on the normal relative velocity only (MODEL.md §2), not the full velocity of eq. 2.17");
   app.add_flag("--lift", variant.lift, "shear lift, C_l = 0.425 C_d (eq. 2.39)");
   app.add_flag("--no-trigger", variant.no_trigger, "no grains dropped at t = 0: does the wind alone start transport?");
   app.add_option("--theta", only_theta, "run only flux runs at these theta (no checks against the preset's reference)")
@@ -398,6 +407,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_override, "seconds per flux run, instead of the preset's")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   variant.wall_tangential_damping = !mirror_wall;
+  variant.tangential_dashpot = !normal_dashpot;
   try {
     JumpPreset p = jump_preset(preset_name);
     if (duration_override > 0) p.duration_s = duration_override, p.transient_s = std::min(p.transient_s, 0.4 * duration_override);

@@ -36,34 +36,36 @@ inline JumpPreset jump_preset(const std::string& name) {
     // A few minutes on two cores: the jump (flux off below, on above), a coarse fit, one
     // perturbed theta and a small settling ensemble. Short runs: statistical errors ~10-20%.
     p.duration_s = 4, p.transient_s = 1.5;
-    // The sweep reaches below the thesis' range: this model's own jump lies near theta = 0.01
-    // (README), and the perturbed and settling runs sit below it, as the thesis' do below its own.
-    p.sweep = {0.01, 0.02, 0.03, 0.05, 0.07, 0.10, 0.14, 0.20};
+    // The sweep brackets this model's jump (theta ~ 0.04, README) within 0.01, and reaches below
+    // the thesis' range, where the perturbed and settling runs sit, as the thesis' do.
+    p.sweep = {0.02, 0.03, 0.04, 0.05, 0.07, 0.10, 0.14, 0.20};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {};
     p.bed_height_check = {0.10, 0.20};
     p.perturbed_of_theta_c = {0.5, 0.8}, p.perturbed_duration_s = 4;
-    p.settling_of_theta_c = {0.6, 0.85}, p.settling_seeds = 3, p.settling_limit_s = 4;
+    p.settling_of_theta_c = {0.6, 0.75}, p.settling_seeds = 3, p.settling_limit_s = 4;
   } else if (name == "paper") {
     // The figures of ch. 4.1 with errors of a few percent. tau_c = 0.02: the flux is within 3% of
     // the stiff limit there, 12-16% below it at 0.05 (README, "Speed-accuracy trade").
     p.tau_c = 0.02;
     p.duration_s = 15, p.transient_s = 4;
-    p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
+    // The low end keeps the jump of the normal-only dashpot (~0.011, --normal-dashpot) in range;
+    // 0.035-0.055 resolve this one (~0.04).
+    p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05, 0.055, 0.06, 0.07, 0.08, 0.10, 0.14, 0.20, 0.26, 0.32};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
     p.bed_height_check = {0.07, 0.14, 0.32};
-    p.perturbed_of_theta_c = {0.5, 0.6, 0.7, 0.8, 0.9}, p.perturbed_duration_s = 15;
+    p.perturbed_of_theta_c = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9}, p.perturbed_duration_s = 15;
     p.settling_of_theta_c = {0.5, 0.65, 0.8, 0.9}, p.settling_seeds = 10, p.settling_limit_s = 30;
   } else if (name == "thesis") {
     // The thesis' own scale: 60 runs per settling point (fig. 4.7), long flux runs.
     p.tau_c = 0.02;
     p.duration_s = 40, p.transient_s = 5;
-    p.sweep = {0.005, 0.0075, 0.01, 0.0125, 0.015, 0.0175, 0.02, 0.025, 0.03, 0.04, 0.05, 0.07, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
+    p.sweep = {0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05, 0.055, 0.06, 0.07, 0.10, 0.14, 0.20, 0.26, 0.32, 0.44};
     p.series = {0.03, 0.05, 0.07, 0.10};
     p.grain_check = {0.07, 0.32};
     p.bed_height_check = {0.07, 0.14, 0.32};
-    p.perturbed_of_theta_c = {0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95}, p.perturbed_duration_s = 30;
+    p.perturbed_of_theta_c = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95}, p.perturbed_duration_s = 30;
     p.settling_of_theta_c = {0.5, 0.6, 0.7, 0.8, 0.9}, p.settling_seeds = 60, p.settling_limit_s = 60;
   } else {
     throw std::invalid_argument("PRESET = " + name + " is not a preset of jump_metastability_2d (ci, paper, thesis)");

@@ -54,7 +54,9 @@ inline void pack_records(const Grains& g, std::vector<simd::Record>& records, st
 // separation d = r_i - r_j, the relative velocity, the heights, R_i + R_j and the reduced mass
 // m_ij = 1 / (1/m_i + 1/m_j).
 // Pairs out of contact get zero force and zero overlap.
-template <class T, class ClassRule>
+// With `tangential`, the dashpot also acts on the sliding velocity v_t = v_ij - v_n n (eq. 2.17
+// literally; spring_dashpot.hpp): F_i += -m_ij c v_t, c the class's damping rate.
+template <bool tangential, class T, class ClassRule>
 inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T dvz, T y_i, T y_j, T touch,
                        T reduced_mass, T& fx, T& fy, T& fz, T& overlap_in_contact) {
   const T r2 = dx * dx + dy * dy + dz * dz;
@@ -65,11 +67,16 @@ inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T 
   const T vn = (dvx * dx + dvy * dy + dvz * dz) * inv_r;  // v_n = (v_i - v_j) . n, n = d / r
   const T f_over_r = simd::select(in_contact, rule.force(y_i, y_j, reduced_mass, overlap, vn) * inv_r, T{});
   fx = f_over_r * dx, fy = f_over_r * dy, fz = f_over_r * dz;
+  if constexpr (tangential) {
+    const T drag = simd::select(in_contact, reduced_mass * rule.damping(y_i, y_j), T{});
+    const T vn_over_r = vn * inv_r;  // v_n n = (v_n / r) d
+    fx -= drag * (dvx - vn_over_r * dx), fy -= drag * (dvy - vn_over_r * dy), fz -= drag * (dvz - vn_over_r * dz);
+  }
   overlap_in_contact = simd::select(in_contact, overlap, T{});
 }
 
 // Pairs [begin, end) of the list: SIMD packs of simd::width pairs, then the rest one by one.
-template <class ClassRule>
+template <bool tangential, class ClassRule>
 ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list, const Box& box,
                                       const ClassRule& rule, PairForces& out, std::size_t begin, std::size_t end) {
   const double Lx = box.length, Lz = box.width_periodic();
@@ -94,7 +101,7 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
     Pack y_i{}, y_j{};
     if constexpr (ClassRule::needs_heights) y_i = simd::gather(y, i), y_j = simd::gather(y, j);
     Pack f_x, f_y, f_z, overlap;
-    pair_force(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z, overlap);
+    pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z, overlap);
     simd::store_slots(slots + k, f_x, f_y, f_z);
     max_overlap = simd::max(max_overlap, overlap);
     tally.contacts += simd::count(overlap > 0.0);
@@ -104,7 +111,7 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
   for (; k < end; ++k) {
     const std::uint32_t i = first[k], j = second[k];
     double overlap, f_x, f_y, f_z;
-    pair_force(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k], vx[i] - vx[j],
+    pair_force<tangential>(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k], vx[i] - vx[j],
                vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], radius[i] + radius[j], 1.0 / (inv_mass[i] + inv_mass[j]), f_x,
                f_y, f_z, overlap);
     slots[k] = {{f_x, f_y, f_z, 0.0}};
@@ -115,14 +122,14 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
 }
 
 // Every listed pair, the pairs shared among the threads in contiguous blocks.
-template <class ClassRule>
+template <bool tangential, class ClassRule>
 ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
                                  PairForces& out) {
   const std::size_t pairs = list.pair_count();
   out.slots.resize(pairs);
   return for_blocks(
       pairs, simd::width,
-      [&](std::size_t begin, std::size_t end) { return compute_pair_force_range(g, list, box, rule, out, begin, end); },
+      [&](std::size_t begin, std::size_t end) { return compute_pair_force_range<tangential>(g, list, box, rule, out, begin, end); },
       ContactTally::combine);
 }
 

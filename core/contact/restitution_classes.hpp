@@ -23,6 +23,10 @@ struct ContactClasses {
   // true: the wall's dashpot also damps the grain's tangential velocity (walls.hpp), so that a
   // frictionless bed cannot slide on it. false: the mirror image alone, normal force only.
   bool wall_tangential_damping = false;
+  // true: the grain-grain dashpot acts on the full relative velocity v_ij, as eq. 2.17 writes it,
+  // not on its normal part only (MODEL.md §2 Choice, L1651): a contact then also damps the
+  // sliding of the two grains past each other, a viscous stand-in for friction (spring_dashpot.hpp).
+  bool tangential_dashpot = false;
 
   // Uniform when every pair has the same law: then the bed height is not needed in the pair loop.
   bool uniform() const { return midair_collisions && restitution_midair == restitution_bed; }
@@ -35,7 +39,7 @@ struct ContactClasses {
 };
 
 // A class rule gives the normal force of a pair from its heights, reduced mass, overlap and normal
-// velocity. It is templated on the number type, so the same line serves one pair (double) and a
+// velocity, and its damping rate per unit reduced mass (for the tangential dashpot). It is templated on the number type, so the same line serves one pair (double) and a
 // pack of SIMD lanes (simd::Pack).
 
 // Every pair the same law.
@@ -45,6 +49,10 @@ struct UniformContact {
   template <class T>
   T force(T /*y_i*/, T /*y_j*/, T reduced_mass, T overlap, T normal_velocity) const {
     return law.force(reduced_mass, overlap, normal_velocity);
+  }
+  template <class T>
+  T damping(T /*y_i*/, T /*y_j*/) const {
+    return T{} + law.damping;
   }
 };
 
@@ -60,6 +68,10 @@ struct BedOrMidairContact {
     const T stiffness = simd::select(bed_pair, T{} + bed.stiffness, T{} + midair.stiffness);
     const T damping = simd::select(bed_pair, T{} + bed.damping, T{} + midair.damping);
     return reduced_mass * (stiffness * overlap - damping * normal_velocity);
+  }
+  template <class T>
+  T damping(T y_i, T y_j) const {
+    return simd::select((y_i <= bed_height) | (y_j <= bed_height), T{} + bed.damping, T{} + midair.damping);
   }
 };
 

@@ -19,6 +19,10 @@
 //   the thesis form breaks Newton's third law for unequal grains and gives no definite t_c.
 // - The dashpot acts on the normal relative velocity only (L1651), not on the full v_ij of
 //   eq. 2.17: there is no friction in this model, so a tangential dashpot would be a friction.
+//   Eq. 2.17 read literally is an option (ContactClasses::tangential_dashpot): the pair then also
+//   feels -m_ij 2 eta v_t, with v_t = v_ij - v_n n its sliding velocity, which decays (for a lone
+//   pair, with no rotation) as exp(-2 eta t): by e^2 over one contact. The normal motion, t_c and
+//   e are unchanged. Absent when off: the pair kernel is compiled without it (pair_forces.hpp).
 // - The attractive part is NOT clipped. Near the end of a contact the dashpot term exceeds the
 //   spring term and the force pulls the grains together for a moment. Clipping it would make the
 //   restitution differ from exp(-pi eta/omega) by an amount that depends on e, and t_c would no

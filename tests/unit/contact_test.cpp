@@ -145,5 +145,46 @@ TEST(SpringDashpot, CoefficientsEncodeContactTimeAndRestitution) {
   EXPECT_EQ(off.force(1.0, 0.1, -1.0), 0.0);
 }
 
+// The tangential dashpot (ContactClasses::tangential_dashpot, eq. 2.17 literally): a pair that
+// slides while in contact feels -m_ij c v_t, so its sliding velocity v_t decays as exp(-c t) and
+// leaves the contact at e^2 of its value (c = 2 eta, t_c = pi/omega: exp(-2 eta t_c) = e^2),
+// while the normal restitution stays e. Off, a frictionless contact keeps v_t.
+// Tolerances: the force acts on the step grid, so the damping is resolved to about one step at
+// each end of the contact: 1 - exp(-c dt) of e^2 (1.4% at e = 0.7, n_c = 50). The contact normal
+// also turns while the grains slide past each other, which mixes the normal impulse, (1 + e)
+// v_n, into the tangent by about half the turn, (v_t t_c)/(R_i + R_j): relative to v_t that is
+// (1 + e) v_n t_c / (2 (R_i + R_j)), 0.09% at the slow approach used here.
+TEST(TangentialDashpot, SlidingVelocityLeavesAtESquaredAndNormalRestitutionStaysE) {
+  constexpr double v_n = 0.02, v_t = 0.005, d = 1.0;
+  for (double e : {0.3, 0.7, 0.95})
+    for (bool tangential : {false, true}) {
+      SimulationSetup setup = test::free_space(tau_c, e, 50.0);
+      setup.contact.tangential_dashpot = tangential;
+      const SpringDashpot law = setup.contact.bed();
+      // Equal grains approach along x with relative velocity (-v_n, v_t, 0), 3.5 steps apart.
+      const double gap = v_n * setup.time_step() * 3.5, c = 6.0;
+      Grains g;
+      g.add(d, c + 0.5 * (d + gap), c, c, -0.5 * v_n, 0.5 * v_t, 0.0);
+      g.add(d, c - 0.5 * (d + gap), c, c, 0.5 * v_n, -0.5 * v_t, 0.0);
+      Simulation sim(setup, std::move(g));
+      const auto xi = [&](const Simulation& s) {
+        const Grains& gr = s.grains();
+        const double dx = gr.x[0] - gr.x[1], dy = gr.y[0] - gr.y[1], dz = gr.z[0] - gr.z[1];
+        return d - std::sqrt(dx * dx + dy * dy + dz * dz);
+      };
+      const Collision col = test::detail::follow_contact(sim, xi, 1000);
+      const Grains& gr = sim.grains();
+      const double dx = gr.x[0] - gr.x[1], dy = gr.y[0] - gr.y[1], r = std::hypot(dx, dy);
+      const double dvx = gr.vx[0] - gr.vx[1], dvy = gr.vy[0] - gr.vy[1];
+      const double normal = (dvx * dx + dvy * dy) / r, sliding = (dvy * dx - dvx * dy) / r;
+      const double expected = tangential ? e * e : 1.0;
+      const double turn = (1.0 + e) * v_n * col.contact_time / (2.0 * d);
+      const double step = tangential ? e * e * (1.0 - std::exp(-law.damping * setup.time_step())) : 0.0;
+      EXPECT_NEAR(sliding / v_t, expected, step + turn) << "e = " << e << ", tangential dashpot " << tangential;
+      EXPECT_NEAR(normal / v_n, e, test::tolerance::restitution(e, 50.0) + turn) << "e = " << e;
+      EXPECT_EQ(gr.vz[0] - gr.vz[1], 0.0);
+    }
+}
+
 }  // namespace
 }  // namespace saltation
