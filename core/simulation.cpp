@@ -28,13 +28,17 @@ void SimulationSetup::validate() const {
   require(gravity >= 0, "gravity", gravity, ">= 0");
   // The stiffest class sets the bound (smallest e has the strongest dashpot).
   const double e_min = std::min({contact.restitution_bed, contact.restitution_midair, contact.restitution_wall});
-  const double n_min = min_steps_per_contact(e_min);
+  // A dashpot along the sliding direction (grain pairs or the wall) adds the sliding modes' bound.
+  const bool sliding = contact.tangential_dashpot || contact.wall_tangential_damping;
+  const double n_min = min_steps_per_contact(e_min, sliding);
   if (!(steps_per_contact >= n_min)) {
     std::ostringstream msg;
     msg << "steps_per_contact = " << steps_per_contact << " is too coarse a time step: with restitution "
         << e_min << " velocity Verlet needs at least " << n_min << " steps per contact ("
-        << stability_margin << " x the single-contact stability limit " << n_min / stability_margin
-        << "); 50 is the accurate default";
+        << stability_margin << " x the single-contact stability limit "
+        << single_contact_stability_limit(e_min);
+    if (sliding) msg << ", and 10 ln(1/e) = " << sliding_damping_limit(e_min) << " for the tangential dashpot";
+    msg << "); 50 is the accurate default";
     throw std::invalid_argument(msg.str());
   }
 }

@@ -10,6 +10,9 @@
 // 1/n_c (tests/unit/contact_test.cpp), which is why the presets use n_c = 50.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 namespace saltation {
 
 // Smallest n_c = t_c/dt for which velocity Verlet integrates one contact of restitution e stably.
@@ -17,9 +20,20 @@ double single_contact_stability_limit(double restitution);
 
 inline constexpr double stability_margin = 4.0;
 
-// Smallest n_c a scene may ask for: stability_margin x the single-contact limit.
-inline double min_steps_per_contact(double restitution) {
-  return stability_margin * single_contact_stability_limit(restitution);
+// The tangential dashpot (ContactClasses::tangential_dashpot) damps the sliding of a pair with the
+// rate c = 2 eta and no spring. Velocity Verlet on v' = -c v is stable for c dt <= 2; in a dense
+// packing the fastest sliding mode is damped up to 8 times faster than one pair (FCC, zone
+// boundary: sum over the 12 neighbours of 1 - cos(k.r) = 16, times c/2), so that needs
+// 8 c dt <= 2, n_c >= 4 c t_c = 8 ln(1/e) (c t_c = 2 ln(1/e)). A quarter more than that, for the
+// springs that the same modes also feel: n_c >= 10 ln(1/e), the binding bound below e ~ 0.06.
+// Found by tests/stability/extremes_test.cpp: at e = 0.01 the normal bound (23.7) let the lattice blow up.
+inline double sliding_damping_limit(double restitution) { return 10.0 * std::log(1.0 / restitution); }
+
+// Smallest n_c a scene may ask for: stability_margin x the single-contact limit, and with the
+// tangential dashpot also the sliding modes' bound.
+inline double min_steps_per_contact(double restitution, bool tangential_dashpot = false) {
+  const double normal = stability_margin * single_contact_stability_limit(restitution);
+  return tangential_dashpot ? std::max(normal, sliding_damping_limit(restitution)) : normal;
 }
 
 }  // namespace saltation

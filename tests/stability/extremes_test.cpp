@@ -87,7 +87,11 @@ TEST(Stiffness, SettlingPileStaysBoundedAcrossTwoDecadesOfTauC) {
 // stable run's energy stays within VV's modified-energy error, (omega_max dt)^2 / 4 = (2 pi /
 // n_c)^2 / 4 <= 25% (n_c >= 2 pi), of the start: the bound 1.3 E0. An unstable one grows
 // exponentially and passes it within a few hundred steps.
+// The tangential dashpot (eq. 2.17 literally) adds the same damping rate to the shear modes,
+// which carry no spring: a pure damping mode is stable for c dt < 2, looser than the normal
+// modes' bound, so the same n_c must hold with it on.
 TEST(Restitution, DenseLatticeIsStableAtTheSmallestAcceptedTimeStep) {
+  for (bool tangential : {false, true})
   for (double e : {0.01, 0.7, 1.0}) {
     const double a = std::sqrt(2.0) * (1.0 - 0.03);  // cubic cell of nearest-neighbour distance 0.97
     const int n = 4, layers = 4;
@@ -97,7 +101,8 @@ TEST(Restitution, DenseLatticeIsStableAtTheSmallestAcceptedTimeStep) {
     s.box.height = 40.0;
     s.gravity = 0.0;
     s.contact.restitution_bed = s.contact.restitution_midair = s.contact.restitution_wall = e;
-    s.steps_per_contact = min_steps_per_contact(e);
+    s.contact.tangential_dashpot = tangential;
+    s.steps_per_contact = min_steps_per_contact(e, tangential);
     std::mt19937_64 rng(5);
     std::normal_distribution<double> jiggle(0.0, 0.05);
     Grains g;
@@ -114,8 +119,8 @@ TEST(Restitution, DenseLatticeIsStableAtTheSmallestAcceptedTimeStep) {
       sim.step();
       if (step % 20 == 0) highest = std::max(highest, test::mechanical_energy(sim.grains(), s));
     }
-    ASSERT_TRUE(all_finite(sim.grains())) << "e = " << e;
-    EXPECT_LE(highest, 1.3 * e0) << "e = " << e << " at n_c = " << s.steps_per_contact;
+    ASSERT_TRUE(all_finite(sim.grains())) << "e = " << e << ", tangential dashpot " << tangential;
+    EXPECT_LE(highest, 1.3 * e0) << "e = " << e << " at n_c = " << s.steps_per_contact << ", tangential dashpot " << tangential;
     if (e < 1.0) {
       EXPECT_LT(test::mechanical_energy(sim.grains(), s), e0) << "e = " << e << ": no dissipation";
     }
