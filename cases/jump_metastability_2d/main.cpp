@@ -55,13 +55,18 @@ struct Variant {
   std::size_t grains = 0;         // > 0: instead of the preset's (applied to the preset)
   std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
   bool drag_x_only = false, lift = false, no_trigger = false;
+  // Each grain's mass times this: 1 for a sphere (MODEL.md §1 Choice), 1.5 for a disk of
+  // thickness D (pi D^2/4 x D against pi D^3/6), as a 2D code may weigh its "disks". The contact
+  // law scales with the reduced mass, so a bed at rest is unchanged; the drag accelerates a grain
+  // 1/factor as much, and a moving grain carries factor times the flux.
+  double mass_factor = 1.0;
   // The grain dashpot acts on the full relative velocity, as eq. 2.17 writes it, not on its normal
   // part only (MODEL.md §2 Choice): with the normal part only, this model's jump lies at
   // theta ~ 0.011, a quarter of the thesis' 0.048; with the full velocity at ~0.04 (README, "dashpot").
   bool tangential_dashpot = true;
   bool changed() const {
     return !wall_tangential_damping || thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
-           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot;
+           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot || mass_factor != 1.0;
   }
 };
 
@@ -93,11 +98,12 @@ Grains bed_2d(const JumpPreset& p, const Material& m, const Variant& v, std::siz
   Grains g = settled_bed(r, store, report);
   std::cerr << "bed: " << g.size() << " grains " << (report.from_store ? "reused" : "settled") << "\n";
   for (auto* velocity : {&g.vx, &g.vy, &g.vz}) std::fill(velocity->begin(), velocity->end(), 0.0);  // "initially at rest"
+  for (std::size_t i = 0; i < g.size(); ++i) g.mass[i] *= v.mass_factor, g.inv_mass[i] /= v.mass_factor;
   return g;
 }
 
 // The canonical text of everything that sets one run (the key of its stored result).
-std::string run_key(const SaltationRunSetup& s, std::size_t grains) {
+std::string run_key(const SaltationRunSetup& s, std::size_t grains, double mass_factor) {
   const ContactClasses& c = s.setup.contact;
   const WindSetup& w = s.wind;
   std::ostringstream k;
@@ -110,7 +116,9 @@ std::string run_key(const SaltationRunSetup& s, std::size_t grains) {
     << " trigger=" << s.trigger.has_value() << " perturbation=" << s.perturbation.has_value()
     << " stop_when_settled=" << s.stop_when_settled << " profile_from=" << s.profile_from_s
     << " box=" << s.setup.box.length << "x" << s.setup.box.height;
-  if (c.tangential_dashpot) k << " tangential_dashpot=1";  // absent when off: older keys stay valid
+  // Absent at their defaults, so that the keys of runs stored before these options stay valid.
+  if (c.tangential_dashpot) k << " tangential_dashpot=1";
+  if (mass_factor != 1.0) k << " mass_factor=" << mass_factor;
   return k.str();
 }
 
@@ -397,6 +405,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", variant.sweep_seed, "seed of the flux runs (trigger heights), instead of 1");
   app.add_option("--restitution", variant.restitution, "e of every grain pair, instead of 0.7")->check(CLI::Range(0.01, 1.0));
   app.add_flag("--drag-x-only", variant.drag_x_only, "drag on the horizontal relative velocity only (thesis text)");
+  app.add_option("--mass-factor", variant.mass_factor,
+                 "grain mass over the sphere's (MODEL.md §1): 1.5 weighs a grain as a disk of thickness D")
+      ->check(CLI::Range(0.1, 10.0));
   bool normal_dashpot = false;
   app.add_flag("--normal-dashpot", normal_dashpot,
                "grain dashpot on the normal relative velocity only (MODEL.md §2), not the full velocity of eq. 2.17");
@@ -429,7 +440,11 @@ int main(int argc, char** argv) {
       const Material m;
       std::cerr << "jump_metastability_2d, preset " << p.name << ": theta " << p.sweep.front() << " to "
                 << p.sweep.back() << " (u* " << m.shear_velocity_from_shields(p.sweep.front()) << " to "
-                << m.shear_velocity_from_shields(p.sweep.back()) << " m/s)\n";
+                << m.shear_velocity_from_shields(p.sweep.back()) << " m/s)\n"
+                << "model: grain dashpot on the " << (variant.tangential_dashpot ? "full" : "normal") << " relative velocity, h0 by the "
+                << (variant.thesis_bed_height ? "thesis' wind rule" : "packing rule") << ", wall "
+                << (variant.wall_tangential_damping ? "damped" : "mirror only") << ", grain mass " << variant.mass_factor
+                << " x the sphere's\n";
       const Grains bed = bed_2d(p, m, variant, p.grains, bed_store);
       const Grains bed_double = p.grain_check.empty() ? Grains{} : bed_2d(p, m, variant, 2 * p.grains, bed_store);
       std::vector<Task> tasks;
@@ -461,7 +476,7 @@ int main(int argc, char** argv) {
         name << t.kind << "_theta" << theta_tag(t.theta) << "_seed" << t.seed << (t.double_grains ? "_x2" : "") << ".tsv";
         return out / "runs" / name.str();
       };
-      auto key_of = [&](const Task& t) { return run_key(setup_of(t), (t.double_grains ? bed_double : bed).size()); };
+      auto key_of = [&](const Task& t) { return run_key(setup_of(t), (t.double_grains ? bed_double : bed).size(), variant.mass_factor); };
       // Runs tasks[from, end), reusing what is kept.
       auto run_tasks = [&](std::size_t from, const std::string& stage) {
         std::vector<std::size_t> pending;

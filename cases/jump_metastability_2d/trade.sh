@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The speed-accuracy trade of jump_metastability_2d (README, "Speed-accuracy trade"): flux runs at
-# theta = 0.05, 0.10, 0.20 with one knob changed at a time from the base setting (tau_c 0.05,
-# n_c 50, 8 s runs, 500 grains, seed 1), each run's cost and saturated flux collected into one table.
+# theta = 0.07, 0.10, 0.20 with one knob changed at a time from the base setting (tau_c 0.05,
+# n_c 50, 8 s runs, 500 grains, seed 1, the case's model defaults), each run's cost and saturated
+# flux collected into one table.
 # Resumable: a setting whose results.tsv exists is not run again.
 # Usage: cases/jump_metastability_2d/trade.sh [build-dir] [table]
 set -euo pipefail
@@ -9,10 +10,9 @@ build=${1:-build}
 table=${2:-cases/jump_metastability_2d/results/trade/trade.tsv}
 out=$build/cases/jump_metastability_2d/trade
 case_bin=$build/bin/jump_metastability_2d
-thetas=0.05,0.10,0.20
-# The committed table was measured with the thesis' h0 rule, the case's default then; it stays
-# the base here so that the table reproduces (the h0 rule moves q~ by a few percent, README).
-common="--thesis-bed-height"
+thetas=0.07,0.10,0.20  # above this model's jump (~0.04), where every run lives
+tags="0.070 0.100 0.200"  # the same theta as the case's result keys write them
+common=""
 # name | knob | value | arguments
 settings=(
   "base|base|-|--duration 8"
@@ -42,14 +42,16 @@ tmp=$table.partial
   echo "# (tau_c 0.05, n_c 50, 8 s runs with 1.5 s transient, 500 grains, seed 1); q = saturated q~ (A = L_x W),"
   echo "# err = its block standard error; cost = particle-steps and run seconds of the three runs (one thread each)."
   echo "# $(date -u +%Y-%m-%d) $(git rev-parse --short HEAD 2>/dev/null || echo '?') $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
-  printf 'name\tknob\tvalue\tparticle_steps\trun_seconds\tq_0.050\terr_0.050\tq_0.100\terr_0.100\tq_0.200\terr_0.200\n'
+  printf 'name\tknob\tvalue\tparticle_steps\trun_seconds'
+  for t in $tags; do printf '\tq_%s\terr_%s' "$t" "$t"; done
+  printf '\n'
   for s in "${settings[@]}"; do
     IFS='|' read -r name knob value args <<<"$s"
-    awk -v name="$name" -v knob="$knob" -v value="$value" -F'\t' '
+    awk -v name="$name" -v knob="$knob" -v value="$value" -v tags="$tags" -F'\t' '
       { v[$1] = $2 }
       END {
         printf "%s\t%s\t%s\t%.4g\t%.1f", name, knob, value, v["cost_particle_steps"], v["cost_run_seconds"]
-        n = split("0.050 0.100 0.200", th, " ")
+        n = split(tags, th, " ")
         for (k = 1; k <= n; ++k) printf "\t%.5g\t%.2g", v["q_theta_" th[k]], v["q_error_theta_" th[k]]
         printf "\n"
       }' "$out/$name/results.tsv"
