@@ -43,7 +43,7 @@ inline JumpPreset jump_preset(const std::string& name) {
     p.grain_check = {};
     p.bed_height_check = {0.10, 0.20};
     p.perturbed_of_theta_c = {0.5, 0.8}, p.perturbed_duration_s = 4;
-    p.settling_of_theta_c = {0.6, 0.75}, p.settling_seeds = 3, p.settling_limit_s = 4;
+    p.settling_of_theta_c = {0.5, 0.65}, p.settling_seeds = 3, p.settling_limit_s = 4;
   } else if (name == "paper") {
     // The figures of ch. 4.1 with errors of a few percent. tau_c = 0.02: the flux is within 3% of
     // the stiff limit there, 12-16% below it at 0.05 (README, "Speed-accuracy trade").
