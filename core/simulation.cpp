@@ -122,8 +122,9 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   // The class rule and the tangential dashpot are chosen here, once per step: the pair loop is
   // compiled once for each of the four combinations and never tests them.
   const auto pairs_with = [&](const auto& rule) {
-    return setup_.contact.tangential_dashpot ? compute_pair_forces<true>(g, list_, setup_.box, rule, pair_forces_)
-                                             : compute_pair_forces<false>(g, list_, setup_.box, rule, pair_forces_);
+    const Box& box = setup_.box;
+    if (setup_.contact.tangential_dashpot) return compute_pair_forces<true>(g, list_, box, rule, pair_forces_);
+    return compute_pair_forces<false>(g, list_, box, rule, pair_forces_);
   };
   const ContactTally pairs = setup_.contact.uniform()
                                  ? pairs_with(UniformContact{bed_law_})

@@ -101,7 +101,8 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
     Pack y_i{}, y_j{};
     if constexpr (ClassRule::needs_heights) y_i = simd::gather(y, i), y_j = simd::gather(y, j);
     Pack f_x, f_y, f_z, overlap;
-    pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z, overlap);
+    pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z,
+                           overlap);
     simd::store_slots(slots + k, f_x, f_y, f_z);
     max_overlap = simd::max(max_overlap, overlap);
     tally.contacts += simd::count(overlap > 0.0);
@@ -111,9 +112,9 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
   for (; k < end; ++k) {
     const std::uint32_t i = first[k], j = second[k];
     double overlap, f_x, f_y, f_z;
-    pair_force<tangential>(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k], vx[i] - vx[j],
-               vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], radius[i] + radius[j], 1.0 / (inv_mass[i] + inv_mass[j]), f_x,
-               f_y, f_z, overlap);
+    pair_force<tangential>(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k],
+                           vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], radius[i] + radius[j],
+                           1.0 / (inv_mass[i] + inv_mass[j]), f_x, f_y, f_z, overlap);
     slots[k] = {{f_x, f_y, f_z, 0.0}};
     tally.max_overlap = std::max(tally.max_overlap, overlap);
     tally.contacts += overlap > 0.0;
@@ -129,7 +130,9 @@ ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, con
   out.slots.resize(pairs);
   return for_blocks(
       pairs, simd::width,
-      [&](std::size_t begin, std::size_t end) { return compute_pair_force_range<tangential>(g, list, box, rule, out, begin, end); },
+      [&](std::size_t begin, std::size_t end) {
+        return compute_pair_force_range<tangential>(g, list, box, rule, out, begin, end);
+      },
       ContactTally::combine);
 }
 

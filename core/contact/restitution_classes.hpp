@@ -39,8 +39,9 @@ struct ContactClasses {
 };
 
 // A class rule gives the normal force of a pair from its heights, reduced mass, overlap and normal
-// velocity, and its damping rate per unit reduced mass (for the tangential dashpot). It is templated on the number type, so the same line serves one pair (double) and a
-// pack of SIMD lanes (simd::Pack).
+// velocity, and its damping rate per unit reduced mass (for the tangential dashpot). It is
+// templated on the number type, so the same line serves one pair (double) and a pack of SIMD
+// lanes (simd::Pack).
 
 // Every pair the same law.
 struct UniformContact {
@@ -61,17 +62,20 @@ struct BedOrMidairContact {
   static constexpr bool needs_heights = true;
   SpringDashpot bed, midair;
   double bed_height;
+  // At least one centre at or below h0. The rule selects on it instead of branching, so that the
+  // pair kernel stays in SIMD lanes.
+  template <class T>
+  auto bed_pair(T y_i, T y_j) const {
+    return (y_i <= bed_height) | (y_j <= bed_height);
+  }
   template <class T>
   T force(T y_i, T y_j, T reduced_mass, T overlap, T normal_velocity) const {
-    const auto bed_pair = (y_i <= bed_height) | (y_j <= bed_height);
-    // Selects, not a branch, so that the pair kernel stays in SIMD lanes.
-    const T stiffness = simd::select(bed_pair, T{} + bed.stiffness, T{} + midair.stiffness);
-    const T damping = simd::select(bed_pair, T{} + bed.damping, T{} + midair.damping);
-    return reduced_mass * (stiffness * overlap - damping * normal_velocity);
+    const T stiffness = simd::select(bed_pair(y_i, y_j), T{} + bed.stiffness, T{} + midair.stiffness);
+    return reduced_mass * (stiffness * overlap - damping(y_i, y_j) * normal_velocity);
   }
   template <class T>
   T damping(T y_i, T y_j) const {
-    return simd::select((y_i <= bed_height) | (y_j <= bed_height), T{} + bed.damping, T{} + midair.damping);
+    return simd::select(bed_pair(y_i, y_j), T{} + bed.damping, T{} + midair.damping);
   }
 };
 
