@@ -11,3 +11,7 @@ set_target_properties(bench_saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(bench_saltation_bare EXCLUDE_FROM_ALL bench_saltation.cpp)
 target_link_libraries(bench_saltation_bare PRIVATE saltation_core_bare CLI11::CLI11)
 set_target_properties(bench_saltation_bare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# The cost of one OpenMP region and one barrier (bench/README.md, "Not there yet").
+add_executable(region_cost region_cost.cpp)
+target_link_libraries(region_cost PRIVATE OpenMP::OpenMP_CXX)
+set_target_properties(region_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -29,9 +29,11 @@ inline std::pair<std::size_t, std::size_t> thread_share(std::size_t n, std::size
   return {std::min(begin, n), std::min(end, n)};
 }
 
-// Below this many items a loop runs on one thread whatever the thread count: in this project's VM
-// a parallel region costs ~20 us of fork and join on two threads, the work of ~4,000 grains
-// (bench/README.md). Tests that check the thread independence set it to 0.
+// Below this many items a loop runs on one thread whatever the thread count: on this project's VM
+// a parallel region of two threads costs 3.3 us of fork and join while the threads spin (libgomp's
+// default between close regions) and 25 us once they sleep (`build/bench/region_cost`), and a
+// 500-disk bed ran 4 times slower on two threads than on one (bench/README.md). Tests that check
+// the thread independence set it to 0.
 inline std::size_t& parallel_threshold() {
   static std::size_t items = 4096;
   return items;

@@ -1,0 +1,41 @@
+// What one OpenMP parallel region and one barrier cost on this machine, in microseconds: the
+// overhead that decides whether a loop is worth splitting among threads (core/threads.hpp,
+// parallel_threshold) and whether a step should be one region with barriers instead of one region
+// per loop (bench/README.md, "Not there yet"). Each thread touches its own cache line, so nothing
+// but the fork, join or barrier is timed. Run it under OMP_WAIT_POLICY=active or passive to see
+// what spinning and sleeping threads cost.
+// Usage: build/bench/region_cost [threads] [repetitions]
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+int main(int argc, char** argv) {
+  const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
+  const int reps = argc > 2 ? std::atoi(argv[2]) : 200000;
+  if (threads < 1 || reps < 1) {
+    std::fprintf(stderr, "region_cost: threads = %d and repetitions = %d must be >= 1\n", threads, reps);
+    return 2;
+  }
+  std::vector<double> lines(static_cast<std::size_t>(threads) * 8, 0.0);  // one 64-byte line each
+  using clock = std::chrono::steady_clock;
+  const auto us_per_rep = [&](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::micro>(b - a).count() / reps;
+  };
+  const auto t0 = clock::now();
+  for (int r = 0; r < reps; ++r) {
+#pragma omp parallel num_threads(threads)
+    lines[static_cast<std::size_t>(omp_get_thread_num()) * 8] += 1.0;
+  }
+  const auto t1 = clock::now();
+#pragma omp parallel num_threads(threads)
+  for (int r = 0; r < reps; ++r) {
+    lines[static_cast<std::size_t>(omp_get_thread_num()) * 8] += 1.0;
+#pragma omp barrier
+  }
+  const auto t2 = clock::now();
+  std::printf("threads: %d  region (fork and join): %.2f us  barrier inside one region: %.2f us\n", threads,
+              us_per_rep(t0, t1), us_per_rep(t1, t2));
+}
