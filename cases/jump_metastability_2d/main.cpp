@@ -62,7 +62,7 @@ struct Variant {
   double mass_factor = 1.0;
   // The grain dashpot acts on the full relative velocity, as eq. 2.17 writes it, not on its normal
   // part only (MODEL.md §2 Choice): with the normal part only, this model's jump lies at
-  // theta ~ 0.011, a quarter of the thesis' 0.048; with the full velocity at ~0.04 (README, "dashpot").
+  // theta ~ 0.011, a quarter of the thesis' 0.048; with the full velocity at ~0.033 (README, "dashpot").
   bool tangential_dashpot = true;
   bool changed() const {
     return !wall_tangential_damping || thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
@@ -347,23 +347,20 @@ std::map<std::string, double> analyse(const JumpPreset& p, const Material& m, st
   prof.commit();
   // "Grows with theta": the least-squares slope of the peak against theta is positive by more than
   // twice its standard error (from the scatter about the line: the profiles carry no error bars).
-  if (peak_theta.size() >= 3) {
-    const LineFit line = fit_line(peak_theta, peak_value);
-    values["momentum_peak_slope_N_m3"] = line.slope;
-    values["momentum_peak_slope_error_N_m3"] = line.slope_error;
-    values["momentum_peak_grows_with_theta"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
-  }
-  // The same away from the jump (theta >= 2 theta_c), where saltation is fully developed: reported
-  // beside the check, because near the jump the layer is thin and its peak sits lower (README).
-  std::vector<double> far_theta, far_value;
-  for (std::size_t k = 0; k < peak_theta.size(); ++k)
-    if (peak_theta[k] >= 2.0 * theta_c) far_theta.push_back(peak_theta[k]), far_value.push_back(peak_value[k]);
-  if (far_theta.size() >= 3) {
-    const LineFit line = fit_line(far_theta, far_value);
-    values["momentum_peak_slope_above_2_theta_c_N_m3"] = line.slope;
-    values["momentum_peak_slope_above_2_theta_c_error_N_m3"] = line.slope_error;
-    values["momentum_peak_grows_above_2_theta_c"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
-  }
+  // Over all sustained theta (the check), and away from the jump (theta >= 2 theta_c), where
+  // saltation is fully developed: near the jump the layer is thin and its peak sits lower (README).
+  const auto report_growth = [&](const std::string& slope_key, const std::string& grows_key, double from_theta) {
+    std::vector<double> th, peak;
+    for (std::size_t k = 0; k < peak_theta.size(); ++k)
+      if (peak_theta[k] >= from_theta) th.push_back(peak_theta[k]), peak.push_back(peak_value[k]);
+    if (th.size() < 3) return;
+    const LineFit line = fit_line(th, peak);
+    values[slope_key + "_N_m3"] = line.slope;
+    values[slope_key + "_error_N_m3"] = line.slope_error;
+    values[grows_key] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
+  };
+  report_growth("momentum_peak_slope", "momentum_peak_grows_with_theta", -INFINITY);
+  report_growth("momentum_peak_slope_above_2_theta_c", "momentum_peak_grows_above_2_theta_c", 2.0 * theta_c);
   const auto crossings = crossing_heights(profiled, m);
   values["bagnold_focus_cm"] = median(crossings);
   values["bagnold_crossings"] = static_cast<double>(crossings.size());
