@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "threads.hpp"
+
 namespace saltation {
 
 int NeighbourList::Grid::cell_of(double px, double py, double pz) const {
@@ -13,7 +15,7 @@ int NeighbourList::Grid::cell_of(double px, double py, double pz) const {
   const int ix = std::clamp(static_cast<int>(px / cell_x), 0, nx - 1);
   const int iy = std::clamp(static_cast<int>((py - y_low) / cell_y), 0, ny - 1);
   const int iz = std::clamp(static_cast<int>(pz / cell_z), 0, nz - 1);
-  return (iy * nz + iz) * nx + ix;
+  return index(ix, iy, iz);
 }
 
 NeighbourList::Grid NeighbourList::make_grid(const std::vector<double>& y,
@@ -103,10 +105,10 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
   struct Offset { int dx, dy, dz; };
   Offset stencil[13];
   int stencil_size = 0;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dz = (g.nz > 1 ? -1 : 0); dz <= (g.nz > 1 ? 1 : 0); ++dz)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const bool after = dy > 0 || (dy == 0 && (dz > 0 || (dz == 0 && dx > 0)));
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = (g.nz > 1 ? -1 : 0); dz <= (g.nz > 1 ? 1 : 0); ++dz) {
+        const bool after = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
         if (after) stencil[stencil_size++] = {dx, dy, dz};
       }
 
@@ -123,10 +125,10 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
       if (dx * dx + dy * dy + dz * dz < reach * reach) partners.push_back(j);
     }
   };
-  for (int iy = 0; iy < g.ny; ++iy)
-    for (int iz = 0; iz < g.nz; ++iz)
-      for (int ix = 0; ix < g.nx; ++ix) {
-        const int c = (iy * g.nz + iz) * g.nx + ix;
+  for (int ix = 0; ix < g.nx; ++ix)  // in memory order, so that grains are visited as i = 0, 1, ...
+    for (int iy = 0; iy < g.ny; ++iy)
+      for (int iz = 0; iz < g.nz; ++iz) {
+        const int c = g.index(ix, iy, iz);
         for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
           try_cell(i, i + 1, cell_start_[c + 1], 0.0, 0.0);
           for (int k = 0; k < stencil_size; ++k) {
@@ -141,7 +143,7 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
               if (jz < 0) jz += g.nz, shift_z = Lz;
               else if (jz >= g.nz) jz -= g.nz, shift_z = -Lz;
             }
-            const int d = (jy * g.nz + jz) * g.nx + jx;
+            const int d = g.index(jx, jy, jz);
             try_cell(i, cell_start_[d], cell_start_[d + 1], shift_x, shift_z);
           }
           start[i + 1] = static_cast<std::uint32_t>(partners.size());
@@ -151,24 +153,38 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
 }
 
 void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
-  const std::size_t n = grains.size(), pairs = partners.size();
+  const std::size_t n = grains.size(), pairs = partners.size(), blocks = work_blocks(n);
   const double inv_Lx = box.inv_length(), inv_Lz = box.inv_width_periodic();
-  first.resize(pairs), image_x.resize(pairs), image_z.resize(pairs);
+  first.resize(pairs), second.resize(pairs), image_x.resize(pairs), image_z.resize(pairs);
+  block_pairs.assign(2 * blocks + 1, 0);
   incoming_start.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = partners[k];
-      first[k] = static_cast<std::uint32_t>(i);
-      // Grains are wrapped into the box at builds only, so the image that is nearest now stays
-      // the nearest until the next build (no grain moves more than skin/2 in between).
-      image_x[k] = static_cast<std::int8_t>(-std::nearbyint((x_ref[i] - x_ref[j]) * inv_Lx));
-      image_z[k] = static_cast<std::int8_t>(-std::nearbyint((z_ref[i] - z_ref[j]) * inv_Lz));
-      ++incoming_start[j + 1];
-    }
+  std::uint32_t k = 0;
+  const auto add = [&](std::uint32_t i, std::uint32_t j) {
+    first[k] = i, second[k] = j;
+    // Grains are wrapped into the box at builds only, so the image that is nearest now stays
+    // the nearest until the next build (no grain moves more than skin/2 in between).
+    image_x[k] = static_cast<std::int8_t>(-std::nearbyint((x_ref[i] - x_ref[j]) * inv_Lx));
+    image_z[k] = static_cast<std::int8_t>(-std::nearbyint((z_ref[i] - z_ref[j]) * inv_Lz));
+    ++k;
+  };
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::uint32_t begin = static_cast<std::uint32_t>(b * work_block);
+    const std::uint32_t end = static_cast<std::uint32_t>(std::min(n, (b + 1) * work_block));
+    const auto inner = [&](std::uint32_t j) { return j >= begin && j < end; };
+    for (std::uint32_t i = begin; i < end; ++i)
+      for (std::uint32_t p = start[i]; p < start[i + 1]; ++p)
+        if (inner(partners[p])) add(i, partners[p]);
+    block_pairs[2 * b + 1] = k;
+    for (std::uint32_t i = begin; i < end; ++i)
+      for (std::uint32_t p = start[i]; p < start[i + 1]; ++p)
+        if (!inner(partners[p])) add(i, partners[p]), ++incoming_start[partners[p] + 1];
+    block_pairs[2 * b + 2] = k;
+  }
   for (std::size_t i = 0; i < n; ++i) incoming_start[i + 1] += incoming_start[i];
-  incoming.resize(pairs);
+  incoming.resize(incoming_start[n]);
   std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
-  for (std::uint32_t k = 0; k < pairs; ++k) incoming[fill[partners[k]]++] = k;
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::uint32_t p = block_pairs[2 * b + 1]; p < block_pairs[2 * b + 2]; ++p) incoming[fill[second[p]]++] = p;
 }
 
 }  // namespace saltation

@@ -41,13 +41,17 @@ class NeighbourList {
   std::vector<std::uint32_t> start;     // size N + 1
   std::vector<std::uint32_t> partners;  // size = pairs
 
-  // The same pairs as flat arrays for the pair-force kernel (pair k = first[k], partners[k]), with
+  // The same pairs as flat arrays for the pair-force kernel, pair k = (first[k], second[k]), with
   // the periodic image, constant between builds: dx = x_i - x_j + image_x[k] L_x, the same for z.
-  std::vector<std::uint32_t> first;
+  // They are ordered by work block (threads.hpp) of the first grain: work block b holds its inner
+  // pairs, both grains in the block, as [block_pairs[2b], block_pairs[2b + 1]), then its outer
+  // pairs, the second grain in another block, up to block_pairs[2b + 2]; in each part the pairs
+  // keep the order of the CSR list above.
+  std::vector<std::uint32_t> first, second;
   std::vector<std::int8_t> image_x, image_z;
-  // The pairs in which grain i is the second grain, as pair indices in ascending order:
-  // incoming[incoming_start[i] .. incoming_start[i + 1]). With them each grain sums its pair
-  // forces in a fixed order (its own pairs, then these), whatever the number of threads.
+  std::vector<std::uint32_t> block_pairs;
+  // The outer pairs in which grain i is the second grain, as pair indices in ascending order:
+  // incoming[incoming_start[i] .. incoming_start[i + 1]).
   std::vector<std::uint32_t> incoming_start, incoming;
   // Positions at the last build: the reference for the displacement check (and checkpoints).
   std::vector<double> x_ref, y_ref, z_ref;
@@ -59,6 +63,12 @@ class NeighbourList {
     int nx = 1, ny = 1, nz = 1;
     double cell_x = 1, cell_y = 1, cell_z = 1, y_low = 0;
     int cell_of(double x, double y, double z) const;
+    // Cells in memory with x slowest: a grain's partners lie within two x-columns of cells
+    // however long the bed, and the threads' blocks of grains (contiguous in memory) are slabs
+    // across x, whose faces (the bed's height times its width) are the smallest cut through a
+    // long bed. Across a face every step's positions and pair forces pass from one core's
+    // cache to the other's, at ~230 ns a cache line on this project's VM (bench/README.md).
+    int index(int ix, int iy, int iz) const { return (ix * ny + iy) * nz + iz; }
   };
   Grid make_grid(const std::vector<double>& y, const std::vector<double>& radius, const Box& box) const;
 

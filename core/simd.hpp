@@ -42,24 +42,28 @@ struct alignas(32) Slot {
   double v[4];
 };
 
-// (fx, fy, fz) + the slots [own_begin, own_end) - the slots listed in [incoming_begin, incoming_end),
-// summed in that order.
-inline void add_slots(const Slot* slots, std::uint32_t own_begin, std::uint32_t own_end,
-                      const std::uint32_t* incoming_begin, const std::uint32_t* incoming_end, double& fx, double& fy,
-                      double& fz) {
+// (fx, fy, fz) + sum - the slots listed in [incoming_begin, incoming_end), summed in that order.
+inline void add_sum_less_slots(const Slot& sum, const Slot* slots, const std::uint32_t* incoming_begin,
+                               const std::uint32_t* incoming_end, double& fx, double& fy, double& fz) {
 #if defined(__AVX2__)
-  __m256d sum = _mm256_setr_pd(fx, fy, fz, 0.0);
-  for (std::uint32_t k = own_begin; k < own_end; ++k) sum = _mm256_add_pd(sum, _mm256_load_pd(slots[k].v));
+  __m256d total = _mm256_add_pd(_mm256_setr_pd(fx, fy, fz, 0.0), _mm256_load_pd(sum.v));
   for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
-    sum = _mm256_sub_pd(sum, _mm256_load_pd(slots[*k].v));
+    total = _mm256_sub_pd(total, _mm256_load_pd(slots[*k].v));
   alignas(32) double out[4];
-  _mm256_store_pd(out, sum);
+  _mm256_store_pd(out, total);
   fx = out[0], fy = out[1], fz = out[2];
 #else
-  for (std::uint32_t k = own_begin; k < own_end; ++k) fx += slots[k].v[0], fy += slots[k].v[1], fz += slots[k].v[2];
+  fx += sum.v[0], fy += sum.v[1], fz += sum.v[2];
   for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
     fx -= slots[*k].v[0], fy -= slots[*k].v[1], fz -= slots[*k].v[2];
 #endif
+}
+
+// One pair's force F on the running sums of its grains: sums[i] += F, and sums[j] -= F unless the
+// second grain is outside the block (j_sum = nullptr).
+inline void add_pair_force(Slot& i_sum, Slot* j_sum, double fx, double fy, double fz) {
+  i_sum.v[0] += fx, i_sum.v[1] += fy, i_sum.v[2] += fz;
+  if (j_sum) j_sum->v[0] -= fx, j_sum->v[1] -= fy, j_sum->v[2] -= fz;
 }
 
 #if defined(__AVX512F__)
@@ -97,8 +101,9 @@ inline void record_differences(const Record* records, const std::uint32_t* i, co
   inverse_mass_sum = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s3, hi4, s7));
 }
 
-// For W = 8 pairs: their forces F = (fx, fy, fz)[l] to slots[l], l = 0..7.
-inline void store_slots(Slot* slots, Pack fx, Pack fy, Pack fz) {
+// For W = 8 pairs: their forces F_l = (fx, fy, fz)[l] as 256-bit vectors (fx fy fz 0), two to
+// a 512-bit register: f[0] holds F_0 F_1, f[1] F_2 F_3, f[2] F_4 F_5, f[3] F_6 F_7.
+inline void pair_forces_by_pair(Pack fx, Pack fy, Pack fz, __m512d f[4]) {
   const __m512d x = reinterpret_cast<__m512d>(fx), y = reinterpret_cast<__m512d>(fy);
   const __m512d z = reinterpret_cast<__m512d>(fz), zero = _mm512_setzero_pd();
   const __m512d a = _mm512_unpacklo_pd(x, y), b = _mm512_unpackhi_pd(x, y);  // pairs 0 2 4 6 | 1 3 5 7
@@ -106,12 +111,34 @@ inline void store_slots(Slot* slots, Pack fx, Pack fy, Pack fz) {
   const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
   const __m512d p02 = _mm512_permutex2var_pd(a, lo, c), p13 = _mm512_permutex2var_pd(b, lo, d);
   const __m512d p46 = _mm512_permutex2var_pd(a, hi, c), p57 = _mm512_permutex2var_pd(b, hi, d);
-  // Two slots per 512-bit store: (0 1), (2 3), (4 5), (6 7).
   const __m512i first = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), second = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-  _mm512_storeu_pd(slots[0].v, _mm512_permutex2var_pd(p02, first, p13));
-  _mm512_storeu_pd(slots[2].v, _mm512_permutex2var_pd(p02, second, p13));
-  _mm512_storeu_pd(slots[4].v, _mm512_permutex2var_pd(p46, first, p57));
-  _mm512_storeu_pd(slots[6].v, _mm512_permutex2var_pd(p46, second, p57));
+  f[0] = _mm512_permutex2var_pd(p02, first, p13), f[1] = _mm512_permutex2var_pd(p02, second, p13);
+  f[2] = _mm512_permutex2var_pd(p46, first, p57), f[3] = _mm512_permutex2var_pd(p46, second, p57);
+}
+
+// Pair l's force, l = 0..7, from pair_forces_by_pair.
+inline __m256d pair_force_of(const __m512d f[4], int l) {
+  return l % 2 ? _mm512_extractf64x4_pd(f[l / 2], 1) : _mm512_castpd512_pd256(f[l / 2]);
+}
+
+// For W = 8 pairs (i[l], j[l]) with forces f (pair_forces_by_pair), in pair order:
+// sums[i[l]] += F_l and, for pairs inside the block (`inner`), sums[j[l]] -= F_l.
+template <bool inner>
+inline void add_pair_forces(Slot* sums, const std::uint32_t* i, const std::uint32_t* j, const __m512d f[4]) {
+  for (int l = 0; l < 8; ++l) {
+    const __m256d F = pair_force_of(f, l);
+    double* a = sums[i[l]].v;
+    _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), F));
+    if constexpr (inner) {
+      double* b = sums[j[l]].v;
+      _mm256_store_pd(b, _mm256_sub_pd(_mm256_load_pd(b), F));
+    }
+  }
+}
+
+// For W = 8 pairs: their forces to slots[l], l = 0..7, two slots per 512-bit store.
+inline void store_slots(Slot* slots, const __m512d f[4]) {
+  for (int q = 0; q < 4; ++q) _mm512_storeu_pd(slots[2 * q].v, f[q]);
 }
 #endif
 

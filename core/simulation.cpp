@@ -117,7 +117,7 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   Grains& g = grains_;
   if (!records_packed) {
     pair_forces_.records.resize(g.size());
-    for_blocks(g.size(), 1, [&](std::size_t begin, std::size_t end) { pack_records(g, pair_forces_.records, begin, end); });
+    for_grains(g.size(), [&](std::size_t begin, std::size_t end) { pack_records(g, pair_forces_.records, begin, end); });
   }
   // The class rule and the tangential dashpot are chosen here, once per step: the pair loop is
   // compiled once for each of the four combinations and never tests them.
@@ -138,8 +138,8 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   const double kick_here = fields_.empty() ? then_kick : 0.0;
   // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
   const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall : SpringDashpot{};
-  const double wall_depth = for_blocks(
-      n, 1,
+  const double wall_depth = for_grains(
+      n,
       [&](std::size_t begin, std::size_t end) {
         double deepest = 0.0;
         for (std::size_t i = begin; i < end; ++i) {
@@ -158,7 +158,7 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
       larger);
   for (auto& field : fields_) field->add_forces(g, setup_.box, time_);
   if (!fields_.empty() && then_kick > 0.0)
-    for_blocks(n, simd::width, [&](std::size_t begin, std::size_t end) { half_kick(g, then_kick, begin, end); });
+    for_grains(n, [&](std::size_t begin, std::size_t end) { half_kick(g, then_kick, begin, end); });
   tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
   tally_.contacts = pairs.contacts;
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
@@ -168,8 +168,8 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
 void Simulation::step() {
   Grains& g = grains_;
   simd::Record* records = pair_forces_.records.data();
-  const auto [max_displacement2, lid_hits] = for_blocks(
-      g.size(), simd::width,
+  const auto [max_displacement2, lid_hits] = for_grains(
+      g.size(),
       [&](std::size_t begin, std::size_t end) {
         return kick_and_drift(g, list_, records, dt_, setup_.box.height, begin, end);
       },

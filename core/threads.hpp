@@ -71,4 +71,21 @@ auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = n
   }
 }
 
+// The grains, in memory order, fall into work blocks of this many grains (the last one shorter).
+// Threads share the grains in whole blocks, in every loop over the grains alike, so that a thread
+// finds its grains in its own cache from one loop to the next: a cache line that moves between the
+// two vCPUs of this project's VM costs ~230 ns (bench/README.md). The pair kernel sums the forces
+// within a block in a fixed order (contact/pair_forces.hpp), so the blocks, not the threads, fix
+// the rounding: the size is a constant, not a function of the thread count. 256 grains are two to
+// three x-columns of cells of the standard bed, so most pairs lie within one block; it is a
+// multiple of 8, the widest SIMD pack.
+inline constexpr std::size_t work_block = 256;
+inline std::size_t work_blocks(std::size_t grains) { return (grains + work_block - 1) / work_block; }
+
+// for_blocks over the grains in whole work blocks.
+template <class Body, class Combine = std::nullptr_t>
+auto for_grains(std::size_t grains, Body body, Combine combine = nullptr) {
+  return for_blocks(grains, work_block, body, combine);
+}
+
 }  // namespace saltation

@@ -1,13 +1,17 @@
 // The pair-force kernel: the one place where the contact law meets the pair list.
 //
-// Two passes, so that the result is the same for any number of threads:
-//  1. every listed pair k gets the force vector of its restitution class, F_k (on its first grain;
-//     its second grain feels -F_k), stored per pair. Pairs are independent, so this pass runs in
-//     parallel and in SIMD lanes, with no branch: pairs out of contact get a zero force.
-//  2. every grain sums the forces of its pairs in a fixed order (its own pairs, then the pairs in
-//     which it is the second grain, both by ascending pair index), so its total force does not
-//     depend on how the pairs were shared among threads.
-// Newton's third law holds exactly: the same F_k is added to one grain and subtracted from the other.
+// Each pair's force F_k (of its restitution class, on its first grain; its second grain feels
+// -F_k) is computed once per step, in SIMD lanes and with no branch: pairs out of contact get a
+// zero force. The grains are summed block by block (work blocks, threads.hpp), so that the result
+// is the same for any number of threads:
+//  1. a pair inside a block adds F_k to its first grain's running sum and subtracts it from its
+//     second's; a pair reaching out of the block adds F_k to its first grain and stores it (slot k);
+//     the block's pairs go in a fixed order (neighbour_list.hpp), inner then outer;
+//  2. after all blocks, every grain subtracts the stored forces of the outer pairs it is second in,
+//     by ascending pair index (gather_pair_force).
+// A block's grains are all one thread's, so step 1 writes only the thread's own sums, and only the
+// outer pairs' forces pass between threads. Newton's third law holds exactly: the same F_k is
+// added to one grain and subtracted from the other.
 //
 // The class rule (restitution_classes.hpp) is a template parameter, so the inner loop is compiled
 // once per rule and never tests a switch.
@@ -35,12 +39,13 @@ struct ContactTally {
   }
 };
 
-// The kernel's working memory: the force on the first grain of each pair, by pair index (fx fy fz 0),
-// and a copy of the grains packed one grain per 64-byte record (x y z R vx vy vz 1/m), so that the
-// SIMD loop loads a pair's two records with two aligned loads instead of gathers, which are slow
-// on current x86 cores, and finds the pair's constants R_i + R_j and m_ij there too.
+// The kernel's working memory: each grain's running sum of its pair forces (fx fy fz 0); the force
+// on the first grain of each outer pair, by pair index; and a copy of the grains packed one grain
+// per 64-byte record (x y z R vx vy vz 1/m), so that the SIMD loop loads a pair's two records with
+// two aligned loads instead of gathers, which are slow on current x86 cores, and finds the pair's
+// constants R_i + R_j and m_ij there too.
 struct PairForces {
-  std::vector<simd::Slot> slots;
+  std::vector<simd::Slot> sums, slots;
   std::vector<simd::Record> records;
 };
 
@@ -75,17 +80,18 @@ inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T 
   overlap_in_contact = simd::select(in_contact, overlap, T{});
 }
 
-// Pairs [begin, end) of the list: SIMD packs of simd::width pairs, then the rest one by one.
-template <bool tangential, class ClassRule>
-ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list, const Box& box,
-                                      const ClassRule& rule, PairForces& out, std::size_t begin, std::size_t end) {
+// Pairs [begin, end) of the list, all inner (`inner`) or all outer pairs of one block: SIMD packs
+// of simd::width pairs, then the rest one by one, each added to the sums as it comes.
+template <bool tangential, bool inner, class ClassRule>
+ContactTally pair_force_run(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
+                            PairForces& out, std::size_t begin, std::size_t end) {
   const double Lx = box.length, Lz = box.width_periodic();
   const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
   const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
-  const std::uint32_t *first = list.first.data(), *second = list.partners.data();
+  const std::uint32_t *first = list.first.data(), *second = list.second.data();
   const std::int8_t *image_x = list.image_x.data(), *image_z = list.image_z.data();
   const double *radius = g.radius.data(), *inv_mass = g.inv_mass.data();
-  simd::Slot* slots = out.slots.data();
+  simd::Slot *sums = out.sums.data(), *slots = out.slots.data();
   ContactTally tally;
   std::size_t k = begin;
 #if defined(__AVX512F__)
@@ -103,7 +109,10 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
     Pack f_x, f_y, f_z, overlap;
     pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z,
                            overlap);
-    simd::store_slots(slots + k, f_x, f_y, f_z);
+    __m512d forces[4];
+    simd::pair_forces_by_pair(f_x, f_y, f_z, forces);
+    simd::add_pair_forces<inner>(sums, i, j, forces);
+    if constexpr (!inner) simd::store_slots(slots + k, forces);
     max_overlap = simd::max(max_overlap, overlap);
     tally.contacts += simd::count(overlap > 0.0);
   }
@@ -115,32 +124,44 @@ ContactTally compute_pair_force_range(const Grains& g, const NeighbourList& list
     pair_force<tangential>(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k],
                            vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], radius[i] + radius[j],
                            1.0 / (inv_mass[i] + inv_mass[j]), f_x, f_y, f_z, overlap);
-    slots[k] = {{f_x, f_y, f_z, 0.0}};
+    simd::add_pair_force(sums[i], inner ? &sums[j] : nullptr, f_x, f_y, f_z);
+    if constexpr (!inner) slots[k] = {{f_x, f_y, f_z, 0.0}};
     tally.max_overlap = std::max(tally.max_overlap, overlap);
     tally.contacts += overlap > 0.0;
   }
   return tally;
 }
 
-// Every listed pair, the pairs shared among the threads in contiguous blocks.
+// Every listed pair, block by block; a thread takes the blocks of the grains it owns.
 template <bool tangential, class ClassRule>
 ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
                                  PairForces& out) {
-  const std::size_t pairs = list.pair_count();
-  out.slots.resize(pairs);
-  return for_blocks(
-      pairs, simd::width,
-      [&](std::size_t begin, std::size_t end) {
-        return compute_pair_force_range<tangential>(g, list, box, rule, out, begin, end);
+  out.sums.resize(g.size());
+  out.slots.resize(list.pair_count());
+  return for_grains(
+      g.size(),
+      [&](std::size_t grain_begin, std::size_t grain_end) {
+        std::fill(out.sums.begin() + static_cast<std::ptrdiff_t>(grain_begin),
+                  out.sums.begin() + static_cast<std::ptrdiff_t>(grain_end), simd::Slot{});
+        ContactTally tally;
+        for (std::size_t b = grain_begin / work_block; b < work_blocks(grain_end); ++b) {
+          const std::uint32_t* edge = list.block_pairs.data() + 2 * b;
+          tally = ContactTally::combine(
+              tally, pair_force_run<tangential, true>(g, list, box, rule, out, edge[0], edge[1]));
+          tally = ContactTally::combine(
+              tally, pair_force_run<tangential, false>(g, list, box, rule, out, edge[1], edge[2]));
+        }
+        return tally;
       },
       ContactTally::combine);
 }
 
-// Adds grain i's pair forces to (fx, fy, fz): + its own pairs, - the pairs it is second in.
+// Adds grain i's pair forces to (fx, fy, fz): its running sum, less the outer pairs it is second in.
 inline void gather_pair_force(const NeighbourList& list, const PairForces& f, std::size_t i, double& fx, double& fy,
                               double& fz) {
-  simd::add_slots(f.slots.data(), list.start[i], list.start[i + 1], list.incoming.data() + list.incoming_start[i],
-                  list.incoming.data() + list.incoming_start[i + 1], fx, fy, fz);
+  const std::uint32_t* incoming = list.incoming.data();
+  simd::add_sum_less_slots(f.sums[i], f.slots.data(), incoming + list.incoming_start[i],
+                           incoming + list.incoming_start[i + 1], fx, fy, fz);
 }
 
 }  // namespace saltation

@@ -87,7 +87,7 @@ void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::s
 // computed the same way whatever the thread count (threads.hpp; small scenes stay on one thread).
 template <bool Lift, bool Log, class Sink>
 void WindField::for_each_drag(const Grains& g, Sink sink) const {
-  for_blocks(g.size(), 8, [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log>(g, sink, begin, end); });
+  for_grains(g.size(), [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log>(g, sink, begin, end); });
 }
 
 template <class Sink>

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "neighbour_list.hpp"
+#include "threads.hpp"
 #include "support/gas.hpp"
 #include "support/pairs.hpp"
 
@@ -121,6 +122,52 @@ INSTANTIATE_TEST_SUITE_P(Configurations, PairSearch,
                          [](const ::testing::TestParamInfo<SearchCase>& i) {
                            return "case" + std::to_string(i.index) + "_" + std::to_string(i.param.dimension) + "D";
                          });
+
+// The kernel's tables (neighbour_list.hpp) hold the CSR list's pairs, each once, ordered by the
+// work block of the first grain (threads.hpp): inner pairs have both grains in that block, outer
+// pairs have the second grain elsewhere; every grain's own pairs are the ranges it names, and each
+// outer pair is listed once at its second grain, by ascending index. Exact, no tolerance: these
+// are bookkeeping identities. 1,500 grains make six blocks, with many pairs across block faces
+// and across the periodic edges.
+TEST(PairSearch, KernelTablesHoldEveryPairOnceByWorkBlock) {
+  Box box;
+  box.dimension = 3;
+  box.length = 30.0, box.width = 6.0, box.height = 100.0;
+  Grains g = crowded_near_edges(box, 1500, 8.0, 5);
+  NeighbourList list(0.1);
+  list.build(g, box);
+  const std::size_t blocks = work_blocks(g.size());
+  ASSERT_EQ(blocks, 6u);
+  ASSERT_EQ(list.block_pairs.size(), 2 * blocks + 1);
+  ASSERT_EQ(list.block_pairs.back(), list.pair_count());
+  const auto block_of = [](std::uint32_t i) { return i / work_block; };
+  test::PairSet from_tables;
+  std::size_t outer = 0;
+  std::vector<std::uint32_t> outer_at(g.size(), 0);
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::uint32_t k = list.block_pairs[2 * b]; k < list.block_pairs[2 * b + 2]; ++k) {
+      const std::uint32_t i = list.first[k], j = list.second[k];
+      const bool is_inner = k < list.block_pairs[2 * b + 1];
+      EXPECT_EQ(block_of(i), b) << "pair " << k;
+      EXPECT_EQ(block_of(j) == b, is_inner) << "pair " << k << " (" << i << ", " << j << ")";
+      from_tables.insert(test::ordered(g.id[i], g.id[j]));
+      if (!is_inner) ++outer, ++outer_at[j];
+    }
+  EXPECT_EQ(from_tables.size(), list.pair_count()) << "some pair is in the kernel tables twice";
+  EXPECT_EQ(from_tables, test::listed_pairs(list, g).pairs);
+  EXPECT_GT(outer, 500u) << "too few pairs across block faces for the test to mean much";
+  EXPECT_LT(outer, list.pair_count() / 2);
+  ASSERT_EQ(list.incoming.size(), outer);
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    EXPECT_EQ(list.incoming_start[j + 1] - list.incoming_start[j], outer_at[j]) << "grain " << j;
+    for (std::uint32_t q = list.incoming_start[j]; q < list.incoming_start[j + 1]; ++q) {
+      EXPECT_EQ(list.second[list.incoming[q]], j);
+      if (q > list.incoming_start[j]) {
+        EXPECT_LT(list.incoming[q - 1], list.incoming[q]);
+      }
+    }
+  }
+}
 
 // Between builds the list must still hold every pair in contact: it is rebuilt once a grain has
 // moved skin/2, before two grains can close the skin between them. Checked at every step of a
