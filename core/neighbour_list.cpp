@@ -101,54 +101,48 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
   for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
 
   // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
-  // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once.
-  struct Offset { int dx, dy, dz; };
-  Offset stencil[13];
-  int stencil_size = 0;
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = (g.nz > 1 ? -1 : 0); dz <= (g.nz > 1 ? 1 : 0); ++dz) {
-        const bool after = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
-        if (after) stencil[stencil_size++] = {dx, dy, dz};
-      }
-
+  // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once. With
+  // z fastest in memory, the cells of one (dx, dy) at dz = -1, 0, +1 are one contiguous run of
+  // grains, except across the periodic z edge: five runs per grain instead of fourteen cells.
   const double Lx = box.length, Lz = box.width_periodic();
   start.assign(n + 1, 0);
   partners.clear();
-  // Candidates in a neighbour cell across a periodic edge are seen through the image that the
-  // edge implies (shift_x = +-L_x): cells are at least one reach wide and at least three per
-  // period, so that image is the nearest one for any pair within reach.
-  auto try_cell = [&](std::uint32_t i, std::uint32_t j_begin, std::uint32_t j_end, double shift_x, double shift_z) {
+  // Candidates across a periodic edge are seen through the image that the edge implies
+  // (shift = +-L): cells are at least one reach wide and at least three per period, so that
+  // image is the nearest one for any pair within reach.
+  auto try_run = [&](std::uint32_t i, std::uint32_t j_begin, std::uint32_t j_end, double shift_x, double shift_z) {
     const double xi = x[i] + shift_x, yi = y[i], zi = z[i] + shift_z, ri = radius[i] + skin_;
     for (std::uint32_t j = j_begin; j < j_end; ++j) {
       const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], reach = ri + radius[j];
       if (dx * dx + dy * dy + dz * dz < reach * reach) partners.push_back(j);
     }
   };
-  for (int ix = 0; ix < g.nx; ++ix)  // in memory order, so that grains are visited as i = 0, 1, ...
+  // Cells (jx, jy, iz + dz) for dz = dz_from .. +1, in that order, from grain j_from on.
+  auto try_column = [&](std::uint32_t i, std::uint32_t j_from, int jx, int jy, int iz, int dz_from, double shift_x) {
+    const auto cell_begin = [&](int jz) { return cell_start_[g.index(jx, jy, jz)]; };
+    const auto cell_end = [&](int jz) { return cell_start_[g.index(jx, jy, jz) + 1]; };
+    int low = iz + dz_from;
+    const int high = std::min(iz + 1, g.nz - 1);
+    if (low < 0) try_run(i, cell_begin(g.nz - 1), cell_end(g.nz - 1), shift_x, Lz), low = 0;
+    try_run(i, std::max(j_from, cell_begin(low)), cell_end(high), shift_x, 0.0);
+    if (g.nz > 1 && iz + 1 == g.nz) try_run(i, cell_begin(0), cell_end(0), shift_x, -Lz);
+  };
+  const int dz_low = g.nz > 1 ? -1 : 0;
+  for (int ix = 0; ix < g.nx; ++ix) {  // in memory order, so that grains are visited as i = 0, 1, ...
+    const int next_x = ix + 1 < g.nx ? ix + 1 : 0;
+    const double next_shift_x = ix + 1 < g.nx ? 0.0 : -Lx;
     for (int iy = 0; iy < g.ny; ++iy)
       for (int iz = 0; iz < g.nz; ++iz) {
         const int c = g.index(ix, iy, iz);
         for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-          try_cell(i, i + 1, cell_start_[c + 1], 0.0, 0.0);
-          for (int k = 0; k < stencil_size; ++k) {
-            const Offset& o = stencil[k];
-            const int jy = iy + o.dy;
-            if (jy < 0 || jy >= g.ny) continue;  // no periodicity in y
-            int jx = ix + o.dx, jz = iz + o.dz;
-            double shift_x = 0.0, shift_z = 0.0;
-            if (jx < 0) jx += g.nx, shift_x = Lx;
-            else if (jx >= g.nx) jx -= g.nx, shift_x = -Lx;
-            if (g.nz > 1) {
-              if (jz < 0) jz += g.nz, shift_z = Lz;
-              else if (jz >= g.nz) jz -= g.nz, shift_z = -Lz;
-            }
-            const int d = g.index(jx, jy, jz);
-            try_cell(i, cell_start_[d], cell_start_[d + 1], shift_x, shift_z);
-          }
+          try_column(i, i + 1, ix, iy, iz, 0, 0.0);                                 // itself, then dz = +1
+          if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);         // dy = +1 (no periodicity in y)
+          for (int jy = std::max(iy - 1, 0); jy <= std::min(iy + 1, g.ny - 1); ++jy)  // dx = +1
+            try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);
           start[i + 1] = static_cast<std::uint32_t>(partners.size());
         }
       }
+  }
   tabulate_pairs(grains, box);
 }
 

@@ -42,20 +42,17 @@ struct alignas(32) Slot {
   double v[4];
 };
 
-// (fx, fy, fz) + sum - the slots listed in [incoming_begin, incoming_end), summed in that order.
-inline void add_sum_less_slots(const Slot& sum, const Slot* slots, const std::uint32_t* incoming_begin,
-                               const std::uint32_t* incoming_end, double& fx, double& fy, double& fz) {
+// sum - the slots listed in [incoming_begin, incoming_end), subtracted in that order.
+inline void subtract_slots(Slot& sum, const Slot* slots, const std::uint32_t* incoming_begin,
+                           const std::uint32_t* incoming_end) {
 #if defined(__AVX2__)
-  __m256d total = _mm256_add_pd(_mm256_setr_pd(fx, fy, fz, 0.0), _mm256_load_pd(sum.v));
+  __m256d total = _mm256_load_pd(sum.v);
   for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
     total = _mm256_sub_pd(total, _mm256_load_pd(slots[*k].v));
-  alignas(32) double out[4];
-  _mm256_store_pd(out, total);
-  fx = out[0], fy = out[1], fz = out[2];
+  _mm256_store_pd(sum.v, total);
 #else
-  fx += sum.v[0], fy += sum.v[1], fz += sum.v[2];
   for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
-    fx -= slots[*k].v[0], fy -= slots[*k].v[1], fz -= slots[*k].v[2];
+    sum.v[0] -= slots[*k].v[0], sum.v[1] -= slots[*k].v[1], sum.v[2] -= slots[*k].v[2];
 #endif
 }
 
@@ -121,19 +118,31 @@ inline __m256d pair_force_of(const __m512d f[4], int l) {
   return l % 2 ? _mm512_extractf64x4_pd(f[l / 2], 1) : _mm512_castpd512_pd256(f[l / 2]);
 }
 
-// For W = 8 pairs (i[l], j[l]) with forces f (pair_forces_by_pair), in pair order:
-// sums[i[l]] += F_l and, for pairs inside the block (`inner`), sums[j[l]] -= F_l.
+// For W = 8 pairs (i[l], j[l]) with forces f (pair_forces_by_pair): sums[i[l]] += F_l and, for
+// pairs inside the block (`inner`), then sums[j[l]] -= F_l, in lane order. The list is sorted by
+// first grain, so the lanes of one first grain are neighbours: their forces are summed in a
+// register and added to its sum once (a chain of read-modify-writes on one grain's sum would
+// wait for each store to reach the next load: 6% of the bed step, A/B on 2026-12-15).
 template <bool inner>
 inline void add_pair_forces(Slot* sums, const std::uint32_t* i, const std::uint32_t* j, const __m512d f[4]) {
-  for (int l = 0; l < 8; ++l) {
+  __m256d run = pair_force_of(f, 0);
+  for (int l = 1; l < 8; ++l) {
     const __m256d F = pair_force_of(f, l);
-    double* a = sums[i[l]].v;
-    _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), F));
-    if constexpr (inner) {
-      double* b = sums[j[l]].v;
-      _mm256_store_pd(b, _mm256_sub_pd(_mm256_load_pd(b), F));
+    if (i[l] != i[l - 1]) {
+      double* a = sums[i[l - 1]].v;
+      _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), run));
+      run = F;
+    } else {
+      run = _mm256_add_pd(run, F);
     }
   }
+  double* a = sums[i[7]].v;
+  _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), run));
+  if constexpr (inner)
+    for (int l = 0; l < 8; ++l) {
+      double* b = sums[j[l]].v;
+      _mm256_store_pd(b, _mm256_sub_pd(_mm256_load_pd(b), pair_force_of(f, l)));
+    }
 }
 
 // For W = 8 pairs: their forces to slots[l], l = 0..7, two slots per 512-bit store.

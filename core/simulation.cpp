@@ -110,6 +110,31 @@ DriftTally kick_and_drift(Grains& g, const NeighbourList& list, simd::Record* re
   return {moved2, hits};
 }
 
+// The total force on grains [begin, end): the bottom wall, gravity and the pair forces (`sums`,
+// complete), then v += kick F / m (the step's closing half kick, or none with kick = 0).
+// Returns the deepest reach below the wall, R - y.
+double close_forces(Grains& g, const simd::Slot* sums, const SpringDashpot& wall, const SpringDashpot& wall_tangent,
+                    double gravity, double kick, std::size_t begin, std::size_t end) {
+  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
+  double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data();
+  const double *y = g.y.data(), *radius = g.radius.data(), *mass = g.mass.data(), *inv_mass = g.inv_mass.data();
+  const double *pair = sums[0].v;  // grain i's pair force at pair[4 i .. 4 i + 2]
+  double deepest = 0.0;
+#pragma omp simd reduction(max : deepest)
+  for (std::size_t i = begin; i < end; ++i) {
+    const double depth = radius[i] - y[i];
+    const double drag = bottom_wall_drag(wall_tangent, mass[i], depth);
+    const double f_x = drag * vx[i] + pair[4 * i];
+    const double f_y = (bottom_wall_force(wall, mass[i], depth, vy[i]) - gravity * mass[i]) + pair[4 * i + 1];
+    const double f_z = drag * vz[i] + pair[4 * i + 2];
+    fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
+    const double k = kick * inv_mass[i];
+    vx[i] += k * f_x, vy[i] += k * f_y, vz[i] += k * f_z;
+    deepest = std::max(deepest, depth);
+  }
+  return deepest;
+}
+
 double larger(double a, double b) { return std::max(a, b); }
 }  // namespace
 
@@ -129,7 +154,8 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   const ContactTally pairs = setup_.contact.uniform()
                                  ? pairs_with(UniformContact{bed_law_})
                                  : pairs_with(BedOrMidairContact{bed_law_, midair_law_, bed_height_});
-  // Per grain: gravity, its pair forces in a fixed order, the bottom wall. Without force fields
+  // Per grain: its pair forces completed (the outer pairs it is second in), then the bottom wall,
+  // gravity and the pair forces, in that order. Without force fields
   // the step's closing half kick is done in the same pass (then_kick = dt/2), saving one sweep
   // over the grains; with fields it must wait until they have added their forces.
   const std::size_t n = g.size();
@@ -141,19 +167,8 @@ void Simulation::compute_forces(bool records_packed, double then_kick) {
   const double wall_depth = for_grains(
       n,
       [&](std::size_t begin, std::size_t end) {
-        double deepest = 0.0;
-        for (std::size_t i = begin; i < end; ++i) {
-          const double depth = g.radius[i] - g.y[i];
-          const double drag = bottom_wall_drag(wall_tangent, g.mass[i], depth);
-          double fx = drag * g.vx[i], fy = bottom_wall_force(wall, g.mass[i], depth, g.vy[i]) - gravity * g.mass[i],
-                 fz = drag * g.vz[i];
-          gather_pair_force(list_, pair_forces_, i, fx, fy, fz);
-          g.fx[i] = fx, g.fy[i] = fy, g.fz[i] = fz;
-          const double k = kick_here * g.inv_mass[i];
-          g.vx[i] += k * fx, g.vy[i] += k * fy, g.vz[i] += k * fz;
-          deepest = std::max(deepest, depth);
-        }
-        return deepest;
+        subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
+        return close_forces(g, pair_forces_.sums.data(), wall, wall_tangent, gravity, kick_here, begin, end);
       },
       larger);
   for (auto& field : fields_) field->add_forces(g, setup_.box, time_);

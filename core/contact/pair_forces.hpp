@@ -8,7 +8,7 @@
 //     second's; a pair reaching out of the block adds F_k to its first grain and stores it (slot k);
 //     the block's pairs go in a fixed order (neighbour_list.hpp), inner then outer;
 //  2. after all blocks, every grain subtracts the stored forces of the outer pairs it is second in,
-//     by ascending pair index (gather_pair_force).
+//     by ascending pair index (subtract_incoming_pair_forces).
 // A block's grains are all one thread's, so step 1 writes only the thread's own sums, and only the
 // outer pairs' forces pass between threads. Newton's third law holds exactly: the same F_k is
 // added to one grain and subtracted from the other.
@@ -156,12 +156,13 @@ ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, con
       ContactTally::combine);
 }
 
-// Adds grain i's pair forces to (fx, fy, fz): its running sum, less the outer pairs it is second in.
-inline void gather_pair_force(const NeighbourList& list, const PairForces& f, std::size_t i, double& fx, double& fy,
-                              double& fz) {
-  const std::uint32_t* incoming = list.incoming.data();
-  simd::add_sum_less_slots(f.sums[i], f.slots.data(), incoming + list.incoming_start[i],
-                           incoming + list.incoming_start[i + 1], fx, fy, fz);
+// Completes the pair-force sums of grains [begin, end): each subtracts the slots of the outer
+// pairs it is second in, by ascending pair index. Called after every block's pairs are done.
+inline void subtract_incoming_pair_forces(const NeighbourList& list, PairForces& f, std::size_t begin, std::size_t end) {
+  const std::uint32_t *incoming = list.incoming.data(), *incoming_start = list.incoming_start.data();
+  for (std::size_t i = begin; i < end; ++i)
+    if (incoming_start[i] < incoming_start[i + 1])
+      simd::subtract_slots(f.sums[i], f.slots.data(), incoming + incoming_start[i], incoming + incoming_start[i + 1]);
 }
 
 }  // namespace saltation
