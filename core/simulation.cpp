@@ -76,15 +76,6 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
   }
 }
 
-struct DriftTally {
-  double max_displacement2 = 0.0;  // largest squared displacement since the pair list was built
-  std::uint64_t lid_hits = 0;
-
-  static DriftTally combine(const DriftTally& a, const DriftTally& b) {
-    return {std::max(a.max_displacement2, b.max_displacement2), a.lid_hits + b.lid_hits};
-  }
-};
-
 // Half kick and drift of grains [begin, end), with what must see the new positions in the same
 // pass: the lid, the displacement since the pair list was built, and the kernel's packed records.
 DriftTally kick_and_drift(Grains& g, const NeighbourList& list, simd::Record* records, double dt, double lid,
@@ -138,62 +129,115 @@ double close_forces(Grains& g, const simd::Slot* sums, const SpringDashpot& wall
 double larger(double a, double b) { return std::max(a, b); }
 }  // namespace
 
-void Simulation::compute_forces(bool records_packed, double then_kick) {
-  Grains& g = grains_;
-  if (!records_packed) {
-    pair_forces_.records.resize(g.size());
-    for_grains(g.size(), [&](std::size_t begin, std::size_t end) { pack_records(g, pair_forces_.records, begin, end); });
+// The step in stages, each a function of a thread's share [begin, end) of the grains, so that one
+// thread runs them on all the grains and a team on its shares, in one parallel region per step
+// (step) or one per stage (compute_forces).
+
+DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
+  return kick_and_drift(grains_, list_, pair_forces_.records.data(), dt_, setup_.box.height, begin, end);
+}
+
+// Between drift and forces, on one thread: the lid count, the pair list if a grain has moved far
+// enough, the clock.
+void Simulation::after_drift(const DriftTally& drift) {
+  lid_hits_ += drift.lid_hits;
+  if (list_.needs_rebuild(drift.max_displacement2)) {
+    list_.build(grains_, setup_.box);  // reorders the grains: the records are packed afresh
+    pack_records(grains_, pair_forces_.records, 0, grains_.size());
   }
-  // The class rule and the tangential dashpot are chosen here, once per step: the pair loop is
-  // compiled once for each of the four combinations and never tests them.
+  time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
+  prepare_pair_forces(grains_, list_, pair_forces_);
+}
+
+ContactTally Simulation::pair_stage(std::size_t begin, std::size_t end) {
+  // The class rule and the tangential dashpot are chosen here: the pair loop is compiled once for
+  // each of the four combinations and never tests them.
   const auto pairs_with = [&](const auto& rule) {
     const Box& box = setup_.box;
-    if (setup_.contact.tangential_dashpot) return compute_pair_forces<true>(g, list_, box, rule, pair_forces_);
-    return compute_pair_forces<false>(g, list_, box, rule, pair_forces_);
+    if (setup_.contact.tangential_dashpot)
+      return pair_forces_of_blocks<true>(grains_, list_, box, rule, pair_forces_, begin, end);
+    return pair_forces_of_blocks<false>(grains_, list_, box, rule, pair_forces_, begin, end);
   };
-  const ContactTally pairs = setup_.contact.uniform()
-                                 ? pairs_with(UniformContact{bed_law_})
-                                 : pairs_with(BedOrMidairContact{bed_law_, midair_law_, bed_height_});
-  // Per grain: its pair forces completed (the outer pairs it is second in), then the bottom wall,
-  // gravity and the pair forces, in that order. Without force fields
-  // the step's closing half kick is done in the same pass (then_kick = dt/2), saving one sweep
-  // over the grains; with fields it must wait until they have added their forces.
-  const std::size_t n = g.size();
-  const double gravity = setup_.gravity;
-  const SpringDashpot wall = wall_law_;
-  const double kick_here = fields_.empty() ? then_kick : 0.0;
+  return setup_.contact.uniform() ? pairs_with(UniformContact{bed_law_})
+                                  : pairs_with(BedOrMidairContact{bed_law_, midair_law_, bed_height_});
+}
+
+// Per grain: its pair forces completed (the outer pairs it is second in), then the bottom wall,
+// gravity and the pair forces, in that order, and v += kick F / m. Returns the deepest R - y.
+double Simulation::close_stage(std::size_t begin, std::size_t end, double kick) {
   // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
-  const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall : SpringDashpot{};
-  const double wall_depth = for_grains(
-      n,
-      [&](std::size_t begin, std::size_t end) {
-        subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
-        return close_forces(g, pair_forces_.sums.data(), wall, wall_tangent, gravity, kick_here, begin, end);
-      },
-      larger);
-  for (auto& field : fields_) field->add_forces(g, setup_.box, time_);
+  const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall_law_ : SpringDashpot{};
+  subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
+  return close_forces(grains_, pair_forces_.sums.data(), wall_law_, wall_tangent, setup_.gravity, kick, begin, end);
+}
+
+// After the grains' own forces: the force fields, the closing half kick if they delayed it, tallies.
+void Simulation::after_forces(const ContactTally& pairs, double wall_depth, double then_kick) {
+  for (auto& field : fields_) field->add_forces(grains_, setup_.box, time_);
   if (!fields_.empty() && then_kick > 0.0)
-    for_grains(n, [&](std::size_t begin, std::size_t end) { half_kick(g, then_kick, begin, end); });
+    for_grains(grains_.size(), [&](std::size_t begin, std::size_t end) { half_kick(grains_, then_kick, begin, end); });
   tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
   tally_.contacts = pairs.contacts;
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
 }
 
+// Without force fields the step's closing half kick is done in the grains' last pass (then_kick =
+// dt/2), saving one sweep over them; with fields it must wait until they have added their forces.
+double Simulation::kick_in_close_stage(double then_kick) const { return fields_.empty() ? then_kick : 0.0; }
+
+void Simulation::compute_forces(double then_kick) {
+  const std::size_t n = grains_.size();
+  pair_forces_.records.resize(n);
+  for_grains(n, [&](std::size_t begin, std::size_t end) { pack_records(grains_, pair_forces_.records, begin, end); });
+  prepare_pair_forces(grains_, list_, pair_forces_);
+  const ContactTally pairs =
+      for_grains(n, [&](std::size_t begin, std::size_t end) { return pair_stage(begin, end); }, ContactTally::combine);
+  const double kick = kick_in_close_stage(then_kick);
+  const double wall_depth = for_grains(
+      n, [&](std::size_t begin, std::size_t end) { return close_stage(begin, end, kick); }, larger);
+  after_forces(pairs, wall_depth, then_kick);
+}
 
 void Simulation::step() {
-  Grains& g = grains_;
-  simd::Record* records = pair_forces_.records.data();
-  const auto [max_displacement2, lid_hits] = for_grains(
-      g.size(),
-      [&](std::size_t begin, std::size_t end) {
-        return kick_and_drift(g, list_, records, dt_, setup_.box.height, begin, end);
-      },
-      DriftTally::combine);
-  lid_hits_ += lid_hits;
-  const bool rebuild = list_.needs_rebuild(max_displacement2);
-  if (rebuild) list_.build(g, setup_.box);  // reorders the grains: the records are packed afresh
-  time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
-  compute_forces(/*records_packed=*/!rebuild, /*then_kick=*/0.5 * dt_);
+  const std::size_t n = grains_.size();
+  const double then_kick = 0.5 * dt_, kick = kick_in_close_stage(then_kick);
+  const int threads = omp_get_max_threads();
+  if (threads == 1 || n < parallel_threshold()) {
+    after_drift(drift_stage(0, n));
+    const ContactTally pairs = pair_stage(0, n);
+    after_forces(pairs, close_stage(0, n, kick), then_kick);
+  } else {
+    // One parallel region for the whole step, with a barrier between stages: a region costs
+    // about twice a barrier on this VM (build/bench/region_cost). Tallies are folded in thread
+    // order, as for_blocks does.
+    std::vector<DriftTally> drifts(static_cast<std::size_t>(threads));
+    std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
+    std::vector<double> depths(static_cast<std::size_t>(threads), 0.0);
+    int team = threads;
+#pragma omp parallel num_threads(threads)
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const auto [begin, end] = thread_share(n, work_block);
+      drifts[t] = drift_stage(begin, end);
+#pragma omp barrier
+#pragma omp single
+      {
+        team = omp_get_num_threads();
+        DriftTally drift = drifts[0];
+        for (int u = 1; u < team; ++u) drift = DriftTally::combine(drift, drifts[static_cast<std::size_t>(u)]);
+        after_drift(drift);
+      }  // (a barrier)
+      pairs[t] = pair_stage(begin, end);
+#pragma omp barrier
+      depths[t] = close_stage(begin, end, kick);
+    }
+    ContactTally contact = pairs[0];
+    double deepest = depths[0];
+    for (int u = 1; u < team; ++u)
+      contact = ContactTally::combine(contact, pairs[static_cast<std::size_t>(u)]),
+      deepest = std::max(deepest, depths[static_cast<std::size_t>(u)]);
+    after_forces(contact, deepest, then_kick);
+  }
   ++steps_;
 }
 

@@ -2,6 +2,7 @@
 // by velocity Verlet (eqs. 2.8, 2.12).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -25,6 +26,17 @@ struct SimulationSetup {
   // Throws std::invalid_argument naming the parameter, its value and the valid range.
   void validate() const;
   double time_step() const { return contact.contact_time / steps_per_contact; }
+};
+
+// What a drift pass saw: the largest squared displacement since the pair list was built, and the
+// grains reflected at the lid.
+struct DriftTally {
+  double max_displacement2 = 0.0;
+  std::uint64_t lid_hits = 0;
+
+  static DriftTally combine(const DriftTally& a, const DriftTally& b) {
+    return {std::max(a.max_displacement2, b.max_displacement2), a.lid_hits + b.lid_hits};
+  }
 };
 
 // What the last step saw, for diagnostics and outputs.
@@ -73,9 +85,17 @@ class Simulation {
   void restore(const State& s);
 
  private:
-  // Forces of the current positions and velocities; `records_packed`: step() already packed the
-  // kernel's grain records in its drift pass; `then_kick` > 0: close the step with v += then_kick F/m.
-  void compute_forces(bool records_packed = false, double then_kick = 0.0);
+  // Forces of the current positions and velocities (at the start, and when a field is added);
+  // `then_kick` > 0: close with v += then_kick F/m.
+  void compute_forces(double then_kick = 0.0);
+  // The step's stages (simulation.cpp): the *_stage functions run on a thread's share of the
+  // grains, the after_* functions on one thread between them.
+  DriftTally drift_stage(std::size_t begin, std::size_t end);
+  void after_drift(const DriftTally& drift);
+  ContactTally pair_stage(std::size_t begin, std::size_t end);
+  double close_stage(std::size_t begin, std::size_t end, double kick);
+  void after_forces(const ContactTally& pairs, double wall_depth, double then_kick);
+  double kick_in_close_stage(double then_kick) const;
 
   SimulationSetup setup_;
   Grains grains_;

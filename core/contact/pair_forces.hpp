@@ -132,28 +132,26 @@ ContactTally pair_force_run(const Grains& g, const NeighbourList& list, const Bo
   return tally;
 }
 
-// Every listed pair, block by block; a thread takes the blocks of the grains it owns.
-template <bool tangential, class ClassRule>
-ContactTally compute_pair_forces(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
-                                 PairForces& out) {
+// Sizes the kernel's working memory to the grains and the list, before any thread computes.
+inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, PairForces& out) {
   out.sums.resize(g.size());
   out.slots.resize(list.pair_count());
-  return for_grains(
-      g.size(),
-      [&](std::size_t grain_begin, std::size_t grain_end) {
-        std::fill(out.sums.begin() + static_cast<std::ptrdiff_t>(grain_begin),
-                  out.sums.begin() + static_cast<std::ptrdiff_t>(grain_end), simd::Slot{});
-        ContactTally tally;
-        for (std::size_t b = grain_begin / work_block; b < work_blocks(grain_end); ++b) {
-          const std::uint32_t* edge = list.block_pairs.data() + 2 * b;
-          tally = ContactTally::combine(
-              tally, pair_force_run<tangential, true>(g, list, box, rule, out, edge[0], edge[1]));
-          tally = ContactTally::combine(
-              tally, pair_force_run<tangential, false>(g, list, box, rule, out, edge[1], edge[2]));
-        }
-        return tally;
-      },
-      ContactTally::combine);
+}
+
+// The pairs of the work blocks of grains [grain_begin, grain_end), a thread's share (for_grains),
+// block by block, each block's running sums started from zero.
+template <bool tangential, class ClassRule>
+ContactTally pair_forces_of_blocks(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
+                                   PairForces& out, std::size_t grain_begin, std::size_t grain_end) {
+  std::fill(out.sums.begin() + static_cast<std::ptrdiff_t>(grain_begin),
+            out.sums.begin() + static_cast<std::ptrdiff_t>(grain_end), simd::Slot{});
+  ContactTally tally;
+  for (std::size_t b = grain_begin / work_block; b < work_blocks(grain_end); ++b) {
+    const std::uint32_t* edge = list.block_pairs.data() + 2 * b;
+    tally = ContactTally::combine(tally, pair_force_run<tangential, true>(g, list, box, rule, out, edge[0], edge[1]));
+    tally = ContactTally::combine(tally, pair_force_run<tangential, false>(g, list, box, rule, out, edge[1], edge[2]));
+  }
+  return tally;
 }
 
 // Completes the pair-force sums of grains [begin, end): each subtracts the slots of the outer
