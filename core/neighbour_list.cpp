@@ -9,13 +9,12 @@
 
 namespace saltation {
 
-int NeighbourList::Grid::cell_of(double px, double py, double pz) const {
+NeighbourList::Grid::Cell NeighbourList::Grid::cell_of(double px, double py, double pz) const {
   // Positions are wrapped into the box before this is called; clamping covers a grain that sits
   // slightly below the wall (it overlaps its mirror image) or exactly on a periodic edge.
-  const int ix = std::clamp(static_cast<int>(px / cell_x), 0, nx - 1);
-  const int iy = std::clamp(static_cast<int>((py - y_low) / cell_y), 0, ny - 1);
-  const int iz = std::clamp(static_cast<int>(pz / cell_z), 0, nz - 1);
-  return index(ix, iy, iz);
+  return {std::clamp(static_cast<int>(px / cell_x), 0, nx - 1),
+          std::clamp(static_cast<int>((py - y_low) / cell_y), 0, ny - 1),
+          std::clamp(static_cast<int>(pz / cell_z), 0, nz - 1)};
 }
 
 NeighbourList::Grid NeighbourList::make_grid(const std::vector<double>& y,
@@ -69,7 +68,7 @@ void NeighbourList::build(Grains& grains, const Box& box) {
   cell_of_grain_.resize(n);
   cell_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    cell_of_grain_[i] = g.cell_of(grains.x[i], grains.y[i], grains.z[i]);
+    cell_of_grain_[i] = g.index(g.cell_of(grains.x[i], grains.y[i], grains.z[i]));
     ++cell_start_[cell_of_grain_[i] + 1];
   }
   for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -97,7 +96,8 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
   const int cells = g.nx * g.ny * g.nz;
   // Grains are sorted by cell here (build sorted them, or a checkpoint stored them sorted).
   cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[g.cell_of(x[i], y[i], z[i]) + 1];
+  cells_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cells_[i] = g.cell_of(x[i], y[i], z[i]), ++cell_start_[g.index(cells_[i]) + 1];
   for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
 
   // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
@@ -128,20 +128,17 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
     if (g.nz > 1 && iz + 1 == g.nz) try_run(i, cell_begin(0), cell_end(0), shift_x, -Lz);
   };
   const int dz_low = g.nz > 1 ? -1 : 0;
-  for (int ix = 0; ix < g.nx; ++ix) {  // in memory order, so that grains are visited as i = 0, 1, ...
+  // Grain by grain (in memory order, so by cell), not cell by cell: a tall domain has many empty
+  // cells, and a saltating bed lists its pairs every few steps.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto [ix, iy, iz] = cells_[i];
     const int next_x = ix + 1 < g.nx ? ix + 1 : 0;
     const double next_shift_x = ix + 1 < g.nx ? 0.0 : -Lx;
-    for (int iy = 0; iy < g.ny; ++iy)
-      for (int iz = 0; iz < g.nz; ++iz) {
-        const int c = g.index(ix, iy, iz);
-        for (std::uint32_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-          try_column(i, i + 1, ix, iy, iz, 0, 0.0);                                 // itself, then dz = +1
-          if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);         // dy = +1 (no periodicity in y)
-          for (int jy = std::max(iy - 1, 0); jy <= std::min(iy + 1, g.ny - 1); ++jy)  // dx = +1
-            try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);
-          start[i + 1] = static_cast<std::uint32_t>(partners.size());
-        }
-      }
+    try_column(i, i + 1, ix, iy, iz, 0, 0.0);                                   // itself, then dz = +1
+    if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);           // dy = +1 (no periodicity in y)
+    for (int jy = std::max(iy - 1, 0); jy <= std::min(iy + 1, g.ny - 1); ++jy)  // dx = +1
+      try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);
+    start[i + 1] = static_cast<std::uint32_t>(partners.size());
   }
   tabulate_pairs(grains, box);
 }

@@ -62,13 +62,17 @@ class NeighbourList {
   struct Grid {
     int nx = 1, ny = 1, nz = 1;
     double cell_x = 1, cell_y = 1, cell_z = 1, y_low = 0;
-    int cell_of(double x, double y, double z) const;
+    struct Cell {
+      int ix, iy, iz;
+    };
+    Cell cell_of(double x, double y, double z) const;
     // Cells in memory with x slowest: a grain's partners lie within two x-columns of cells
     // however long the bed, and the threads' blocks of grains (contiguous in memory) are slabs
     // across x, whose faces (the bed's height times its width) are the smallest cut through a
     // long bed. Across a face every step's positions and pair forces pass from one core's
     // cache to the other's, at ~230 ns a cache line on this project's VM (bench/README.md).
     int index(int ix, int iy, int iz) const { return (ix * ny + iy) * nz + iz; }
+    int index(const Cell& c) const { return index(c.ix, c.iy, c.iz); }
   };
   Grid make_grid(const std::vector<double>& y, const std::vector<double>& radius, const Box& box) const;
 
@@ -76,6 +80,7 @@ class NeighbourList {
   std::uint64_t builds_ = 0;
   std::vector<std::uint32_t> cell_start_, order_;
   std::vector<int> cell_of_grain_;
+  std::vector<Grid::Cell> cells_;  // each grain's cell at the last listing
 };
 
 }  // namespace saltation
