@@ -1,0 +1,116 @@
+// The pair-force kernel (contact/pair_forces.hpp) with its bookkeeping — cells, the Verlet list,
+// work blocks, inner and outer pairs, SIMD packs and their scalar remainders, the per-grain sums —
+// gives every grain the force that a plain loop over all pairs of grains and their nearest
+// periodic image gives with the same contact law. Any pair lost, counted twice or given the wrong
+// image or sign would show as an error of the size of one contact force (here at least 1e-3 of the
+// largest); the two sums differ only in the order of their ~12 terms, so by a few ulps of the
+// largest force: the tolerance of 1e-12 of it sits far between the two.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "contact/pair_forces.hpp"
+#include "contact/restitution_classes.hpp"
+#include "simulation.hpp"
+#include "threads.hpp"
+
+namespace saltation {
+namespace {
+
+// A jittered lattice with spacing a little under a diameter, so that most neighbours touch,
+// across the periodic edges too, with random velocities so that the dashpots matter.
+Grains pressed_lattice(const Box& box, int layers, double spacing, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.03, 0.03), speed(-1.0, 1.0);
+  const int nx = static_cast<int>(std::lround(box.length / spacing));
+  const int nz = box.dimension == 3 ? static_cast<int>(std::lround(box.width / spacing)) : 1;
+  Grains g;
+  for (int layer = 0; layer < layers; ++layer)
+    for (int ix = 0; ix < nx; ++ix)
+      for (int iz = 0; iz < nz; ++iz) {
+        const double z = box.dimension == 3 ? (iz + 0.5) * box.width / nz + jitter(rng) : 0.0;
+        g.add(1.0 + jitter(rng), (ix + 0.5) * box.length / nx + jitter(rng), 1.0 + layer * spacing + jitter(rng), z);
+        const std::size_t i = g.size() - 1;
+        g.vx[i] = speed(rng), g.vy[i] = speed(rng), g.vz[i] = box.dimension == 3 ? speed(rng) : 0.0;
+      }
+  return g;
+}
+
+// Every grain's pair force by brute force over all pairs (i < j), nearest image in x and z.
+template <bool tangential, class Rule>
+void brute_force(const Grains& g, const Box& box, const Rule& rule, std::vector<double>& fx, std::vector<double>& fy,
+                 std::vector<double>& fz, std::size_t& contacts) {
+  const std::size_t n = g.size();
+  fx.assign(n, 0.0), fy.assign(n, 0.0), fz.assign(n, 0.0);
+  contacts = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = minimum_image(g.x[i] - g.x[j], box.length, box.inv_length());
+      const double dz = minimum_image(g.z[i] - g.z[j], box.width_periodic(), box.inv_width_periodic());
+      double f_x, f_y, f_z, overlap;
+      pair_force<tangential>(rule, dx, g.y[i] - g.y[j], dz, g.vx[i] - g.vx[j], g.vy[i] - g.vy[j], g.vz[i] - g.vz[j],
+                             g.y[i], g.y[j], g.radius[i] + g.radius[j], 1.0 / (g.inv_mass[i] + g.inv_mass[j]), f_x, f_y,
+                             f_z, overlap);
+      contacts += overlap > 0.0;
+      fx[i] += f_x, fy[i] += f_y, fz[i] += f_z;
+      fx[j] -= f_x, fy[j] -= f_y, fz[j] -= f_z;
+    }
+}
+
+struct KernelCase {
+  int dimension;
+  bool tangential, two_classes;
+};
+
+class PairKernel : public ::testing::TestWithParam<KernelCase> {};
+
+TEST_P(PairKernel, EqualsBruteForceOverAllPairs) {
+  const KernelCase c = GetParam();
+  SimulationSetup setup;
+  setup.box.dimension = c.dimension;
+  setup.box.length = 30.0, setup.box.width = 6.0, setup.box.height = 40.0;
+  setup.gravity = 0.0;  // the grains' total force is then their pair force (all are above the wall)
+  setup.contact.restitution_bed = 0.7;
+  setup.contact.restitution_midair = c.two_classes ? 0.4 : 0.7;
+  setup.contact.tangential_dashpot = c.tangential;
+  const Grains start = pressed_lattice(setup.box, c.dimension == 3 ? 8 : 12, 0.97, 3);
+  // Six work blocks in 3D (1,488 grains), two in 2D (372): outer pairs, and a short last block.
+  ASSERT_EQ(work_blocks(start.size()), c.dimension == 3 ? 6u : 2u);
+  const Simulation sim(setup, start);  // computes the forces of the initial state
+  const Grains& g = sim.grains();      // sorted by cell: compare in that order
+  for (std::size_t i = 0; i < g.size(); ++i) ASSERT_GT(g.y[i], g.radius[i]) << "a grain touches the wall";
+
+  std::vector<double> fx, fy, fz;
+  std::size_t contacts = 0;
+  const auto run = [&](const auto& rule) {
+    if (c.tangential) brute_force<true>(g, setup.box, rule, fx, fy, fz, contacts);
+    else brute_force<false>(g, setup.box, rule, fx, fy, fz, contacts);
+  };
+  // h0 = 0 (the simulation's before a wind sets it): with two classes every pair is mid-air.
+  if (setup.contact.uniform()) run(UniformContact{setup.contact.bed()});
+  else run(BedOrMidairContact{setup.contact.bed(), setup.contact.midair(), sim.bed_height()});
+
+  EXPECT_EQ(sim.last_step().contacts, contacts);
+  // A square (2D) or cubic (3D) lattice has 2 or 3 neighbours per grain; most of them touch.
+  EXPECT_GT(static_cast<double>(contacts), (c.dimension == 3 ? 2.0 : 1.4) * static_cast<double>(g.size()))
+      << "too few contacts to mean much";
+  double largest = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) largest = std::max({largest, std::abs(fx[i]), std::abs(fy[i]), std::abs(fz[i])});
+  for (std::size_t i = 0; i < g.size(); ++i)
+    worst = std::max({worst, std::abs(g.fx[i] - fx[i]), std::abs(g.fy[i] - fy[i]), std::abs(g.fz[i] - fz[i])});
+  EXPECT_LT(worst, 1e-12 * largest) << "largest force " << largest;
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, PairKernel,
+                         ::testing::Values(KernelCase{3, false, false}, KernelCase{3, true, false},
+                                           KernelCase{3, true, true}, KernelCase{2, false, true},
+                                           KernelCase{2, true, false}),
+                         [](const ::testing::TestParamInfo<KernelCase>& i) {
+                           return std::to_string(i.param.dimension) + "D" + (i.param.tangential ? "_dashpot" : "") +
+                                  (i.param.two_classes ? "_two_classes" : "");
+                         });
+
+}  // namespace
+}  // namespace saltation
