@@ -76,54 +76,63 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
   }
 }
 
-// Half kick and drift of grains [begin, end), with what must see the new positions in the same
-// pass: the lid, the displacement since the pair list was built, and the kernel's packed records.
-DriftTally kick_and_drift(Grains& g, const NeighbourList& list, simd::Record* records, double dt, double lid,
-                          std::size_t begin, std::size_t end) {
-  const double half = 0.5 * dt;
+// One pass over grains [begin, end), in the order of the velocity-Verlet step:
+//  - `close`: the total force, bottom wall and gravity and the pair forces, then the closing half
+//    kick (with close_kick);
+//  - `drift`: the next step's opening half kick and drift, with what must see the new positions in
+//    the same pass: the lid, the displacement since the pair list was built, the kernel's records.
+// Both in one pass when no force field comes between them (Simulation::run): the same operations
+// in the same order as two passes, so the same result bit for bit, with one sweep over the grains.
+template <bool close, bool drift>
+GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin, std::size_t end) {
+  const double half = 0.5 * c.dt, dt = c.dt, lid = c.lid, gravity = c.gravity, close_kick = c.close_kick;
+  const SpringDashpot wall = c.wall, wall_tangent = c.wall_tangent;
   double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
   double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
-  const double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *inv_mass = g.inv_mass.data();
-  const double *radius = g.radius.data();
-  const double *x_ref = list.x_ref.data(), *y_ref = list.y_ref.data(), *z_ref = list.z_ref.data();
-  double moved2 = 0.0;
+  double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data();
+  const double *radius = g.radius.data(), *mass = g.mass.data(), *inv_mass = g.inv_mass.data();
+  const double *x_ref = c.list->x_ref.data(), *y_ref = c.list->y_ref.data(), *z_ref = c.list->z_ref.data();
+  const double* pair = c.sums ? c.sums[0].v : nullptr;  // grain i's pair force at pair[4 i .. 4 i + 2]
+  simd::Record* records = c.records;
+  double deepest = 0.0, moved2 = 0.0;
   std::uint64_t hits = 0;
-#pragma omp simd reduction(max : moved2) reduction(+ : hits)
+#pragma omp simd reduction(max : deepest, moved2) reduction(+ : hits)
   for (std::size_t i = begin; i < end; ++i) {
-    const double k = half * inv_mass[i];
-    vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
-    x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
-    hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
-    const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
-    moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
-    records[i] = simd::make_record(x[i], y[i], z[i], radius[i], vx[i], vy[i], vz[i], inv_mass[i]);
+    if constexpr (close) {
+      const double depth = radius[i] - y[i];
+      const double drag = bottom_wall_drag(wall_tangent, mass[i], depth);
+      const double f_x = drag * vx[i] + pair[4 * i];
+      const double f_y = (bottom_wall_force(wall, mass[i], depth, vy[i]) - gravity * mass[i]) + pair[4 * i + 1];
+      const double f_z = drag * vz[i] + pair[4 * i + 2];
+      fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
+      const double k = close_kick * inv_mass[i];
+      vx[i] += k * f_x, vy[i] += k * f_y, vz[i] += k * f_z;
+      deepest = std::max(deepest, depth);
+    }
+    if constexpr (drift) {
+      const double k = half * inv_mass[i];
+      vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
+      x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+      hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
+      const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
+      moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+      records[i] = simd::make_record(x[i], y[i], z[i], radius[i], vx[i], vy[i], vz[i], inv_mass[i]);
+    }
   }
-  return {moved2, hits};
+  return {deepest, {moved2, hits}};
 }
 
-// The total force on grains [begin, end): the bottom wall, gravity and the pair forces (`sums`,
-// complete), then v += kick F / m (the step's closing half kick, or none with kick = 0).
-// Returns the deepest reach below the wall, R - y.
-double close_forces(Grains& g, const simd::Slot* sums, const SpringDashpot& wall, const SpringDashpot& wall_tangent,
-                    double gravity, double kick, std::size_t begin, std::size_t end) {
-  double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
-  double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data();
-  const double *y = g.y.data(), *radius = g.radius.data(), *mass = g.mass.data(), *inv_mass = g.inv_mass.data();
-  const double *pair = sums[0].v;  // grain i's pair force at pair[4 i .. 4 i + 2]
-  double deepest = 0.0;
-#pragma omp simd reduction(max : deepest)
-  for (std::size_t i = begin; i < end; ++i) {
-    const double depth = radius[i] - y[i];
-    const double drag = bottom_wall_drag(wall_tangent, mass[i], depth);
-    const double f_x = drag * vx[i] + pair[4 * i];
-    const double f_y = (bottom_wall_force(wall, mass[i], depth, vy[i]) - gravity * mass[i]) + pair[4 * i + 1];
-    const double f_z = drag * vz[i] + pair[4 * i + 2];
-    fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
-    const double k = kick * inv_mass[i];
-    vx[i] += k * f_x, vy[i] += k * f_y, vz[i] += k * f_z;
-    deepest = std::max(deepest, depth);
-  }
-  return deepest;
+GrainPassTally combine(const GrainPassTally& a, const GrainPassTally& b) {
+  return {std::max(a.deepest, b.deepest), DriftTally::combine(a.drift, b.drift)};
+}
+ContactTally combine(const ContactTally& a, const ContactTally& b) { return ContactTally::combine(a, b); }
+
+// The threads' tallies folded in thread order, as for_blocks does.
+template <class Tally>
+Tally fold(const std::vector<Tally>& tallies, int team) {
+  Tally total = tallies[0];
+  for (int t = 1; t < team; ++t) total = combine(total, tallies[static_cast<std::size_t>(t)]);
+  return total;
 }
 
 double larger(double a, double b) { return std::max(a, b); }
@@ -133,8 +142,15 @@ double larger(double a, double b) { return std::max(a, b); }
 // thread runs them on all the grains and a team on its shares, in one parallel region per step
 // (step) or one per stage (compute_forces).
 
+GrainPassSetup Simulation::pass_setup(double close_kick) {
+  // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
+  const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall_law_ : SpringDashpot{};
+  return {&list_,           pair_forces_.records.data(), pair_forces_.sums.data(), wall_law_, wall_tangent,
+          setup_.gravity, dt_,  setup_.box.height,           close_kick};
+}
+
 DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
-  return kick_and_drift(grains_, list_, pair_forces_.records.data(), dt_, setup_.box.height, begin, end);
+  return grain_pass<false, true>(grains_, pass_setup(0.0), begin, end).drift;
 }
 
 // Between drift and forces, on one thread: the lid count, the pair list if a grain has moved far
@@ -165,10 +181,14 @@ ContactTally Simulation::pair_stage(std::size_t begin, std::size_t end) {
 // Per grain: its pair forces completed (the outer pairs it is second in), then the bottom wall,
 // gravity and the pair forces, in that order, and v += kick F / m. Returns the deepest R - y.
 double Simulation::close_stage(std::size_t begin, std::size_t end, double kick) {
-  // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
-  const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall_law_ : SpringDashpot{};
   subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
-  return close_forces(grains_, pair_forces_.sums.data(), wall_law_, wall_tangent, setup_.gravity, kick, begin, end);
+  return grain_pass<true, false>(grains_, pass_setup(kick), begin, end).deepest;
+}
+
+// The closing pass of one step and the drift of the next, fused (no force fields between them).
+GrainPassTally Simulation::close_and_drift_stage(std::size_t begin, std::size_t end, double kick) {
+  subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
+  return grain_pass<true, true>(grains_, pass_setup(kick), begin, end);
 }
 
 // After the grains' own forces: the force fields, the closing half kick if they delayed it, tallies.
@@ -199,46 +219,95 @@ void Simulation::compute_forces(double then_kick) {
 }
 
 void Simulation::step() {
+  if (fields_.empty()) return run(1);
   const std::size_t n = grains_.size();
-  const double then_kick = 0.5 * dt_, kick = kick_in_close_stage(then_kick);
+  const double then_kick = 0.5 * dt_;
   const int threads = omp_get_max_threads();
   if (threads == 1 || n < parallel_threshold()) {
     after_drift(drift_stage(0, n));
     const ContactTally pairs = pair_stage(0, n);
-    after_forces(pairs, close_stage(0, n, kick), then_kick);
+    after_forces(pairs, close_stage(0, n, 0.0), then_kick);
   } else {
-    // One parallel region for the whole step, with a barrier between stages: a region costs
-    // about twice a barrier on this VM (build/bench/region_cost). Tallies are folded in thread
-    // order, as for_blocks does.
-    std::vector<DriftTally> drifts(static_cast<std::size_t>(threads));
+    // The grains' part of the step in one parallel region, with a barrier between stages: a region
+    // costs about twice a barrier on this VM (build/bench/region_cost); the fields open their own.
+    std::vector<GrainPassTally> passes(static_cast<std::size_t>(threads));
     std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
-    std::vector<double> depths(static_cast<std::size_t>(threads), 0.0);
     int team = threads;
 #pragma omp parallel num_threads(threads)
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const auto [begin, end] = thread_share(n, work_block);
-      drifts[t] = drift_stage(begin, end);
+      passes[t].drift = drift_stage(begin, end);
 #pragma omp barrier
 #pragma omp single
       {
         team = omp_get_num_threads();
-        DriftTally drift = drifts[0];
-        for (int u = 1; u < team; ++u) drift = DriftTally::combine(drift, drifts[static_cast<std::size_t>(u)]);
-        after_drift(drift);
+        after_drift(fold(passes, team).drift);
       }  // (a barrier)
       pairs[t] = pair_stage(begin, end);
 #pragma omp barrier
-      depths[t] = close_stage(begin, end, kick);
+      passes[t].deepest = close_stage(begin, end, 0.0);
     }
-    ContactTally contact = pairs[0];
-    double deepest = depths[0];
-    for (int u = 1; u < team; ++u)
-      contact = ContactTally::combine(contact, pairs[static_cast<std::size_t>(u)]),
-      deepest = std::max(deepest, depths[static_cast<std::size_t>(u)]);
-    after_forces(contact, deepest, then_kick);
+    after_forces(fold(pairs, team), fold(passes, team).deepest, then_kick);
   }
   ++steps_;
+}
+
+// Without force fields, the closing pass of each step and the drift of the next are one pass
+// (close_and_drift_stage), and with more than one thread all the steps are one parallel region,
+// with three barriers a step: the same operations in the same order as `steps` calls of a step,
+// so the same result bit for bit (tests/unit/run_test.cpp).
+void Simulation::run(std::uint64_t steps) {
+  if (steps == 0) return;
+  if (!fields_.empty()) {
+    for (std::uint64_t s = 0; s < steps; ++s) step();
+    return;
+  }
+  const std::size_t n = grains_.size();
+  const double kick = 0.5 * dt_;
+  const int threads = omp_get_max_threads();
+  if (threads == 1 || n < parallel_threshold()) {
+    after_drift(drift_stage(0, n));
+    for (std::uint64_t s = 0; s < steps; ++s) {
+      const ContactTally pairs = pair_stage(0, n);
+      const bool last = s + 1 == steps;
+      const GrainPassTally pass = last ? GrainPassTally{close_stage(0, n, kick), {}} : close_and_drift_stage(0, n, kick);
+      after_forces(pairs, pass.deepest, kick);
+      ++steps_;
+      if (!last) after_drift(pass.drift);
+    }
+    return;
+  }
+  std::vector<GrainPassTally> passes(static_cast<std::size_t>(threads));
+  std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
+  int team = threads;
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto [begin, end] = thread_share(n, work_block);
+    passes[t].drift = drift_stage(begin, end);
+#pragma omp barrier
+#pragma omp single
+    {
+      team = omp_get_num_threads();
+      after_drift(fold(passes, team).drift);
+    }  // (a barrier)
+    for (std::uint64_t s = 0; s < steps; ++s) {
+      pairs[t] = pair_stage(begin, end);
+#pragma omp barrier
+      const bool last = s + 1 == steps;
+      if (last) passes[t].deepest = close_stage(begin, end, kick);
+      else passes[t] = close_and_drift_stage(begin, end, kick);
+#pragma omp barrier
+#pragma omp single
+      {
+        const GrainPassTally pass = fold(passes, team);
+        after_forces(fold(pairs, team), pass.deepest, kick);
+        ++steps_;
+        if (!last) after_drift(pass.drift);
+      }  // (a barrier)
+    }
+  }
 }
 
 Simulation::State Simulation::state() const {

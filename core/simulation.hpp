@@ -39,6 +39,21 @@ struct DriftTally {
   }
 };
 
+// What the per-grain passes need besides the grains' arrays.
+struct GrainPassSetup {
+  const NeighbourList* list;
+  simd::Record* records;
+  const simd::Slot* sums;    // the grains' pair forces, complete
+  SpringDashpot wall, wall_tangent;
+  double gravity, dt, lid;
+  double close_kick;         // closing v += close_kick F / m (dt/2, or 0 when force fields follow)
+};
+
+struct GrainPassTally {
+  double deepest = 0.0;  // R - y, the deepest reach below the wall
+  DriftTally drift;
+};
+
 // What the last step saw, for diagnostics and outputs.
 struct StepTally {
   double max_overlap = 0.0;    // largest grain-grain or grain-wall overlap, D_mean
@@ -51,7 +66,9 @@ class Simulation {
 
   // One velocity-Verlet step: half kick, drift, (re)list pairs if needed, forces, half kick.
   void step();
-  void run(std::uint64_t steps) { for (std::uint64_t s = 0; s < steps; ++s) step(); }
+  // `steps` steps, the same as calling step() that often, bit for bit, but faster without force
+  // fields (one pass over the grains between two steps' pair forces, one parallel region).
+  void run(std::uint64_t steps);
   void add_field(std::unique_ptr<ForceField> field);
 
   // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule).
@@ -90,7 +107,9 @@ class Simulation {
   void compute_forces(double then_kick = 0.0);
   // The step's stages (simulation.cpp): the *_stage functions run on a thread's share of the
   // grains, the after_* functions on one thread between them.
+  GrainPassSetup pass_setup(double close_kick);
   DriftTally drift_stage(std::size_t begin, std::size_t end);
+  GrainPassTally close_and_drift_stage(std::size_t begin, std::size_t end, double kick);
   void after_drift(const DriftTally& drift);
   ContactTally pair_stage(std::size_t begin, std::size_t end);
   double close_stage(std::size_t begin, std::size_t end, double kick);

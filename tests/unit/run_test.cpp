@@ -16,6 +16,7 @@
 
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
+#include "simulation.hpp"
 #include "threads.hpp"
 #include "support/files.hpp"
 #include "support/gas.hpp"
@@ -184,6 +185,40 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
   expect_same_grains(end[0], end[1], "one thread against two");
   EXPECT_EQ(end[0].fx, end[1].fx);
   EXPECT_EQ(end[0].fy, end[1].fy);
+}
+
+// Simulation::run fuses each step's closing pass with the next step's drift, and on several
+// threads keeps all its steps in one parallel region; it must end where the same number of
+// step() calls ends, bit for bit (the same operations in the same order), on one thread and on
+// two, through pair-list rebuilds (a dense gas, fast enough to rebuild often).
+TEST(Run, RunOfManyStepsEqualsStepByStep) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = setup.box.width = 10.0;
+  setup.box.height = 40.0;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = 0.7;
+  test::GasSpec spec;
+  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 5;
+  const Grains start = test::random_gas(setup.box, spec);
+  const int threads_before = omp_get_max_threads();
+  const std::size_t threshold_before = parallel_threshold();
+  parallel_threshold() = 0;  // 400 grains: small, but the test is about the split
+  for (int threads = 1; threads <= 2; ++threads) {
+    omp_set_num_threads(threads);
+    Simulation by_steps(setup, start), by_run(setup, start);
+    for (int s = 0; s < 300; ++s) by_steps.step();
+    by_run.run(100), by_run.run(1), by_run.run(199);
+    EXPECT_GT(by_run.neighbours().builds(), 3u) << "no rebuilds inside the run: the test would prove little";
+    const std::string what = std::to_string(threads) + " thread(s): run(100), run(1), run(199) against 300 steps";
+    expect_same_grains(by_steps.grains(), by_run.grains(), what);
+    EXPECT_EQ(by_steps.grains().fx, by_run.grains().fx) << what;
+    EXPECT_EQ(by_steps.steps(), by_run.steps());
+    EXPECT_EQ(by_steps.time(), by_run.time());
+    EXPECT_EQ(by_steps.neighbours().builds(), by_run.neighbours().builds());
+    EXPECT_EQ(by_steps.max_overlap_seen(), by_run.max_overlap_seen());
+  }
+  omp_set_num_threads(threads_before);
+  parallel_threshold() = threshold_before;
 }
 
 }  // namespace
