@@ -98,26 +98,34 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
   std::uint64_t hits = 0;
 #pragma omp simd reduction(max : deepest, moved2) reduction(+ : hits)
   for (std::size_t i = begin; i < end; ++i) {
+    // Each grain's state in locals, loaded and stored once: the compiler cannot tell that the
+    // arrays do not overlap, and would store and reload them between the two halves.
+    double v_x = vx[i], v_y = vy[i], v_z = vz[i], f_x, f_y, f_z;
     if constexpr (close) {
       const double depth = radius[i] - y[i];
       const double drag = bottom_wall_drag(wall_tangent, mass[i], depth);
-      const double f_x = drag * vx[i] + pair[4 * i];
-      const double f_y = (bottom_wall_force(wall, mass[i], depth, vy[i]) - gravity * mass[i]) + pair[4 * i + 1];
-      const double f_z = drag * vz[i] + pair[4 * i + 2];
+      f_x = drag * v_x + pair[4 * i];
+      f_y = (bottom_wall_force(wall, mass[i], depth, v_y) - gravity * mass[i]) + pair[4 * i + 1];
+      f_z = drag * v_z + pair[4 * i + 2];
       fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
       const double k = close_kick * inv_mass[i];
-      vx[i] += k * f_x, vy[i] += k * f_y, vz[i] += k * f_z;
+      v_x += k * f_x, v_y += k * f_y, v_z += k * f_z;
       deepest = std::max(deepest, depth);
+    } else {
+      f_x = fx[i], f_y = fy[i], f_z = fz[i];
     }
     if constexpr (drift) {
       const double k = half * inv_mass[i];
-      vx[i] += k * fx[i], vy[i] += k * fy[i], vz[i] += k * fz[i];
-      x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
-      hits += reflect_at_lid(y[i], vy[i], radius[i], lid);
-      const double dx = x[i] - x_ref[i], dy = y[i] - y_ref[i], dz = z[i] - z_ref[i];
+      v_x += k * f_x, v_y += k * f_y, v_z += k * f_z;
+      const double x_i = x[i] + dt * v_x, z_i = z[i] + dt * v_z;
+      double y_i = y[i] + dt * v_y;
+      hits += reflect_at_lid(y_i, v_y, radius[i], lid);
+      const double dx = x_i - x_ref[i], dy = y_i - y_ref[i], dz = z_i - z_ref[i];
       moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
-      records[i] = simd::make_record(x[i], y[i], z[i], radius[i], vx[i], vy[i], vz[i], inv_mass[i]);
+      x[i] = x_i, y[i] = y_i, z[i] = z_i;
+      records[i] = simd::make_record(x_i, y_i, z_i, radius[i], v_x, v_y, v_z, inv_mass[i]);
     }
+    vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
   }
   return {deepest, {moved2, hits}};
 }
