@@ -3,9 +3,14 @@
 // parallel_threshold) and whether a step should be one region with barriers instead of one region
 // per loop (bench/README.md, "Not there yet"). Each thread touches its own cache line, so nothing
 // but the fork, join or barrier is timed. Run it under OMP_WAIT_POLICY=active or passive to see
-// what spinning and sleeping threads cost.
+// what spinning and sleeping threads cost. With two threads or more it also times a cache line
+// passed back and forth between threads 0 and 1 (ping-pong on one atomic): what every line
+// written by one core and read by the other costs. On this project's VM it was 230-245 ns at
+// some moments and 65 ns at others, as the host moved the vCPUs (bench/README.md).
 // Usage: build/bench/region_cost [threads] [repetitions]
 #include <omp.h>
+
+#include <atomic>
 
 #include <chrono>
 #include <cstdio>
@@ -38,4 +43,20 @@ int main(int argc, char** argv) {
   const auto t2 = clock::now();
   std::printf("threads: %d  region (fork and join): %.2f us  barrier inside one region: %.2f us\n", threads,
               us_per_rep(t0, t1), us_per_rep(t1, t2));
+  if (threads >= 2) {
+    alignas(64) std::atomic<long> turn{0};
+    const long passes = 200000;
+#pragma omp parallel num_threads(2)
+    {
+      const long me = omp_get_thread_num();
+      for (long k = me; k < 2 * passes; k += 2) {
+        while (turn.load(std::memory_order_acquire) != k) {
+        }
+        turn.store(k + 1, std::memory_order_release);
+      }
+    }
+    const auto t3 = clock::now();
+    std::printf("cache line from one thread to the other: %.0f ns\n",
+                std::chrono::duration<double, std::nano>(t3 - t2).count() / (2.0 * passes));
+  }
 }

@@ -1,26 +1,44 @@
 #!/usr/bin/env bash
 # Runs the speed benchmarks on the beds that the peer engine (LAMMPS) also ran, on one and two
-# threads, and prints one summary line per run. Usage: bench/run_all.sh [build-dir]
+# threads, each configuration `rounds` times interleaved with the others (this VM's vCPUs drift in
+# speed by up to 1.7x from one minute to the next, bench/README.md), and prints one line per
+# configuration: the median and the range of its particle-steps/s.
+# Usage: bench/run_all.sh [build-dir] [rounds] [seconds per run]
 set -euo pipefail
 build=${1:-build}
+rounds=${2:-3}
+seconds=${3:-2}
 here=$(cd "$(dirname "$0")" && pwd)
-bench=$build/bench/bench_bed
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
-run() {  # label, [program], arguments...
-  local label=$1; shift
-  local program=$bench
-  if [[ $# -gt 0 && -x $1 ]]; then program=$1; shift; fi
-  local line
-  line=$("$program" "$@" | tail -1)
-  printf '%-34s %s\n' "$label" "$line"
-}
-for t in 1 2; do
-  run "3D bed 4,500 (LAMMPS bed)" --grains "$here/beds/bed3d_4500.txt" --threads $t
-  run "3D bed 18,000 (4 x along x)" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t
-  run "2D bed 500 (LAMMPS bed)" --grains "$here/beds/bed2d_500.txt" --threads $t
-  run "3D standard bed (generated)" --bed-store "$build/beds" --threads $t
-  run "2D saltation, theta 0.1, 250 D" "$build/bench/bench_saltation" --threads $t --seconds 5
-  run "2D saltation, theta 0.1, 1000 D" "$build/bench/bench_saltation" --threads $t --seconds 5 --height 1000
+bed=$build/bench/bench_bed
+salt=$build/bench/bench_saltation
+for p in "$bed" "$salt"; do
+  [[ -x $p ]] || { echo "run_all: $p is missing: run 'make bench' first" >&2; exit 2; }
 done
+echo "machine: $(nproc) vCPUs, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'); $rounds rounds of $seconds s"
+# Two threads are as fast as a line moves between the two vCPUs, which the host changes.
+line_cost() { [[ -x $build/bench/region_cost ]] && echo "$1: $("$build/bench/region_cost" 2 20000 | tail -1)" || true; }
+line_cost before
+labels=() commands=()
+add() { labels+=("$1"); shift; commands+=("$*"); }
+for t in 1 2; do
+  add "3D bed 4,500 (LAMMPS bed), $t thread(s)" "$bed" --grains "$here/beds/bed3d_4500.txt" --threads $t --seconds "$seconds"
+  add "3D bed 18,000 (4 x along x), $t thread(s)" "$bed" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t --seconds "$seconds"
+  add "2D bed 500 (LAMMPS bed), $t thread(s)" "$bed" --grains "$here/beds/bed2d_500.txt" --threads $t --seconds "$seconds"
+done
+add "2D saltation, theta 0.1, 250 D, 1 thread" "$salt" --seconds "$seconds"
+add "2D saltation, theta 0.1, 1000 D, 1 thread" "$salt" --seconds "$seconds" --height 1000
+declare -a rates
+for ((r = 1; r <= rounds; ++r)); do
+  for k in "${!commands[@]}"; do
+    # shellcheck disable=SC2086
+    rate=$(${commands[$k]} 2>/dev/null | tail -1 | awk '{print $2}')
+    rates[$k]="${rates[$k]:-} $rate"
+  done
+done
+for k in "${!commands[@]}"; do
+  echo "${rates[$k]}" | tr ' ' '\n' | grep . | sort -g |
+    awk -v label="${labels[$k]}" '{a[NR] = $1} END {printf "%-44s median %.3g particle-steps/s (%.3g to %.3g)\n", label, a[int((NR + 1) / 2)], a[1], a[NR]}'
+done
+line_cost after
 # What the optional physics costs when it is off (issue #4: within 2%).
 bash "$here/off_costs_nothing.sh" "$build" 3 | tail -1

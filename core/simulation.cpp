@@ -107,7 +107,9 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
       f_x = drag * v_x + pair[4 * i];
       f_y = (bottom_wall_force(wall, mass[i], depth, v_y) - gravity * mass[i]) + pair[4 * i + 1];
       f_z = drag * v_z + pair[4 * i + 2];
-      fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
+      // Fused with the drift, the force is used at once and not stored: the next close pass
+      // computes it afresh, and run() ends with a close pass alone, which stores it.
+      if constexpr (!drift) fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
       const double k = close_kick * inv_mass[i];
       v_x += k * f_x, v_y += k * f_y, v_z += k * f_z;
       deepest = std::max(deepest, depth);
