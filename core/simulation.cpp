@@ -228,38 +228,55 @@ void Simulation::compute_forces(double then_kick) {
   after_forces(pairs, wall_depth, then_kick);
 }
 
-void Simulation::step() {
-  if (fields_.empty()) return run(1);
+// The grains' part of `steps` steps: drift, then the pair list and the clock on one thread, pairs,
+// close; `between` runs on one thread after each step's close, with its tallies. With `fuse`, the
+// close of each step but the last and the next step's drift are one pass (close_and_drift_stage).
+// On several threads it is all one parallel region; the barrier and single directives bind to it,
+// and on one thread, called outside any region, they are a no-op and a plain block.
+template <class Between>
+void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between) {
   const std::size_t n = grains_.size();
-  const double then_kick = 0.5 * dt_;
   const int threads = omp_get_max_threads();
-  if (threads == 1 || n < parallel_threshold()) {
-    after_drift(drift_stage(0, n));
-    const ContactTally pairs = pair_stage(0, n);
-    after_forces(pairs, close_stage(0, n, 0.0), then_kick);
-  } else {
-    // The grains' part of the step in one parallel region, with a barrier between stages: a region
-    // costs about twice a barrier on this VM (build/bench/region_cost); the fields open their own.
-    std::vector<GrainPassTally> passes(static_cast<std::size_t>(threads));
-    std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
-    int team = threads;
-#pragma omp parallel num_threads(threads)
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const auto [begin, end] = thread_share(n, work_block);
-      passes[t].drift = drift_stage(begin, end);
+  const bool team_run = threads > 1 && n >= parallel_threshold();
+  std::vector<GrainPassTally> passes(static_cast<std::size_t>(threads));
+  std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
+  const auto body = [&] {
+    const int team = omp_get_num_threads();
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto [begin, end] = thread_share(n, work_block);  // [0, n) on one thread
+    passes[t].drift = drift_stage(begin, end);
 #pragma omp barrier
 #pragma omp single
-      {
-        team = omp_get_num_threads();
-        after_drift(fold(passes, team).drift);
-      }  // (a barrier)
+    after_drift(fold(passes, team).drift);
+    for (std::uint64_t s = 0; s < steps; ++s) {
       pairs[t] = pair_stage(begin, end);
 #pragma omp barrier
-      passes[t].deepest = close_stage(begin, end, 0.0);
+      const bool last = s + 1 == steps;
+      if (fuse && !last) passes[t] = close_and_drift_stage(begin, end, kick);
+      else passes[t].deepest = close_stage(begin, end, kick);
+#pragma omp barrier
+#pragma omp single
+      between(fold(pairs, team), fold(passes, team), last);
     }
-    after_forces(fold(pairs, team), fold(passes, team).deepest, then_kick);
+  };
+  if (team_run) {
+#pragma omp parallel num_threads(threads)
+    body();
+  } else {
+    body();
   }
+}
+
+void Simulation::step() {
+  if (fields_.empty()) return run(1);
+  // The fields come after the grains' part and open their own parallel regions; the closing half
+  // kick waits for their forces.
+  ContactTally pairs;
+  double deepest = 0.0;
+  grain_steps(1, 0.0, false, [&](const ContactTally& p, const GrainPassTally& pass, bool) {
+    pairs = p, deepest = pass.deepest;
+  });
+  after_forces(pairs, deepest, 0.5 * dt_);
   ++steps_;
 }
 
@@ -273,51 +290,12 @@ void Simulation::run(std::uint64_t steps) {
     for (std::uint64_t s = 0; s < steps; ++s) step();
     return;
   }
-  const std::size_t n = grains_.size();
   const double kick = 0.5 * dt_;
-  const int threads = omp_get_max_threads();
-  if (threads == 1 || n < parallel_threshold()) {
-    after_drift(drift_stage(0, n));
-    for (std::uint64_t s = 0; s < steps; ++s) {
-      const ContactTally pairs = pair_stage(0, n);
-      const bool last = s + 1 == steps;
-      const GrainPassTally pass = last ? GrainPassTally{close_stage(0, n, kick), {}} : close_and_drift_stage(0, n, kick);
-      after_forces(pairs, pass.deepest, kick);
-      ++steps_;
-      if (!last) after_drift(pass.drift);
-    }
-    return;
-  }
-  std::vector<GrainPassTally> passes(static_cast<std::size_t>(threads));
-  std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
-  int team = threads;
-#pragma omp parallel num_threads(threads)
-  {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto [begin, end] = thread_share(n, work_block);
-    passes[t].drift = drift_stage(begin, end);
-#pragma omp barrier
-#pragma omp single
-    {
-      team = omp_get_num_threads();
-      after_drift(fold(passes, team).drift);
-    }  // (a barrier)
-    for (std::uint64_t s = 0; s < steps; ++s) {
-      pairs[t] = pair_stage(begin, end);
-#pragma omp barrier
-      const bool last = s + 1 == steps;
-      if (last) passes[t].deepest = close_stage(begin, end, kick);
-      else passes[t] = close_and_drift_stage(begin, end, kick);
-#pragma omp barrier
-#pragma omp single
-      {
-        const GrainPassTally pass = fold(passes, team);
-        after_forces(fold(pairs, team), pass.deepest, kick);
-        ++steps_;
-        if (!last) after_drift(pass.drift);
-      }  // (a barrier)
-    }
-  }
+  grain_steps(steps, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool last) {
+    after_forces(pairs, pass.deepest, kick);
+    ++steps_;
+    if (!last) after_drift(pass.drift);
+  });
 }
 
 Simulation::State Simulation::state() const {

@@ -115,6 +115,8 @@ class Simulation {
   double close_stage(std::size_t begin, std::size_t end, double kick);
   void after_forces(const ContactTally& pairs, double wall_depth, double then_kick);
   double kick_in_close_stage(double then_kick) const;
+  template <class Between>
+  void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);
 
   SimulationSetup setup_;
   Grains grains_;

@@ -157,31 +157,48 @@ TEST(Run, ResumeRefusesAChangedSceneOrAMissingCheckpoint) {
   }
 }
 
+// A dense 3D gas of 400 grains low in a tall periodic box: many contacts, pair-list rebuilds.
+struct DenseGas {
+  SimulationSetup setup;
+  Grains start;
+};
+DenseGas dense_gas(std::uint64_t seed) {
+  DenseGas d;
+  d.setup.box.dimension = 3;
+  d.setup.box.length = d.setup.box.width = 10.0;
+  d.setup.box.height = 40.0;
+  d.setup.contact.restitution_bed = d.setup.contact.restitution_midair = 0.7;
+  test::GasSpec spec;
+  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
+  d.start = test::random_gas(d.setup.box, spec);
+  return d;
+}
+
+// For a test about the split among threads: loops are split even below parallel_threshold()
+// (400 grains are few), and the thread count is restored at the end.
+struct SplitAmongThreads {
+  int threads_before = omp_get_max_threads();
+  std::size_t threshold_before = parallel_threshold();
+  SplitAmongThreads() { parallel_threshold() = 0; }
+  ~SplitAmongThreads() { omp_set_num_threads(threads_before), parallel_threshold() = threshold_before; }
+};
+
 // The core shares work among OpenMP threads so that every sum is taken in the same order
 // whatever the thread count (threads.hpp): a dense 3D gas run on one thread and on two ends in
 // the same state, bit for bit. (The suite runs tests with OMP_NUM_THREADS=1; this one sets the
 // count itself.)
 TEST(Run, ResultsDoNotDependOnTheThreadCount) {
-  SimulationSetup setup;
-  setup.box.dimension = 3;
-  setup.box.length = setup.box.width = 10.0;
-  setup.box.height = 40.0;
-  setup.contact.restitution_bed = setup.contact.restitution_midair = 0.7;
-  test::GasSpec spec;
-  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 21;
-  const Grains start = test::random_gas(setup.box, spec);
+  const DenseGas gas = dense_gas(21);
   Grains end[2];
-  const int threads_before = omp_get_max_threads();
-  const std::size_t threshold_before = parallel_threshold();
-  parallel_threshold() = 0;  // 400 grains: small, but the test is about the split
-  for (int t = 0; t < 2; ++t) {
-    omp_set_num_threads(t + 1);
-    Simulation sim(setup, start);
-    sim.run(300);
-    end[t] = sim.grains();
+  {
+    const SplitAmongThreads split;
+    for (int t = 0; t < 2; ++t) {
+      omp_set_num_threads(t + 1);
+      Simulation sim(gas.setup, gas.start);
+      sim.run(300);
+      end[t] = sim.grains();
+    }
   }
-  omp_set_num_threads(threads_before);
-  parallel_threshold() = threshold_before;
   expect_same_grains(end[0], end[1], "one thread against two");
   EXPECT_EQ(end[0].fx, end[1].fx);
   EXPECT_EQ(end[0].fy, end[1].fy);
@@ -192,20 +209,11 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
 // step() calls ends, bit for bit (the same operations in the same order), on one thread and on
 // two, through pair-list rebuilds (a dense gas, fast enough to rebuild often).
 TEST(Run, RunOfManyStepsEqualsStepByStep) {
-  SimulationSetup setup;
-  setup.box.dimension = 3;
-  setup.box.length = setup.box.width = 10.0;
-  setup.box.height = 40.0;
-  setup.contact.restitution_bed = setup.contact.restitution_midair = 0.7;
-  test::GasSpec spec;
-  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 5;
-  const Grains start = test::random_gas(setup.box, spec);
-  const int threads_before = omp_get_max_threads();
-  const std::size_t threshold_before = parallel_threshold();
-  parallel_threshold() = 0;  // 400 grains: small, but the test is about the split
+  const DenseGas gas = dense_gas(5);
+  const SplitAmongThreads split;
   for (int threads = 1; threads <= 2; ++threads) {
     omp_set_num_threads(threads);
-    Simulation by_steps(setup, start), by_run(setup, start);
+    Simulation by_steps(gas.setup, gas.start), by_run(gas.setup, gas.start);
     for (int s = 0; s < 300; ++s) by_steps.step();
     by_run.run(100), by_run.run(1), by_run.run(199);
     EXPECT_GT(by_run.neighbours().builds(), 3u) << "no rebuilds inside the run: the test would prove little";
@@ -217,8 +225,6 @@ TEST(Run, RunOfManyStepsEqualsStepByStep) {
     EXPECT_EQ(by_steps.neighbours().builds(), by_run.neighbours().builds());
     EXPECT_EQ(by_steps.max_overlap_seen(), by_run.max_overlap_seen());
   }
-  omp_set_num_threads(threads_before);
-  parallel_threshold() = threshold_before;
 }
 
 }  // namespace
