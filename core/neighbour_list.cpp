@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -141,6 +142,7 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
     start[i + 1] = static_cast<std::uint32_t>(partners.size());
   }
   tabulate_pairs(grains, box);
+  set_allowances(grains, box);
 }
 
 void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
@@ -176,6 +178,33 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
   for (std::size_t b = 0; b < blocks; ++b)
     for (std::uint32_t p = block_pairs[2 * b + 1]; p < block_pairs[2 * b + 2]; ++p) incoming[fill[second[p]]++] = p;
+}
+
+void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
+  const std::size_t n = grains.size();
+  const double classic = 0.25 * skin_ * skin_;  // (skin/2)^2
+  allowance2.assign(n, classic);
+  std::vector<char> listed(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (start[i] < start[i + 1]) listed[i] = 1;
+  for (std::uint32_t j : partners) listed[j] = 1;
+  std::vector<std::uint32_t> lonely;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (!listed[i]) lonely.push_back(i);
+  // Brute force costs lonely x n distances a build: beyond 2e5 (a dilute gas), the classic rule.
+  if (lonely.empty() || static_cast<double>(lonely.size()) * static_cast<double>(n) > 2e5) return;
+  const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
+  const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
+  for (std::uint32_t i : lonely) {
+    double gap = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j];
+      const double dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
+      gap = std::min(gap, std::sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j]);
+    }
+    if (gap > skin_) allowance2[i] = 0.25 * gap * gap;  // G_i >= skin for an unlisted grain
+  }
 }
 
 }  // namespace saltation

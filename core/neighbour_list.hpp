@@ -1,9 +1,14 @@
 // Pair search: linked cells, grains sorted by cell, and a Verlet list with a skin (MODEL.md §2).
 //
 // Every pair whose surfaces are closer than `skin` is listed once (Newton-3 halving): grain i's
-// partners are partners[start[i] .. start[i+1]). The list stays valid until some grain has moved
-// by more than skin/2 since the build, because then two grains can have closed the skin between
-// them; `needs_rebuild` tracks that with one pass over the displacements.
+// partners are partners[start[i] .. start[i+1]). The list stays valid while every grain i has
+// moved less than its allowance a_i since the build, a_i = G_i / 2 with G_i (>= skin) the surface
+// gap to the nearest grain not listed with it: an unlisted pair (i, j) then cannot have closed,
+// since a_i + a_j <= max(G_i, G_j) <= its gap at the build. For a grain with listed partners G_i
+// is taken as the skin (the classic skin/2 rule); a grain with none (one in flight, far from the
+// others) gets its true G_i, found by brute force. In a saltating bed those grains, tens of
+// diameters up at tens of sqrt(g D), had set off 97% of the rebuilds (bench/README.md).
+// `needs_rebuild` tracks the rule with one pass over the displacements.
 //
 // The search is exact: it finds the same pairs as brute force over all periodic images
 // (tests/unit/neighbour_list_test.cpp). Cells span only the height the grains occupy, so a tall
@@ -29,10 +34,10 @@ class NeighbourList {
   // used after a checkpoint restore, so that the resumed run sees exactly the same list.
   void rebuild_from_reference(const Grains& grains, const Box& box);
 
-  // True once a grain has moved more than skin/2 since the build, from the largest squared
-  // displacement since then (the caller's drift pass computes it; periodic wrap is applied only
-  // at builds, so plain differences are displacements).
-  bool needs_rebuild(double max_displacement2) const { return max_displacement2 > 0.25 * skin_ * skin_; }
+  // True once a grain has moved farther than its allowance since the build, from the largest
+  // d_i^2 - a_i^2 (the caller's drift pass computes it with `allowance2`; periodic wrap is applied
+  // only at builds, so plain differences are displacements).
+  static bool needs_rebuild(double largest_excess2) { return largest_excess2 > 0.0; }
 
   double skin() const { return skin_; }
   std::size_t pair_count() const { return partners.size(); }
@@ -55,10 +60,13 @@ class NeighbourList {
   std::vector<std::uint32_t> incoming_start, incoming;
   // Positions at the last build: the reference for the displacement check (and checkpoints).
   std::vector<double> x_ref, y_ref, z_ref;
+  // Each grain's allowance squared, a_i^2 (see above), in memory order.
+  std::vector<double> allowance2;
 
  private:
   void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref
   void tabulate_pairs(const Grains& grains, const Box& box);
+  void set_allowances(const Grains& grains, const Box& box);
   struct Grid {
     int nx = 1, ny = 1, nz = 1;
     double cell_x = 1, cell_y = 1, cell_z = 1, y_low = 0;

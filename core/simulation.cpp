@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -92,11 +93,12 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
   double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data();
   const double *radius = g.radius.data(), *mass = g.mass.data(), *inv_mass = g.inv_mass.data();
   const double *x_ref = c.list->x_ref.data(), *y_ref = c.list->y_ref.data(), *z_ref = c.list->z_ref.data();
+  const double* allowance2 = c.list->allowance2.data();
   const double* pair = c.sums ? c.sums[0].v : nullptr;  // grain i's pair force at pair[4 i .. 4 i + 2]
   simd::Record* records = c.records;
-  double deepest = 0.0, moved2 = 0.0;
+  double deepest = 0.0, excess2 = -std::numeric_limits<double>::infinity();
   std::uint64_t hits = 0;
-#pragma omp simd reduction(max : deepest, moved2) reduction(+ : hits)
+#pragma omp simd reduction(max : deepest, excess2) reduction(+ : hits)
   for (std::size_t i = begin; i < end; ++i) {
     // Each grain's state in locals, loaded and stored once: the compiler cannot tell that the
     // arrays do not overlap, and would store and reload them between the two halves.
@@ -123,13 +125,13 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
       double y_i = y[i] + dt * v_y;
       hits += reflect_at_lid(y_i, v_y, radius[i], lid);
       const double dx = x_i - x_ref[i], dy = y_i - y_ref[i], dz = z_i - z_ref[i];
-      moved2 = std::max(moved2, dx * dx + dy * dy + dz * dz);
+      excess2 = std::max(excess2, dx * dx + dy * dy + dz * dz - allowance2[i]);
       x[i] = x_i, y[i] = y_i, z[i] = z_i;
       records[i] = simd::make_record(x_i, y_i, z_i, radius[i], v_x, v_y, v_z, inv_mass[i]);
     }
     vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
   }
-  return {deepest, {moved2, hits}};
+  return {deepest, {excess2, hits}};
 }
 
 GrainPassTally combine(const GrainPassTally& a, const GrainPassTally& b) {
@@ -167,7 +169,7 @@ DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
 // enough, the clock.
 void Simulation::after_drift(const DriftTally& drift) {
   lid_hits_ += drift.lid_hits;
-  if (list_.needs_rebuild(drift.max_displacement2)) {
+  if (NeighbourList::needs_rebuild(drift.largest_excess2)) {
     list_.build(grains_, setup_.box);  // reorders the grains: the records are packed afresh
     pack_records(grains_, pair_forces_.records, 0, grains_.size());
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -28,14 +29,15 @@ struct SimulationSetup {
   double time_step() const { return contact.contact_time / steps_per_contact; }
 };
 
-// What a drift pass saw: the largest squared displacement since the pair list was built, and the
-// grains reflected at the lid.
+// What a drift pass saw: the largest d_i^2 - a_i^2, a grain's squared displacement since the pair
+// list was built less its allowance squared (neighbour_list.hpp; > 0: the list must be rebuilt),
+// and the grains reflected at the lid.
 struct DriftTally {
-  double max_displacement2 = 0.0;
+  double largest_excess2 = -std::numeric_limits<double>::infinity();
   std::uint64_t lid_hits = 0;
 
   static DriftTally combine(const DriftTally& a, const DriftTally& b) {
-    return {std::max(a.max_displacement2, b.max_displacement2), a.lid_hits + b.lid_hits};
+    return {std::max(a.largest_excess2, b.largest_excess2), a.lid_hits + b.lid_hits};
   }
 };
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "neighbour_list.hpp"
+#include "simulation.hpp"
 #include "threads.hpp"
 #include "support/gas.hpp"
 #include "support/pairs.hpp"
@@ -198,6 +199,52 @@ TEST(PairSearch, ListHoldsEveryContactBetweenBuilds) {
   }
   EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
   EXPECT_GT(contacts_checked, 1000u);
+}
+
+// A grain far from all others may move half its distance to the nearest before the list is
+// rebuilt (its allowance, neighbour_list.hpp), not just half the skin. Checked at every step of a
+// gas at rest with fast grains diving into it from 15-25 D above: every pair in contact must be
+// listed, and the divers' allowances must have been larger than the classic skin/2 (or the test
+// would not exercise the rule). Exact: a missed contact is a count, no tolerance.
+TEST(PairSearch, LonelyGrainsMoveTheirAllowanceAndTheListStillHoldsEveryContact) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = setup.box.width = 8.0;
+  setup.box.height = 60.0;
+  setup.gravity = 0.0;
+  setup.neighbour_skin = 0.2;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  test::GasSpec spec;
+  // The gas at rest, so that the divers alone set off the rebuilds.
+  spec.grains = 120, spec.y_low = 1.0, spec.y_high = 6.0, spec.speed = 0.0, spec.seed = 11;
+  Grains g = test::random_gas(setup.box, spec);
+  const std::size_t divers = 6;
+  for (std::size_t k = 0; k < divers; ++k) {
+    g.add(1.0, 1.0 + 1.2 * static_cast<double>(k), 15.0 + 2.0 * static_cast<double>(k), 0.5 + 1.1 * static_cast<double>(k));
+    const std::size_t i = g.size() - 1;
+    g.vx[i] = 0.3, g.vy[i] = -8.0, g.vz[i] = -0.2;
+  }
+  Simulation sim(setup, std::move(g));
+  const double classic = 0.25 * setup.neighbour_skin * setup.neighbour_skin;
+  std::size_t wide = 0;  // divers (ids from 120 on) allowed more than the skin
+  for (std::size_t i = 0; i < sim.grains().size(); ++i)
+    wide += sim.grains().id[i] >= 120 && sim.neighbours().allowance2[i] > 4.0 * classic;
+  EXPECT_EQ(wide, divers) << "the divers, 1.6 D or more from any other grain, should be allowed more than the skin";
+  std::size_t contacts_checked = 0, missed = 0;
+  for (int s = 0; s < 2500; ++s) {
+    sim.step();
+    const test::PairSet touching = test::brute_force_pairs(sim.grains(), setup.box, 0.0);
+    const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
+    for (const auto& p : touching) missed += !listed.count(p);
+    contacts_checked += touching.size();
+  }
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(contacts_checked, 1000u);
+  // The divers reached the gas (their centres below 8 D at the end), so their allowances shrank
+  // as they came: the test saw them close in, not only fly.
+  std::size_t arrived = 0;
+  for (std::size_t i = 0; i < sim.grains().size(); ++i) arrived += sim.grains().id[i] >= 120 && sim.grains().y[i] < 8.0;
+  EXPECT_GE(arrived, divers / 2);
 }
 
 // The cell search needs at least three cells across each periodic direction (with fewer, a
