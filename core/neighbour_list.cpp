@@ -195,13 +195,15 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   if (lonely.empty() || static_cast<double>(lonely.size()) * static_cast<double>(n) > 2e5) return;
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
+  constexpr double far = std::numeric_limits<double>::infinity();
   for (std::uint32_t i : lonely) {
-    double gap = std::numeric_limits<double>::infinity();
+    const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
+    double gap = far;
+#pragma omp simd reduction(min : gap)
     for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j];
-      const double dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
-      gap = std::min(gap, std::sqrt(dx * dx + dy * dy + dz * dz) - radius[i] - radius[j]);
+      const double dx = minimum_image(xi - x[j], Lx, inv_Lx), dy = yi - y[j], dz = minimum_image(zi - z[j], Lz, inv_Lz);
+      const double g = std::sqrt(dx * dx + dy * dy + dz * dz) - ri - radius[j];
+      gap = std::min(gap, j == i ? far : g);
     }
     if (gap > skin_) allowance2[i] = 0.25 * gap * gap;  // G_i >= skin for an unlisted grain
   }
