@@ -170,6 +170,20 @@ TEST(PairSearch, KernelTablesHoldEveryPairOnceByWorkBlock) {
   }
 }
 
+// Runs `steps` steps and counts, at each, the pairs in contact (brute force) that the list does
+// not hold; adds the contacts seen to `contacts_checked`.
+std::size_t unlisted_contacts(Simulation& sim, int steps, std::size_t& contacts_checked) {
+  std::size_t missed = 0;
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    const test::PairSet touching = test::brute_force_pairs(sim.grains(), sim.box(), 0.0);
+    const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
+    for (const auto& p : touching) missed += !listed.count(p);
+    contacts_checked += touching.size();
+  }
+  return missed;
+}
+
 // Between builds the list must still hold every pair in contact: it is rebuilt once a grain has
 // moved skin/2, before two grains can close the skin between them. Checked at every step of a
 // dense 3D gas in which every grain moves at the same speed, so that two grains approaching
@@ -188,13 +202,7 @@ TEST(PairSearch, ListHoldsEveryContactBetweenBuilds) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     spec.seed = seed;
     Simulation sim(setup, test::random_gas(setup.box, spec));
-    for (int s = 0; s < 1000; ++s) {
-      sim.step();
-      const test::PairSet touching = test::brute_force_pairs(sim.grains(), setup.box, 0.0);
-      const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
-      for (const auto& p : touching) missed += !listed.count(p);
-      contacts_checked += touching.size();
-    }
+    missed += unlisted_contacts(sim, 1000, contacts_checked);
     EXPECT_GT(sim.neighbours().builds(), 20u);
   }
   EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
@@ -231,13 +239,7 @@ TEST(PairSearch, LonelyGrainsMoveTheirAllowanceAndTheListStillHoldsEveryContact)
     wide += sim.grains().id[i] >= 120 && sim.neighbours().allowance2[i] > 4.0 * classic;
   EXPECT_EQ(wide, divers) << "the divers, 1.6 D or more from any other grain, should be allowed more than the skin";
   std::size_t contacts_checked = 0, missed = 0;
-  for (int s = 0; s < 2500; ++s) {
-    sim.step();
-    const test::PairSet touching = test::brute_force_pairs(sim.grains(), setup.box, 0.0);
-    const test::PairSet listed = test::listed_pairs(sim.neighbours(), sim.grains()).pairs;
-    for (const auto& p : touching) missed += !listed.count(p);
-    contacts_checked += touching.size();
-  }
+  missed += unlisted_contacts(sim, 2500, contacts_checked);
   EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
   EXPECT_GT(contacts_checked, 1000u);
   // The divers reached the gas (their centres below 8 D at the end), so their allowances shrank
