@@ -151,8 +151,9 @@ double larger(double a, double b) { return std::max(a, b); }
 }  // namespace
 
 // The step in stages, each a function of a thread's share [begin, end) of the grains, so that one
-// thread runs them on all the grains and a team on its shares, in one parallel region per step
-// (step) or one per stage (compute_forces).
+// thread runs them on all the grains and a team on its shares: in one parallel region for a whole
+// run of steps (grain_steps), or in one per stage (compute_forces, at the start and when a field is
+// added).
 
 GrainPassSetup Simulation::pass_setup(double close_kick) {
   // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
