@@ -155,7 +155,8 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   const auto add = [&](std::uint32_t i, std::uint32_t j) {
     first[k] = i, second[k] = j;
     // Grains are wrapped into the box at builds only, so the image that is nearest now stays
-    // the nearest until the next build (no grain moves more than skin/2 in between).
+    // the nearest until the next build (a grain with a listed pair moves less than skin/2 in
+    // between; only a grain with none may move farther, neighbour_list.hpp).
     image_x[k] = static_cast<std::int8_t>(-std::nearbyint((x_ref[i] - x_ref[j]) * inv_Lx));
     image_z[k] = static_cast<std::int8_t>(-std::nearbyint((z_ref[i] - z_ref[j]) * inv_Lz));
     ++k;

@@ -214,21 +214,17 @@ void Simulation::after_forces(const ContactTally& pairs, double wall_depth, doub
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
 }
 
-// Without force fields the step's closing half kick is done in the grains' last pass (then_kick =
-// dt/2), saving one sweep over them; with fields it must wait until they have added their forces.
-double Simulation::kick_in_close_stage(double then_kick) const { return fields_.empty() ? then_kick : 0.0; }
-
-void Simulation::compute_forces(double then_kick) {
+// The forces of the current state, with no kick: at the start, and when a field is added.
+void Simulation::compute_forces() {
   const std::size_t n = grains_.size();
   pair_forces_.records.resize(n);
   for_grains(n, [&](std::size_t begin, std::size_t end) { pack_records(grains_, pair_forces_.records, begin, end); });
   prepare_pair_forces(grains_, list_, pair_forces_);
   const ContactTally pairs =
       for_grains(n, [&](std::size_t begin, std::size_t end) { return pair_stage(begin, end); }, ContactTally::combine);
-  const double kick = kick_in_close_stage(then_kick);
   const double wall_depth = for_grains(
-      n, [&](std::size_t begin, std::size_t end) { return close_stage(begin, end, kick); }, larger);
-  after_forces(pairs, wall_depth, then_kick);
+      n, [&](std::size_t begin, std::size_t end) { return close_stage(begin, end, 0.0); }, larger);
+  after_forces(pairs, wall_depth, 0.0);
 }
 
 // The grains' part of `steps` steps: drift, then the pair list and the clock on one thread, pairs,
@@ -241,8 +237,10 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   const std::size_t n = grains_.size();
   const int threads = omp_get_max_threads();
   const bool team_run = threads > 1 && n >= parallel_threshold();
-  std::vector<GrainPassTally> passes(static_cast<std::size_t>(threads));
-  std::vector<ContactTally> pairs(static_cast<std::size_t>(threads));
+  // One tally per thread, kept between calls: step() with force fields comes here every step.
+  std::vector<GrainPassTally>& passes = pass_tallies_;
+  std::vector<ContactTally>& pairs = pair_tallies_;
+  passes.resize(static_cast<std::size_t>(threads)), pairs.resize(static_cast<std::size_t>(threads));
   const auto body = [&] {
     const int team = omp_get_num_threads();
     const auto t = static_cast<std::size_t>(omp_get_thread_num());

@@ -104,9 +104,8 @@ class Simulation {
   void restore(const State& s);
 
  private:
-  // Forces of the current positions and velocities (at the start, and when a field is added);
-  // `then_kick` > 0: close with v += then_kick F/m.
-  void compute_forces(double then_kick = 0.0);
+  // Forces of the current positions and velocities (at the start, and when a field is added).
+  void compute_forces();
   // The step's stages (simulation.cpp): the *_stage functions run on a thread's share of the
   // grains, the after_* functions on one thread between them.
   GrainPassSetup pass_setup(double close_kick);
@@ -116,7 +115,6 @@ class Simulation {
   ContactTally pair_stage(std::size_t begin, std::size_t end);
   double close_stage(std::size_t begin, std::size_t end, double kick);
   void after_forces(const ContactTally& pairs, double wall_depth, double then_kick);
-  double kick_in_close_stage(double then_kick) const;
   template <class Between>
   void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);
 
@@ -126,6 +124,8 @@ class Simulation {
   std::vector<std::unique_ptr<ForceField>> fields_;
   SpringDashpot bed_law_, midair_law_, wall_law_;
   PairForces pair_forces_;
+  std::vector<GrainPassTally> pass_tallies_;  // per thread, for grain_steps
+  std::vector<ContactTally> pair_tallies_;
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;
