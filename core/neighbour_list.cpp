@@ -179,6 +179,25 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
   for (std::size_t b = 0; b < blocks; ++b)
     for (std::uint32_t p = block_pairs[2 * b + 1]; p < block_pairs[2 * b + 2]; ++p) incoming[fill[second[p]]++] = p;
+  tabulate_block_partners();
+}
+
+void NeighbourList::tabulate_block_partners() {
+  const std::size_t blocks = block_pairs.size() / 2;
+  block_partner_low.resize(blocks), block_partner_high.resize(blocks);
+  for (std::uint32_t b = 0; b < blocks; ++b) block_partner_low[b] = block_partner_high[b] = b;
+  for (std::uint32_t b = 0; b < blocks; ++b)
+    for (std::uint32_t p = block_pairs[2 * b + 1]; p < block_pairs[2 * b + 2]; ++p) {
+      const std::uint32_t c = static_cast<std::uint32_t>(second[p] / work_block);
+      block_partner_low[b] = std::min(block_partner_low[b], c), block_partner_high[b] = std::max(block_partner_high[b], c);
+      block_partner_low[c] = std::min(block_partner_low[c], b), block_partner_high[c] = std::max(block_partner_high[c], b);
+    }
+  completed_by_start.assign(blocks + 1, 0);
+  for (std::uint32_t b = 0; b < blocks; ++b) ++completed_by_start[block_partner_high[b] + 1];
+  for (std::size_t c = 0; c < blocks; ++c) completed_by_start[c + 1] += completed_by_start[c];
+  completed_by.resize(blocks);
+  std::vector<std::uint32_t> fill(completed_by_start.begin(), completed_by_start.end() - 1);
+  for (std::uint32_t b = 0; b < blocks; ++b) completed_by[fill[block_partner_high[b]]++] = b;
 }
 
 void NeighbourList::set_allowances(const Grains& grains, const Box& box) {

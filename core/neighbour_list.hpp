@@ -58,6 +58,13 @@ class NeighbourList {
   // The outer pairs in which grain i is the second grain, as pair indices in ascending order:
   // incoming[incoming_start[i] .. incoming_start[i + 1]).
   std::vector<std::uint32_t> incoming_start, incoming;
+  // Work block b shares pairs with blocks block_partner_low[b] .. block_partner_high[b] at most
+  // (itself included). Once those blocks' pairs are computed, b's pair forces are complete and
+  // no other pair reads its grains this step, so the kernel may close b at once, while it is
+  // still in cache (contact/pair_forces.hpp). The blocks that block c completes, those with
+  // block_partner_high = c, in ascending order: completed_by[completed_by_start[c] .. [c + 1]).
+  std::vector<std::uint32_t> block_partner_low, block_partner_high;
+  std::vector<std::uint32_t> completed_by_start, completed_by;
   // Positions at the last build: the reference for the displacement check (and checkpoints).
   std::vector<double> x_ref, y_ref, z_ref;
   // Each grain's allowance squared, a_i^2 (see above), in memory order.
@@ -66,6 +73,7 @@ class NeighbourList {
  private:
   void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref
   void tabulate_pairs(const Grains& grains, const Box& box);
+  void tabulate_block_partners();  // from block_pairs and second
   void set_allowances(const Grains& grains, const Box& box);
   struct Grid {
     int nx = 1, ny = 1, nz = 1;

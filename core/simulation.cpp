@@ -147,13 +147,11 @@ Tally fold(const std::vector<Tally>& tallies, int team) {
   return total;
 }
 
-double larger(double a, double b) { return std::max(a, b); }
 }  // namespace
 
 // The step in stages, each a function of a thread's share [begin, end) of the grains, so that one
-// thread runs them on all the grains and a team on its shares: in one parallel region for a whole
-// run of steps (grain_steps), or in one per stage (compute_forces, at the start and when a field is
-// added).
+// thread runs them on all the grains and a team on its shares, in one parallel region for a whole
+// run of steps (grain_steps) or for one computation of the forces (compute_forces).
 
 GrainPassSetup Simulation::pass_setup(double close_kick) {
   // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
@@ -178,30 +176,37 @@ void Simulation::after_drift(const DriftTally& drift) {
   prepare_pair_forces(grains_, list_, pair_forces_);
 }
 
-ContactTally Simulation::pair_stage(std::size_t begin, std::size_t end) {
+// A thread's pairs, with each block of its share closed as soon as its forces are complete
+// (pair_forces_of_blocks), and its closing tally added to `closed`.
+ContactTally Simulation::pair_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed) {
+  const auto close = [&](std::size_t block) { closed = combine(closed, close_block(block, closing)); };
   // The class rule and the tangential dashpot are chosen here: the pair loop is compiled once for
   // each of the four combinations and never tests them.
   const auto pairs_with = [&](const auto& rule) {
     const Box& box = setup_.box;
     if (setup_.contact.tangential_dashpot)
-      return pair_forces_of_blocks<true>(grains_, list_, box, rule, pair_forces_, begin, end);
-    return pair_forces_of_blocks<false>(grains_, list_, box, rule, pair_forces_, begin, end);
+      return pair_forces_of_blocks<true>(grains_, list_, box, rule, pair_forces_, begin, end, close);
+    return pair_forces_of_blocks<false>(grains_, list_, box, rule, pair_forces_, begin, end, close);
   };
   return setup_.contact.uniform() ? pairs_with(UniformContact{bed_law_})
                                   : pairs_with(BedOrMidairContact{bed_law_, midair_law_, bed_height_});
 }
 
-// Per grain: its pair forces completed (the outer pairs it is second in), then the bottom wall,
-// gravity and the pair forces, in that order, and v += kick F / m. Returns the deepest R - y.
-double Simulation::close_stage(std::size_t begin, std::size_t end, double kick) {
-  subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
-  return grain_pass<true, false>(grains_, pass_setup(kick), begin, end).deepest;
+// The blocks of the share that pair_stage left open, once every thread's pairs are done.
+void Simulation::close_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed) {
+  close_remaining_blocks(list_, begin, end,
+                         [&](std::size_t block) { closed = combine(closed, close_block(block, closing)); });
 }
 
-// The closing pass of one step and the drift of the next, fused (no force fields between them).
-GrainPassTally Simulation::close_and_drift_stage(std::size_t begin, std::size_t end, double kick) {
+// One work block closed: its grains' pair forces completed (the outer pairs they are second in),
+// then the bottom wall, gravity and the pair forces, in that order, and v += kick F / m; with
+// `drift`, the next step's drift in the same pass (no force fields between them).
+GrainPassTally Simulation::close_block(std::size_t block, const Closing& closing) {
+  const std::size_t begin = block * work_block, end = std::min(grains_.size(), begin + work_block);
   subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
-  return grain_pass<true, true>(grains_, pass_setup(kick), begin, end);
+  const GrainPassSetup setup = pass_setup(closing.kick);
+  return closing.drift ? grain_pass<true, true>(grains_, setup, begin, end)
+                       : grain_pass<true, false>(grains_, setup, begin, end);
 }
 
 // After the grains' own forces: the force fields, the closing half kick if they delayed it, tallies.
@@ -218,54 +223,54 @@ void Simulation::after_forces(const ContactTally& pairs, double wall_depth, doub
 void Simulation::compute_forces() {
   const std::size_t n = grains_.size();
   pair_forces_.records.resize(n);
-  for_grains(n, [&](std::size_t begin, std::size_t end) { pack_records(grains_, pair_forces_.records, begin, end); });
   prepare_pair_forces(grains_, list_, pair_forces_);
-  const ContactTally pairs =
-      for_grains(n, [&](std::size_t begin, std::size_t end) { return pair_stage(begin, end); }, ContactTally::combine);
-  const double wall_depth = for_grains(
-      n, [&](std::size_t begin, std::size_t end) { return close_stage(begin, end, 0.0); }, larger);
-  after_forces(pairs, wall_depth, 0.0);
+  ContactTally pairs;
+  GrainPassTally closed;
+  on_grain_team(n, [&](std::size_t begin, std::size_t end) {
+    pack_records(grains_, pair_forces_.records, begin, end);
+#pragma omp barrier
+    GrainPassTally mine;
+    const ContactTally my_pairs = pair_stage(begin, end, {0.0, false}, mine);
+#pragma omp barrier
+    close_stage(begin, end, {0.0, false}, mine);
+#pragma omp critical
+    pairs = ContactTally::combine(pairs, my_pairs), closed = combine(closed, mine);
+  });
+  after_forces(pairs, closed.deepest, 0.0);
 }
 
-// The grains' part of `steps` steps: drift, then the pair list and the clock on one thread, pairs,
-// close; `between` runs on one thread after each step's close, with its tallies. With `fuse`, the
-// close of each step but the last and the next step's drift are one pass (close_and_drift_stage).
-// On several threads it is all one parallel region; the barrier and single directives bind to it,
-// and on one thread, called outside any region, they are a no-op and a plain block.
+// The grains' part of `steps` steps: drift, then the pair list and the clock on one thread, pairs
+// (closing the blocks they complete), close the rest; `between` runs on one thread after each
+// step's close, with its tallies. With `fuse`, the close of each step but the last and the next
+// step's drift are one pass (close_block). On several threads it is all one parallel region
+// (on_grain_team); the barrier and single directives bind to it, and on one thread, called
+// outside any region, they are a no-op and a plain block.
 template <class Between>
 void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between) {
   const std::size_t n = grains_.size();
-  const int threads = omp_get_max_threads();
-  const bool team_run = threads > 1 && n >= parallel_threshold();
   // One tally per thread, kept between calls: step() with force fields comes here every step.
   std::vector<GrainPassTally>& passes = pass_tallies_;
   std::vector<ContactTally>& pairs = pair_tallies_;
-  passes.resize(static_cast<std::size_t>(threads)), pairs.resize(static_cast<std::size_t>(threads));
-  const auto body = [&] {
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  passes.resize(threads), pairs.resize(threads);
+  on_grain_team(n, [&](std::size_t begin, std::size_t end) {
     const int team = omp_get_num_threads();
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto [begin, end] = thread_share(n, work_block);  // [0, n) on one thread
     passes[t].drift = drift_stage(begin, end);
 #pragma omp barrier
 #pragma omp single
     after_drift(fold(passes, team).drift);
     for (std::uint64_t s = 0; s < steps; ++s) {
-      pairs[t] = pair_stage(begin, end);
+      const Closing closing{kick, fuse && s + 1 < steps};
+      passes[t] = {};
+      pairs[t] = pair_stage(begin, end, closing, passes[t]);
 #pragma omp barrier
-      const bool last = s + 1 == steps;
-      if (fuse && !last) passes[t] = close_and_drift_stage(begin, end, kick);
-      else passes[t].deepest = close_stage(begin, end, kick);
+      close_stage(begin, end, closing, passes[t]);
 #pragma omp barrier
 #pragma omp single
-      between(fold(pairs, team), fold(passes, team), last);
+      between(fold(pairs, team), fold(passes, team), s + 1 == steps);
     }
-  };
-  if (team_run) {
-#pragma omp parallel num_threads(threads)
-    body();
-  } else {
-    body();
-  }
+  });
 }
 
 void Simulation::step() {
@@ -282,7 +287,7 @@ void Simulation::step() {
 }
 
 // Without force fields, the closing pass of each step and the drift of the next are one pass
-// (close_and_drift_stage), and with more than one thread all the steps are one parallel region,
+// (close_block), and with more than one thread all the steps are one parallel region,
 // with three barriers a step: the same operations in the same order as `steps` calls of a step,
 // so the same result bit for bit (tests/unit/run_test.cpp).
 void Simulation::run(std::uint64_t steps) {

@@ -108,12 +108,17 @@ class Simulation {
   void compute_forces();
   // The step's stages (simulation.cpp): the *_stage functions run on a thread's share of the
   // grains, the after_* functions on one thread between them.
+  // How a step's grains are closed: v += kick F / m, and with `drift` the next step's drift.
+  struct Closing {
+    double kick;
+    bool drift;
+  };
   GrainPassSetup pass_setup(double close_kick);
   DriftTally drift_stage(std::size_t begin, std::size_t end);
-  GrainPassTally close_and_drift_stage(std::size_t begin, std::size_t end, double kick);
   void after_drift(const DriftTally& drift);
-  ContactTally pair_stage(std::size_t begin, std::size_t end);
-  double close_stage(std::size_t begin, std::size_t end, double kick);
+  ContactTally pair_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
+  void close_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
+  GrainPassTally close_block(std::size_t block, const Closing& closing);
   void after_forces(const ContactTally& pairs, double wall_depth, double then_kick);
   template <class Between>
   void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);

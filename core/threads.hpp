@@ -82,6 +82,22 @@ auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = n
 inline constexpr std::size_t work_block = 256;
 inline std::size_t work_blocks(std::size_t grains) { return (grains + work_block - 1) / work_block; }
 
+// body(begin, end) on every thread of one parallel region, each with its share of the n grains in
+// whole work blocks, or on [0, n) directly, as for_blocks decides. The body may hold barriers and
+// single directives: they bind to the region, and outside one they are a no-op and a plain block.
+template <class Body>
+void on_grain_team(std::size_t grains, Body body) {
+  if (omp_get_max_threads() > 1 && grains >= parallel_threshold()) {
+#pragma omp parallel num_threads(omp_get_max_threads())
+    {
+      const auto [begin, end] = thread_share(grains, work_block);
+      body(begin, end);
+    }
+  } else {
+    body(std::size_t{0}, grains);
+  }
+}
+
 // for_blocks over the grains in whole work blocks.
 template <class Body, class Combine = std::nullptr_t>
 auto for_grains(std::size_t grains, Body body, Combine combine = nullptr) {

@@ -7,8 +7,9 @@
 //  1. a pair inside a block adds F_k to its first grain's running sum and subtracts it from its
 //     second's; a pair reaching out of the block adds F_k to its first grain and stores it (slot k);
 //     the block's pairs go in a fixed order (neighbour_list.hpp), inner then outer;
-//  2. after all blocks, every grain subtracts the stored forces of the outer pairs it is second in,
-//     by ascending pair index (subtract_incoming_pair_forces).
+//  2. once every pair it is in is done, every grain subtracts the stored forces of the outer pairs
+//     it is second in, by ascending pair index (subtract_incoming_pair_forces), block by block,
+//     as soon as a block is complete (pair_forces_of_blocks).
 // A block's grains are all one thread's, so step 1 writes only the thread's own sums, and only the
 // outer pairs' forces pass between threads. Newton's third law holds exactly: the same F_k is
 // added to one grain and subtracted from the other.
@@ -139,23 +140,43 @@ inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, Pair
 }
 
 // The pairs of the work blocks of grains [grain_begin, grain_end), a thread's share (for_grains),
-// block by block, each block's running sums started from zero.
-template <bool tangential, class ClassRule>
+// block by block, each block's running sums started from zero. A block whose partner blocks
+// (neighbour_list.hpp) all lie in the share is closed, close_block(b), as soon as the last of
+// them has had its pairs: its sums are complete (its grains subtract their incoming forces in
+// close_block), no pair still to come reads its grains, and its grains are still in this core's
+// cache. On a bed larger than the cache, closing the blocks in a later sweep had read every
+// grain's state, pair sum and incoming force from memory a second time each step. The other
+// blocks wait for every thread's pairs (close_remaining_blocks).
+template <bool tangential, class ClassRule, class CloseBlock>
 ContactTally pair_forces_of_blocks(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
-                                   PairForces& out, std::size_t grain_begin, std::size_t grain_end) {
-  std::fill(out.sums.begin() + static_cast<std::ptrdiff_t>(grain_begin),
-            out.sums.begin() + static_cast<std::ptrdiff_t>(grain_end), simd::Slot{});
+                                   PairForces& out, std::size_t grain_begin, std::size_t grain_end,
+                                   CloseBlock close_block) {
+  const std::size_t first_block = grain_begin / work_block, end_block = work_blocks(grain_end);
   ContactTally tally;
-  for (std::size_t b = grain_begin / work_block; b < work_blocks(grain_end); ++b) {
+  for (std::size_t b = first_block; b < end_block; ++b) {
+    std::fill(out.sums.begin() + static_cast<std::ptrdiff_t>(b * work_block),
+              out.sums.begin() + static_cast<std::ptrdiff_t>(std::min(grain_end, (b + 1) * work_block)), simd::Slot{});
     const std::uint32_t* edge = list.block_pairs.data() + 2 * b;
     tally = ContactTally::combine(tally, pair_force_run<tangential, true>(g, list, box, rule, out, edge[0], edge[1]));
     tally = ContactTally::combine(tally, pair_force_run<tangential, false>(g, list, box, rule, out, edge[1], edge[2]));
+    for (std::uint32_t q = list.completed_by_start[b]; q < list.completed_by_start[b + 1]; ++q)
+      if (const std::uint32_t done = list.completed_by[q]; list.block_partner_low[done] >= first_block) close_block(done);
   }
   return tally;
 }
 
+// The blocks of a thread's share that pair_forces_of_blocks left open, those with a partner block
+// in another thread's share: called once every thread's pairs are done.
+template <class CloseBlock>
+void close_remaining_blocks(const NeighbourList& list, std::size_t grain_begin, std::size_t grain_end,
+                            CloseBlock close_block) {
+  const std::size_t first_block = grain_begin / work_block, end_block = work_blocks(grain_end);
+  for (std::size_t b = first_block; b < end_block; ++b)
+    if (list.block_partner_low[b] < first_block || list.block_partner_high[b] >= end_block) close_block(b);
+}
+
 // Completes the pair-force sums of grains [begin, end): each subtracts the slots of the outer
-// pairs it is second in, by ascending pair index. Called after every block's pairs are done.
+// pairs it is second in, by ascending pair index. Called once every pair they are in is done.
 inline void subtract_incoming_pair_forces(const NeighbourList& list, PairForces& f, std::size_t begin, std::size_t end) {
   const std::uint32_t *incoming = list.incoming.data(), *incoming_start = list.incoming_start.data();
   for (std::size_t i = begin; i < end; ++i)

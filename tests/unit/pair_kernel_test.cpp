@@ -7,6 +7,8 @@
 // largest force: the tolerance of 1e-12 of it sits far between the two.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -15,6 +17,7 @@
 #include "contact/restitution_classes.hpp"
 #include "simulation.hpp"
 #include "threads.hpp"
+#include "support/threads.hpp"
 
 namespace saltation {
 namespace {
@@ -101,6 +104,80 @@ TEST_P(PairKernel, EqualsBruteForceOverAllPairs) {
   for (std::size_t i = 0; i < g.size(); ++i)
     worst = std::max({worst, std::abs(g.fx[i] - fx[i]), std::abs(g.fy[i] - fy[i]), std::abs(g.fz[i] - fz[i])});
   EXPECT_LT(worst, 1e-12 * largest) << "largest force " << largest;
+}
+
+// The kernel closes a work block (completes its sums, kicks and drifts its grains) as soon as
+// every block it shares a pair with has had its pairs, before the pairs of later blocks are
+// computed. Closed one block too early, a pair reaching into it would see its grains already
+// drifted, by dt v ~ 1e-3 D, and its force would be off by ~1e-3 of a contact force. Here three
+// fused steps of the kernel, on one thread and on two, against plain velocity Verlet with the
+// brute-force forces: the two differ only in the order of each force's ~12 terms, a few ulps of
+// the largest force per step, so 1e-12 of the largest velocity change bounds the difference
+// (an early close showed as 7e-2 in v and 2e-4 in x).
+TEST_P(PairKernel, StepsEqualPlainVelocityVerletWithBruteForceForces) {
+  const KernelCase c = GetParam();
+  SimulationSetup setup;
+  setup.box.dimension = c.dimension;
+  setup.box.length = 30.0, setup.box.width = 6.0, setup.box.height = 40.0;
+  setup.gravity = 0.0;  // no wall contact and no gravity: the pair forces alone
+  setup.contact.restitution_bed = 0.7;
+  setup.contact.restitution_midair = c.two_classes ? 0.4 : 0.7;
+  setup.contact.tangential_dashpot = c.tangential;
+  const Grains start = Simulation(setup, pressed_lattice(setup.box, c.dimension == 3 ? 8 : 12, 0.97, 5)).grains();
+  constexpr int steps = 3;
+
+  // Plain velocity Verlet in the same (sorted) order; the kernel's list does not change in three
+  // steps (the grains move ~3e-3 D, far below skin/2).
+  Grains plain = start;
+  std::vector<double> fx, fy, fz;
+  std::size_t contacts = 0;
+  const SpringDashpot bed = setup.contact.bed(), midair = setup.contact.midair();
+  const auto forces = [&] {
+    if (c.tangential) {
+      if (setup.contact.uniform()) brute_force<true>(plain, setup.box, UniformContact{bed}, fx, fy, fz, contacts);
+      else brute_force<true>(plain, setup.box, BedOrMidairContact{bed, midair, 0.0}, fx, fy, fz, contacts);
+    } else {
+      if (setup.contact.uniform()) brute_force<false>(plain, setup.box, UniformContact{bed}, fx, fy, fz, contacts);
+      else brute_force<false>(plain, setup.box, BedOrMidairContact{bed, midair, 0.0}, fx, fy, fz, contacts);
+    }
+  };
+  const double dt = setup.time_step();
+  forces();
+  double largest_kick = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const double k = 0.5 * dt * plain.inv_mass[i];
+      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
+      plain.x[i] += dt * plain.vx[i], plain.y[i] += dt * plain.vy[i], plain.z[i] += dt * plain.vz[i];
+    }
+    forces();
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const double k = 0.5 * dt * plain.inv_mass[i];
+      largest_kick = std::max({largest_kick, std::abs(k * fx[i]), std::abs(k * fy[i]), std::abs(k * fz[i])});
+      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
+    }
+  }
+  ASSERT_GT(largest_kick, 1e-3) << "the forces must change the velocities for the test to mean anything";
+
+  const test::SplitAmongThreads split;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation sim(setup, start);
+    ASSERT_EQ(sim.neighbours().builds(), 1u);
+    sim.run(steps);
+    ASSERT_EQ(sim.neighbours().builds(), 1u) << "the list was rebuilt, and the grains reordered";
+    const Grains& g = sim.grains();
+    double worst_v = 0.0, worst_x = 0.0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      worst_v = std::max({worst_v, std::abs(g.vx[i] - plain.vx[i]), std::abs(g.vy[i] - plain.vy[i]),
+                          std::abs(g.vz[i] - plain.vz[i])});
+      worst_x = std::max({worst_x, std::abs(g.x[i] - plain.x[i]), std::abs(g.y[i] - plain.y[i]),
+                          std::abs(g.z[i] - plain.z[i])});
+    }
+    EXPECT_LT(worst_v, 1e-12 * largest_kick) << threads << " thread(s)";
+    // Positions: dt times that, and a rounding of x itself, a few ulps of the box length.
+    EXPECT_LT(worst_x, 1e-12 * setup.box.length) << threads << " thread(s)";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, PairKernel,

@@ -22,6 +22,7 @@
 #include "support/gas.hpp"
 #include "support/same_grains.hpp"
 #include "support/temp_dir.hpp"
+#include "support/threads.hpp"
 
 namespace saltation {
 namespace {
@@ -29,6 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using test::expect_same_grains;
+using test::SplitAmongThreads;
 
 RunSummary run(const std::string& text, RunOptions options = {}) {
   std::ostringstream log;
@@ -176,13 +178,6 @@ DenseGas dense_gas(std::uint64_t seed) {
 
 // For a test about the split among threads: loops are split even below parallel_threshold()
 // (400 grains are few), and the thread count is restored at the end.
-struct SplitAmongThreads {
-  int threads_before = omp_get_max_threads();
-  std::size_t threshold_before = parallel_threshold();
-  SplitAmongThreads() { parallel_threshold() = 0; }
-  ~SplitAmongThreads() { omp_set_num_threads(threads_before), parallel_threshold() = threshold_before; }
-};
-
 // The core shares work among OpenMP threads so that every sum is taken in the same order
 // whatever the thread count (threads.hpp): a dense 3D gas run on one thread and on two ends in
 // the same state, bit for bit. (The suite runs tests with OMP_NUM_THREADS=1; this one sets the
