@@ -42,17 +42,12 @@ struct alignas(32) Slot {
   double v[4];
 };
 
-// sum - the slots listed in [incoming_begin, incoming_end), subtracted in that order.
-inline void subtract_slots(Slot& sum, const Slot* slots, const std::uint32_t* incoming_begin,
-                           const std::uint32_t* incoming_end) {
+// sum -= slot.
+inline void subtract_slot(Slot& sum, const Slot& slot) {
 #if defined(__AVX2__)
-  __m256d total = _mm256_load_pd(sum.v);
-  for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
-    total = _mm256_sub_pd(total, _mm256_load_pd(slots[*k].v));
-  _mm256_store_pd(sum.v, total);
+  _mm256_store_pd(sum.v, _mm256_sub_pd(_mm256_load_pd(sum.v), _mm256_load_pd(slot.v)));
 #else
-  for (const std::uint32_t* k = incoming_begin; k < incoming_end; ++k)
-    sum.v[0] -= slots[*k].v[0], sum.v[1] -= slots[*k].v[1], sum.v[2] -= slots[*k].v[2];
+  sum.v[0] -= slot.v[0], sum.v[1] -= slot.v[1], sum.v[2] -= slot.v[2];
 #endif
 }
 

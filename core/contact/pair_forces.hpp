@@ -177,11 +177,18 @@ void close_remaining_blocks(const NeighbourList& list, std::size_t grain_begin, 
 
 // Completes the pair-force sums of grains [begin, end): each subtracts the slots of the outer
 // pairs it is second in, by ascending pair index. Called once every pair they are in is done.
+// One loop over the grains' incoming pairs, not a loop per grain: whether a grain has any, and
+// how many, follows no pattern that a branch predictor can learn on a bed of more than a few
+// thousand grains; per grain, this loop cost 5x more on 18,000 grains than on 4,500 (rdtsc
+// around it, 2026-12-15). The order of each grain's terms is the same.
 inline void subtract_incoming_pair_forces(const NeighbourList& list, PairForces& f, std::size_t begin, std::size_t end) {
-  const std::uint32_t *incoming = list.incoming.data(), *incoming_start = list.incoming_start.data();
-  for (std::size_t i = begin; i < end; ++i)
-    if (incoming_start[i] < incoming_start[i + 1])
-      simd::subtract_slots(f.sums[i], f.slots.data(), incoming + incoming_start[i], incoming + incoming_start[i + 1]);
+  const std::uint32_t *incoming = list.incoming.data(), *second = list.second.data();
+  simd::Slot* sums = f.sums.data();
+  const simd::Slot* slots = f.slots.data();
+  for (std::uint32_t q = list.incoming_start[begin]; q < list.incoming_start[end]; ++q) {
+    const std::uint32_t k = incoming[q];
+    simd::subtract_slot(sums[second[k]], slots[k]);
+  }
 }
 
 }  // namespace saltation
