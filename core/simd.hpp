@@ -21,6 +21,11 @@ inline Pack gather(const double* base, const std::uint32_t* index) {
   return reinterpret_cast<Pack>(
       _mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), base, 8));
 }
+// base[8 index[l]], l = 0..7: one field of eight 64-byte records (Record below).
+inline Pack gather_field(const double* base, const std::uint32_t* index) {
+  const __m256i row = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 3);
+  return reinterpret_cast<Pack>(_mm512_i32gather_pd(row, base, 8));
+}
 inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(v))); }
 inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
   return reinterpret_cast<Pack>(_mm512_cvtepi32_pd(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));

@@ -84,6 +84,13 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
 //    the same pass: the lid, the displacement since the pair list was built, the kernel's records.
 // Both in one pass when no force field comes between them (Simulation::run): the same operations
 // in the same order as two passes, so the same result bit for bit, with one sweep over the grains.
+//
+// Where the state lives: a drift leaves each grain's x and v in its pair-kernel record, and a
+// close, which always follows one (or pack_records), reads them there. The fused pass then
+// touches neither the grains' x, y, z, vx, vy, vz nor their radius and 1/m arrays: 72 bytes a
+// grain less to pass through the cache each step, which let a bed of 18,000 grains stay in this
+// VM's cache (bench/README.md). It leaves those arrays behind; a close alone, the last pass of
+// every run() and step(), writes them, and so does Simulation::sync_grains before a rebuild.
 template <bool close, bool drift>
 GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin, std::size_t end) {
   const double half = 0.5 * c.dt, dt = c.dt, lid = c.lid, gravity = c.gravity, close_kick = c.close_kick;
@@ -102,9 +109,11 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
   for (std::size_t i = begin; i < end; ++i) {
     // Each grain's state in locals, loaded and stored once: the compiler cannot tell that the
     // arrays do not overlap, and would store and reload them between the two halves.
-    double v_x = vx[i], v_y = vy[i], v_z = vz[i], f_x, f_y, f_z;
+    double x_i, y_i, z_i, r_i, v_x, v_y, v_z, w_i, f_x, f_y, f_z;  // w = 1/m
     if constexpr (close) {
-      const double depth = radius[i] - y[i];
+      const double* r = records[i].v;
+      x_i = r[0], y_i = r[1], z_i = r[2], r_i = r[3], v_x = r[4], v_y = r[5], v_z = r[6], w_i = r[7];
+      const double depth = r_i - y_i;
       const double drag = bottom_wall_drag(wall_tangent, mass[i], depth);
       f_x = drag * v_x + pair[4 * i];
       f_y = (bottom_wall_force(wall, mass[i], depth, v_y) - gravity * mass[i]) + pair[4 * i + 1];
@@ -112,24 +121,23 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
       // Fused with the drift, the force is used at once and not stored: the next close pass
       // computes it afresh, and run() ends with a close pass alone, which stores it.
       if constexpr (!drift) fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
-      const double k = close_kick * inv_mass[i];
+      const double k = close_kick * w_i;
       v_x += k * f_x, v_y += k * f_y, v_z += k * f_z;
       deepest = std::max(deepest, depth);
     } else {
+      x_i = x[i], y_i = y[i], z_i = z[i], r_i = radius[i], v_x = vx[i], v_y = vy[i], v_z = vz[i], w_i = inv_mass[i];
       f_x = fx[i], f_y = fy[i], f_z = fz[i];
     }
     if constexpr (drift) {
-      const double k = half * inv_mass[i];
+      const double k = half * w_i;
       v_x += k * f_x, v_y += k * f_y, v_z += k * f_z;
-      const double x_i = x[i] + dt * v_x, z_i = z[i] + dt * v_z;
-      double y_i = y[i] + dt * v_y;
-      hits += reflect_at_lid(y_i, v_y, radius[i], lid);
+      x_i += dt * v_x, y_i += dt * v_y, z_i += dt * v_z;
+      hits += reflect_at_lid(y_i, v_y, r_i, lid);
       const double dx = x_i - x_ref[i], dy = y_i - y_ref[i], dz = z_i - z_ref[i];
       excess2 = std::max(excess2, dx * dx + dy * dy + dz * dz - allowance2[i]);
-      x[i] = x_i, y[i] = y_i, z[i] = z_i;
-      records[i] = simd::make_record(x_i, y_i, z_i, radius[i], v_x, v_y, v_z, inv_mass[i]);
+      records[i] = simd::make_record(x_i, y_i, z_i, r_i, v_x, v_y, v_z, w_i);
     }
-    vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
+    if constexpr (!(close && drift)) x[i] = x_i, y[i] = y_i, z[i] = z_i, vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
   }
   return {deepest, {excess2, hits}};
 }
@@ -169,11 +177,22 @@ DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
 void Simulation::after_drift(const DriftTally& drift) {
   lid_hits_ += drift.lid_hits;
   if (NeighbourList::needs_rebuild(drift.largest_excess2)) {
+    sync_grains();
     list_.build(grains_, setup_.box);  // reorders the grains: the records are packed afresh
     pack_records(grains_, pair_forces_.records, 0, grains_.size());
   }
   time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
   prepare_pair_forces(grains_, list_, pair_forces_);
+}
+
+// The grains' positions and velocities from the records, where a fused pass left them.
+void Simulation::sync_grains() {
+  Grains& g = grains_;
+  const simd::Record* records = pair_forces_.records.data();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double* r = records[i].v;
+    g.x[i] = r[0], g.y[i] = r[1], g.z[i] = r[2], g.vx[i] = r[4], g.vy[i] = r[5], g.vz[i] = r[6];
+  }
 }
 
 // A thread's pairs, with each block of its share closed as soon as its forces are complete
@@ -185,8 +204,8 @@ ContactTally Simulation::pair_stage(std::size_t begin, std::size_t end, const Cl
   const auto pairs_with = [&](const auto& rule) {
     const Box& box = setup_.box;
     if (setup_.contact.tangential_dashpot)
-      return pair_forces_of_blocks<true>(grains_, list_, box, rule, pair_forces_, begin, end, close);
-    return pair_forces_of_blocks<false>(grains_, list_, box, rule, pair_forces_, begin, end, close);
+      return pair_forces_of_blocks<true>(list_, box, rule, pair_forces_, begin, end, close);
+    return pair_forces_of_blocks<false>(list_, box, rule, pair_forces_, begin, end, close);
   };
   return setup_.contact.uniform() ? pairs_with(UniformContact{bed_law_})
                                   : pairs_with(BedOrMidairContact{bed_law_, midair_law_, bed_height_});

@@ -116,6 +116,7 @@ class Simulation {
   GrainPassSetup pass_setup(double close_kick);
   DriftTally drift_stage(std::size_t begin, std::size_t end);
   void after_drift(const DriftTally& drift);
+  void sync_grains();  // x and v from the pair kernel's records (grain_pass)
   ContactTally pair_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   void close_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   GrainPassTally close_block(std::size_t block, const Closing& closing);

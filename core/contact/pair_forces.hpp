@@ -84,21 +84,18 @@ inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T 
 // Pairs [begin, end) of the list, all inner (`inner`) or all outer pairs of one block: SIMD packs
 // of simd::width pairs, then the rest one by one, each added to the sums as it comes.
 template <bool tangential, bool inner, class ClassRule>
-ContactTally pair_force_run(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
+ContactTally pair_force_run(const NeighbourList& list, const Box& box, const ClassRule& rule,
                             PairForces& out, std::size_t begin, std::size_t end) {
   const double Lx = box.length, Lz = box.width_periodic();
-  const double *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
-  const double *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data();
   const std::uint32_t *first = list.first.data(), *second = list.second.data();
   const std::int8_t *image_x = list.image_x.data(), *image_z = list.image_z.data();
-  const double *radius = g.radius.data(), *inv_mass = g.inv_mass.data();
   simd::Slot *sums = out.sums.data(), *slots = out.slots.data();
+  const simd::Record* records = out.records.data();
   ContactTally tally;
   std::size_t k = begin;
 #if defined(__AVX512F__)
   using simd::Pack, simd::widen;
   constexpr std::size_t W = simd::width;
-  const simd::Record* records = out.records.data();
   Pack max_overlap{};
   for (; k + W <= end; k += W) {
     const std::uint32_t *i = first + k, *j = second + k;
@@ -106,7 +103,8 @@ ContactTally pair_force_run(const Grains& g, const NeighbourList& list, const Bo
     simd::record_differences(records, i, j, dx, dy, dz, dvx, dvy, dvz, touch, inverse_mass_sum);
     dx += Lx * widen(image_x + k), dz += Lz * widen(image_z + k);
     Pack y_i{}, y_j{};
-    if constexpr (ClassRule::needs_heights) y_i = simd::gather(y, i), y_j = simd::gather(y, j);
+    if constexpr (ClassRule::needs_heights)
+      y_i = simd::gather_field(&records[0].v[1], i), y_j = simd::gather_field(&records[0].v[1], j);
     Pack f_x, f_y, f_z, overlap;
     pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z,
                            overlap);
@@ -120,11 +118,12 @@ ContactTally pair_force_run(const Grains& g, const NeighbourList& list, const Bo
   tally.max_overlap = simd::max_lane(max_overlap);
 #endif
   for (; k < end; ++k) {
-    const std::uint32_t i = first[k], j = second[k];
+    const double *a = records[first[k]].v, *b = records[second[k]].v;  // x y z R vx vy vz 1/m
     double overlap, f_x, f_y, f_z;
-    pair_force<tangential>(rule, x[i] - x[j] + Lx * image_x[k], y[i] - y[j], z[i] - z[j] + Lz * image_z[k],
-                           vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j], y[i], y[j], radius[i] + radius[j],
-                           1.0 / (inv_mass[i] + inv_mass[j]), f_x, f_y, f_z, overlap);
+    pair_force<tangential>(rule, a[0] - b[0] + Lx * image_x[k], a[1] - b[1], a[2] - b[2] + Lz * image_z[k],
+                           a[4] - b[4], a[5] - b[5], a[6] - b[6], a[1], b[1], a[3] + b[3], 1.0 / (a[7] + b[7]),
+                           f_x, f_y, f_z, overlap);
+    const std::uint32_t i = first[k], j = second[k];
     simd::add_pair_force(sums[i], inner ? &sums[j] : nullptr, f_x, f_y, f_z);
     if constexpr (!inner) slots[k] = {{f_x, f_y, f_z, 0.0}};
     tally.max_overlap = std::max(tally.max_overlap, overlap);
@@ -148,7 +147,7 @@ inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, Pair
 // grain's state, pair sum and incoming force from memory a second time each step. The other
 // blocks wait for every thread's pairs (close_remaining_blocks).
 template <bool tangential, class ClassRule, class CloseBlock>
-ContactTally pair_forces_of_blocks(const Grains& g, const NeighbourList& list, const Box& box, const ClassRule& rule,
+ContactTally pair_forces_of_blocks(const NeighbourList& list, const Box& box, const ClassRule& rule,
                                    PairForces& out, std::size_t grain_begin, std::size_t grain_end,
                                    CloseBlock close_block) {
   const std::size_t first_block = grain_begin / work_block, end_block = work_blocks(grain_end);
@@ -157,8 +156,8 @@ ContactTally pair_forces_of_blocks(const Grains& g, const NeighbourList& list, c
     std::fill(out.sums.begin() + static_cast<std::ptrdiff_t>(b * work_block),
               out.sums.begin() + static_cast<std::ptrdiff_t>(std::min(grain_end, (b + 1) * work_block)), simd::Slot{});
     const std::uint32_t* edge = list.block_pairs.data() + 2 * b;
-    tally = ContactTally::combine(tally, pair_force_run<tangential, true>(g, list, box, rule, out, edge[0], edge[1]));
-    tally = ContactTally::combine(tally, pair_force_run<tangential, false>(g, list, box, rule, out, edge[1], edge[2]));
+    tally = ContactTally::combine(tally, pair_force_run<tangential, true>(list, box, rule, out, edge[0], edge[1]));
+    tally = ContactTally::combine(tally, pair_force_run<tangential, false>(list, box, rule, out, edge[1], edge[2]));
     for (std::uint32_t q = list.completed_by_start[b]; q < list.completed_by_start[b + 1]; ++q)
       if (const std::uint32_t done = list.completed_by[q]; list.block_partner_low[done] >= first_block) close_block(done);
   }
