@@ -147,14 +147,13 @@ GrainPassTally combine(const GrainPassTally& a, const GrainPassTally& b) {
 }
 ContactTally combine(const ContactTally& a, const ContactTally& b) { return ContactTally::combine(a, b); }
 
-// The threads' tallies folded in thread order, as for_blocks does.
+// The threads' tallies (one member of them) folded in thread order, as for_blocks does.
 template <class Tally>
-Tally fold(const std::vector<Tally>& tallies, int team) {
-  Tally total = tallies[0];
-  for (int t = 1; t < team; ++t) total = combine(total, tallies[static_cast<std::size_t>(t)]);
+Tally fold(const std::vector<ThreadTallies>& tallies, int team, Tally ThreadTallies::*member) {
+  Tally total = tallies[0].*member;
+  for (int t = 1; t < team; ++t) total = combine(total, tallies[static_cast<std::size_t>(t)].*member);
   return total;
 }
-
 }  // namespace
 
 // The step in stages, each a function of a thread's share [begin, end) of the grains, so that one
@@ -267,27 +266,26 @@ void Simulation::compute_forces() {
 template <class Between>
 void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between) {
   const std::size_t n = grains_.size();
-  // One tally per thread, kept between calls: step() with force fields comes here every step.
-  std::vector<GrainPassTally>& passes = pass_tallies_;
-  std::vector<ContactTally>& pairs = pair_tallies_;
-  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
-  passes.resize(threads), pairs.resize(threads);
+  // One record per thread, kept between calls: step() with force fields comes here every step.
+  std::vector<ThreadTallies>& tallies = thread_tallies_;
+  tallies.resize(static_cast<std::size_t>(omp_get_max_threads()));
   on_grain_team(n, [&](std::size_t begin, std::size_t end) {
     const int team = omp_get_num_threads();
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    passes[t].drift = drift_stage(begin, end);
+    ThreadTallies& mine = tallies[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.pass.drift = drift_stage(begin, end);
 #pragma omp barrier
 #pragma omp single
-    after_drift(fold(passes, team).drift);
+    after_drift(fold(tallies, team, &ThreadTallies::pass).drift);
     for (std::uint64_t s = 0; s < steps; ++s) {
       const Closing closing{kick, fuse && s + 1 < steps};
-      passes[t] = {};
-      pairs[t] = pair_stage(begin, end, closing, passes[t]);
+      GrainPassTally closed;  // a local: it changes with every block closed
+      mine.pairs = pair_stage(begin, end, closing, closed);
 #pragma omp barrier
-      close_stage(begin, end, closing, passes[t]);
+      close_stage(begin, end, closing, closed);
+      mine.pass = closed;
 #pragma omp barrier
 #pragma omp single
-      between(fold(pairs, team), fold(passes, team), s + 1 == steps);
+      between(fold(tallies, team, &ThreadTallies::pairs), fold(tallies, team, &ThreadTallies::pass), s + 1 == steps);
     }
   });
 }

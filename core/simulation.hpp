@@ -56,6 +56,13 @@ struct GrainPassTally {
   DriftTally drift;
 };
 
+// One thread's tallies of a step, on a cache line of its own: the threads write them as they go,
+// and a line shared by two threads would move between their caches at every write.
+struct alignas(64) ThreadTallies {
+  GrainPassTally pass;
+  ContactTally pairs;
+};
+
 // What the last step saw, for diagnostics and outputs.
 struct StepTally {
   double max_overlap = 0.0;    // largest grain-grain or grain-wall overlap, D_mean
@@ -130,8 +137,7 @@ class Simulation {
   std::vector<std::unique_ptr<ForceField>> fields_;
   SpringDashpot bed_law_, midair_law_, wall_law_;
   PairForces pair_forces_;
-  std::vector<GrainPassTally> pass_tallies_;  // per thread, for grain_steps
-  std::vector<ContactTally> pair_tallies_;
+  std::vector<ThreadTallies> thread_tallies_;  // for grain_steps
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;
