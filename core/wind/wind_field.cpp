@@ -62,8 +62,8 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
   partial_drag_.assign(4 * filled_.size(), 0.0), partial_filled_.assign(4 * filled_.size(), 0.0);
 }
 
-// Drag (and lift) on grains [begin, end) from the current profile; sink(i, fx, fy, fz) receives
-// it. The arrays are this function's locals, so that the loop vectorises with plain loads
+// Drag (and lift) on grains [begin, end) from the current profile; sink(i, k, fx, fy, fz) receives
+// it, with k the profile cell of the grain's centre (the binning takes it from there). The arrays are this function's locals, so that the loop vectorises with plain loads
 // (simulation.cpp says why).
 template <bool Lift, bool Log, class Sink>
 void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const {
@@ -73,13 +73,14 @@ void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::s
   const double *y = g.y.data(), *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data(), *radius = g.radius.data();
 #pragma omp simd
   for (std::size_t i = begin; i < end; ++i) {
-    const double sx = vx[i] - p.at<Log>(y[i]), sy = vy[i], sz = vz[i];  // v_r = v - u x^
+    const std::size_t cell = p.cell(y[i]);
+    const double sx = vx[i] - p.at<Log>(y[i], cell), sy = vy[i], sz = vz[i];  // v_r = v - u x^
     const double speed2 = sx * sx + sy * sy + sz * sz;
     const double diameter = 2.0 * radius[i];
     const double k = law.factor(diameter, speed2);  // F_d = -k v_r (eq. 2.36)
     double fy = -transverse * k * sy;
     if constexpr (Lift) fy += DragLaw::lift(ratio, diameter, k, sx, speed2, p.shear_at<Log>(y[i]));
-    sink(i, -k * sx, fy, -transverse * k * sz);
+    sink(i, cell, -k * sx, fy, -transverse * k * sz);
   }
 }
 
@@ -110,7 +111,7 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
 // to one of four partial sums per slice (i mod 4), combined in a fixed order afterwards:
 // consecutive grains often share a slice, and four independent chains of additions keep the
 // loop from waiting on each store.
-void WindField::bin(const Grains& g) {
+void WindField::bin(const Grains& g, bool cells_known) {
   constexpr std::size_t lanes = 4;
   const std::size_t n = g.size(), stale = lanes * (filled_top_ + 1);
   std::fill(partial_drag_.begin(), partial_drag_.begin() + static_cast<std::ptrdiff_t>(stale), 0.0);
@@ -118,12 +119,13 @@ void WindField::bin(const Grains& g) {
   // Volume weight r^3 (3D spheres) or r^2 (2D great circles): r^2 (a r + b).
   const double a = dimension_ == 3 ? 1.0 : 0.0, b = 1.0 - a;
   const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
+  const std::uint32_t* cell = cell_.data();
   double *drag = partial_drag_.data(), *filled = partial_filled_.data();
   std::size_t top = 0;
   // The volumes only for the packing rule: the loop is compiled with and without them.
   auto bin_grains = [&](auto with_volumes) {
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
+      const std::size_t k = cells_known ? cell[i] : profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
       drag[slot] += drag_x[i];
       if constexpr (decltype(with_volumes)::value) filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
       top = std::max(top, k);
@@ -165,7 +167,7 @@ std::size_t WindField::initialise(const Grains& g) {
     const double tolerance = 1e-12 * profile_.shear_velocity();
     const double keep = 1.0 - setup_.relaxation;  // one sweep of eq. 2.35
     while (initial_sweeps_taken_ < static_cast<std::size_t>(setup_.initial_sweeps)) {
-      dispatch_drag(g, [=](std::size_t i, double fx, double, double) { drag_x[i] = fx; });
+      dispatch_drag(g, [=](std::size_t i, std::size_t, double fx, double, double) { drag_x[i] = fx; });
       bin(g);
       const double h_before = profile_.bed_height();
       const double change = update_profile(h_before, keep);
@@ -183,12 +185,14 @@ void WindField::add_forces(Grains& g, const Box& box, double /*time*/) {
     throw std::logic_error("WindField: the box differs from the one the wind was built for");
   if (!initialised_) initialise(g);
   drag_x_.resize(g.size());  // allocates only when the grain count grows
+  cell_.resize(g.size());
   double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *drag_x = drag_x_.data();
-  dispatch_drag(g, [=](std::size_t i, double ax, double ay, double az) {
+  std::uint32_t* cell = cell_.data();
+  dispatch_drag(g, [=](std::size_t i, std::size_t k, double ax, double ay, double az) {
     fx[i] += ax, fy[i] += ay, fz[i] += az;
-    drag_x[i] = ax;
+    drag_x[i] = ax, cell[i] = static_cast<std::uint32_t>(k);
   });
-  bin(g);
+  bin(g, true);
   update_profile(current_bed_height(), keep_per_step_);
 }
 

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -89,7 +90,9 @@ class WindField : public ForceField {
   void for_each_drag(const Grains& g, Sink sink) const;
   template <class Sink>
   void dispatch_drag(const Grains& g, Sink sink) const;
-  void bin(const Grains& g);
+  // cells_known: the drag pass has left each grain's profile cell in cell_ (one conversion of y
+  // a grain, in SIMD lanes, instead of a second one in this serial loop).
+  void bin(const Grains& g, bool cells_known = false);
   double current_bed_height() const;
   double update_profile(double h0, double keep);  // returns the largest change of u
 
@@ -103,6 +106,7 @@ class WindField : public ForceField {
   std::size_t initial_sweeps_taken_ = 0;
   double initial_residual_ = 0.0;
   std::vector<double> drag_x_;  // per grain, this step (scratch)
+  std::vector<std::uint32_t> cell_;  // per grain, its profile cell this step (scratch)
   std::vector<double> filled_;  // grain volume per slice [k, k+1) (scratch)
   std::vector<double> partial_drag_, partial_filled_;  // four partial sums per slice (scratch)
   std::size_t filled_top_ = 0;  // highest slice holding a grain at the last binning

@@ -1,5 +1,6 @@
 #include "wind_profile.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,7 @@ WindProfile::WindProfile(double height, double shear_velocity, double kappa, dou
   const auto nodes = static_cast<std::size_t>(std::ceil(height)) + 1;
   last_cell_ = nodes - 2;
   u_.assign(nodes, 0.0), tau_.assign(nodes, 0.0), ell_.assign(nodes, 0.0);
+  shear_.assign(nodes, 0.0), slope_of_deficit_.assign(nodes, 0.0), deficit_.assign(nodes, 0.0);
   drag_.assign(nodes - 1, 0.0);
   base_x_.assign(nodes - 1, 0.0), base_u_.assign(nodes - 1, 0.0), slope_.assign(nodes - 1, 0.0);
   set_log_law(0.0);
@@ -73,25 +75,39 @@ double WindProfile::relax(double h0, double area, double keep) {
     build_cells();
     return change;
   }
-  // Up to the first node whose cell below carries no stress, one node after the other (the
-  // deficit is a running sum); from there on u_tau = u* exactly, the deficit stays what it is,
-  // and the nodes are independent: one vectorised pass.
+  // Up to the first node whose cell below carries no stress, the deficit is a running sum; from
+  // there on u_tau = u* exactly, the deficit stays what it is, and the nodes are independent.
+  // The stressed nodes in passes: their u_tau and increments, independent, in SIMD lanes; the
+  // running sum, the one chain; the new u. The same operations as one node after the other.
   const std::size_t free_from = std::max(j0 + 1, std::min(stressed + 2, n));
   const double tau_h0 = tau_[j0 + 1] + drag_[j0] * inv_area * (static_cast<double>(j0 + 1) - h0_);
-  double shear_below = local_shear(tau_h0), ell_below = 0.0, deficit = 0.0;
-  for (std::size_t j = j0 + 1; j < free_from; ++j) {
-    const double shear = local_shear(tau_[j]);
-    deficit += (u_star_ - 0.5 * (shear_below + shear)) * (ell_[j] - ell_below);
-    const double target = node_value(ell_[j], deficit);
-    change = std::max(change, std::abs(target - u_[j]));
-    u_[j] = target + keep * (u_[j] - target);  // eq. 2.35, n sweeps at once
-    shear_below = shear, ell_below = ell_[j];
+  double *shear = shear_.data(), *slope = slope_of_deficit_.data(), *deficit = deficit_.data();
+  const double *tau = tau_.data(), *ell_of = ell_.data();
+  shear[j0] = local_shear(tau_h0);
+#pragma omp simd
+  for (std::size_t j = j0 + 1; j < free_from; ++j) shear[j] = local_shear(tau[j]);
+#pragma omp simd
+  for (std::size_t j = j0 + 1; j < free_from; ++j) slope[j] = u_star_ - 0.5 * (shear[j - 1] + shear[j]);
+  // The running sum, deficit_j = deficit_{j-1} + slope_j (l_j - l_{j-1}) with one rounding (the
+  // fused multiply-add the compiler made of the one-node loop); l counts from 0 at h0.
+  double running = 0.0;
+  for (std::size_t j = j0 + 1; j < free_from; ++j)
+    running = std::fma(slope[j], ell_of[j] - (j == j0 + 1 ? 0.0 : ell_of[j - 1]), running), deficit[j] = running;
+  {
+    double* u = u_.data();
+#pragma omp simd reduction(max : change)
+    for (std::size_t j = j0 + 1; j < free_from; ++j) {
+      const double target = node_value(ell_of[j], deficit[j]);
+      change = std::max(change, std::abs(target - u[j]));
+      u[j] = target + keep * (u[j] - target);  // eq. 2.35, n sweeps at once
+    }
   }
+  const double deficit_above = running;
   double* u = u_.data();
   const double* ell = ell_.data();
 #pragma omp simd reduction(max : change)
   for (std::size_t j = free_from; j < n; ++j) {
-    const double target = node_value(ell[j], deficit);
+    const double target = node_value(ell[j], deficit_above);
     change = std::max(change, std::abs(target - u[j]));
     u[j] = target + keep * (u[j] - target);
   }

@@ -101,8 +101,9 @@ class WindProfile {
   // The wind at height y, and its slope du/dy (for the lift). The per-grain loops call the
   // templated forms, compiled once per interpolation so that the linear one has no logarithm.
   template <bool Log>
-  double at(double y) const {
-    const std::size_t k = cell(y);
+  double at(double y) const { return at<Log>(y, cell(y)); }
+  template <bool Log>
+  double at(double y, std::size_t k) const {  // k = cell(y)
     return base_u_[k] + slope_[k] * std::max(0.0, abscissa<Log>(y) - base_x_[k]);
   }
   template <bool Log>
@@ -124,10 +125,9 @@ class WindProfile {
  private:
   // u at a node from l_j and the accumulated deficit (the one expression both paths use).
   double node_value(double ell, double deficit) const { return (u_star_ * ell - deficit) / kappa_; }
-  double local_shear(double tau) const {
-    if (tau == 0.0 || u_star_ == 0.0) return u_star_;
-    return u_star_ * std::sqrt(std::max(0.0, 1.0 - tau * inv_stress_));
-  }
+  // u_tau at a grain stress tau, for u* > 0 (relax returns before it in still air); tau = 0 gives
+  // u* exactly. No branch, so that the stressed nodes take it in SIMD lanes.
+  double local_shear(double tau) const { return u_star_ * std::sqrt(std::max(0.0, 1.0 - tau * inv_stress_)); }
   template <bool Log>
   double abscissa(double y) const {  // y, or l(y) with log interpolation
     if constexpr (Log) return std::log((std::max(y - h0_, 0.0) + y0_) * inv_y0_);
@@ -142,6 +142,7 @@ class WindProfile {
   std::size_t last_cell_ = 0, top_ = 0;
   std::size_t stressed_top_ = 0;  // highest node whose tau_ may be non-zero
   std::vector<double> u_, tau_, ell_;        // per node
+  std::vector<double> shear_, slope_of_deficit_, deficit_;  // per node, relax's scratch
   std::vector<double> drag_;                 // per cell
   std::vector<double> base_x_, base_u_, slope_;  // per cell: u = base_u + slope max(0, x - base_x)
 };
