@@ -17,6 +17,13 @@ add_compile_options(-fno-math-errno)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(SALTATION_NATIVE)
   add_compile_options(-march=native)
+  # GCC's vectoriser then reads the lanes of an indexed load (the wind profile at each grain's
+  # height) one by one instead of with a gather instruction: on this project's Zen 5 VM the
+  # gathers made the wind's drag pass 1.33x slower (bench/README.md). The pair kernel's own
+  # gathers are intrinsics, which this does not touch.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-mtune-ctrl=^use_gather)
+  endif()
 endif()
 # Release: -O3, and no -ffast-math: results must be reproducible and IEEE.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")

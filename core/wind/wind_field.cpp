@@ -119,16 +119,25 @@ void WindField::bin(const Grains& g, bool cells_known) {
   // Volume weight r^3 (3D spheres) or r^2 (2D great circles): r^2 (a r + b).
   const double a = dimension_ == 3 ? 1.0 : 0.0, b = 1.0 - a;
   const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
-  const std::uint32_t* cell = cell_.data();
+  cell_.resize(n);
+  std::uint32_t* cell = cell_.data();
+  if (!cells_known) {
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) cell[i] = static_cast<std::uint32_t>(profile_.cell(y[i]));
+  }
+  // The highest cell in SIMD lanes, apart: in the binning loop it was a chain of comparisons
+  // from one grain to the next.
+  std::uint32_t highest = 0;
+#pragma omp simd reduction(max : highest)
+  for (std::size_t i = 0; i < n; ++i) highest = cell[i] > highest ? cell[i] : highest;
+  const std::size_t top = highest;
   double *drag = partial_drag_.data(), *filled = partial_filled_.data();
-  std::size_t top = 0;
   // The volumes only for the packing rule: the loop is compiled with and without them.
   auto bin_grains = [&](auto with_volumes) {
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t k = cells_known ? cell[i] : profile_.cell(y[i]), slot = lanes * k + (i & (lanes - 1));
+      const std::size_t slot = lanes * cell[i] + (i & (lanes - 1));
       drag[slot] += drag_x[i];
       if constexpr (decltype(with_volumes)::value) filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
-      top = std::max(top, k);
     }
   };
   if (setup_.bed_height_rule == BedHeightRule::packing) bin_grains(std::true_type{});

@@ -15,7 +15,7 @@ WindProfile::WindProfile(double height, double shear_velocity, double kappa, dou
       inv_stress_(1.0 / (stress_scale * shear_velocity * shear_velocity)),
       log_interpolation_(log_interpolation) {
   const auto nodes = static_cast<std::size_t>(std::ceil(height)) + 1;
-  last_cell_ = nodes - 2;
+  last_cell_ = static_cast<std::int64_t>(nodes) - 2;
   u_.assign(nodes, 0.0), tau_.assign(nodes, 0.0), ell_.assign(nodes, 0.0);
   shear_.assign(nodes, 0.0), slope_of_deficit_.assign(nodes, 0.0), deficit_.assign(nodes, 0.0);
   drag_.assign(nodes - 1, 0.0);

@@ -83,8 +83,11 @@ class WindProfile {
   void clear_drag();
   std::size_t cell(double y) const {
     // Through a signed integer: one conversion instruction (to unsigned, x86 needs a branch).
-    // y >= 0 here and below the lid, so the value always fits.
-    return std::min(static_cast<std::size_t>(static_cast<std::int64_t>(std::max(y, 0.0))), last_cell_);
+    // y >= 0 here and below the lid, so the value always fits. Ternaries on values, not std::min
+    // and std::max, whose references to a member GCC 12 cannot select in SIMD lanes: with them
+    // the drag pass did not vectorise.
+    const std::int64_t floor_y = static_cast<std::int64_t>(y > 0.0 ? y : 0.0), last = last_cell_;
+    return static_cast<std::size_t>(floor_y < last ? floor_y : last);
   }
   void add_drag(std::size_t cell_index, double fx) {
     drag_[cell_index] += fx;
@@ -104,12 +107,13 @@ class WindProfile {
   double at(double y) const { return at<Log>(y, cell(y)); }
   template <bool Log>
   double at(double y, std::size_t k) const {  // k = cell(y)
-    return base_u_[k] + slope_[k] * std::max(0.0, abscissa<Log>(y) - base_x_[k]);
+    const double above = abscissa<Log>(y) - cell_base<Log>(k);
+    return base_u_[k] + slope_[k] * (above > 0.0 ? above : 0.0);
   }
   template <bool Log>
   double shear_at(double y) const {
     const std::size_t k = cell(y);
-    const double s = abscissa<Log>(y) > base_x_[k] ? slope_[k] : 0.0;
+    const double s = abscissa<Log>(y) > cell_base<Log>(k) ? slope_[k] : 0.0;
     if constexpr (Log) return s / (std::max(y - h0_, 0.0) + y0_);
     return s;
   }
@@ -133,13 +137,24 @@ class WindProfile {
     if constexpr (Log) return std::log((std::max(y - h0_, 0.0) + y0_) * inv_y0_);
     return y;
   }
+  // Where the interpolation starts in cell k, base_x_[k]. Linear in y, that is the cell's floor
+  // k, or h0 in the cell holding the bed surface, and in the cells below it (slope 0) any value
+  // does: max(k, h0) in all of them, computed rather than gathered (one gather of three fewer a
+  // grain in the drag pass, which the gathers dominate: bench/README.md).
+  template <bool Log>
+  double cell_base(std::size_t k) const {
+    if constexpr (Log) return base_x_[k];
+    const double floor_k = static_cast<double>(static_cast<std::int64_t>(k)), h0 = h0_;
+    return floor_k > h0 ? floor_k : h0;
+  }
   void update_ell();  // l_j for the current h0 (only when h0 changed)
   void build_cells();
 
   double u_star_ = 0.0, kappa_ = 0.4, y0_ = 1.0 / 30.0, inv_y0_ = 30.0, inv_stress_ = 0.0;
   bool log_interpolation_ = false;
   double h0_ = 0.0, ell_h0_ = NAN;
-  std::size_t last_cell_ = 0, top_ = 0;
+  std::size_t top_ = 0;
+  std::int64_t last_cell_ = 0;
   std::size_t stressed_top_ = 0;  // highest node whose tau_ may be non-zero
   std::vector<double> u_, tau_, ell_;        // per node
   std::vector<double> shear_, slope_of_deficit_, deficit_;  // per node, relax's scratch
