@@ -1,12 +1,13 @@
 #include "checkpoint.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "atomic_file.hpp"
 
 namespace saltation {
 
-void write_grains(hid_t group, const Grains& g, bool memory_order) {
+void write_grains(hid_t group, const Grains& g, bool memory_order, const Box* wrap_into) {
   std::vector<std::uint32_t> order(g.size());
   if (memory_order)
     for (std::size_t i = 0; i < g.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
@@ -18,7 +19,15 @@ void write_grains(hid_t group, const Grains& g, bool memory_order) {
     return out;
   };
   h5::write(group, "diameter", gather(g.radius, 2.0));
-  h5::write(group, "x", gather(g.x)), h5::write(group, "y", gather(g.y)), h5::write(group, "z", gather(g.z));
+  std::vector<double> x = gather(g.x), z = gather(g.z);
+  if (wrap_into) {
+    const auto wrap = [](std::vector<double>& a, double period) {
+      for (double& v : a) v -= period * std::floor(v / period);  // as NeighbourList::build wraps
+    };
+    wrap(x, wrap_into->length);
+    if (wrap_into->periodic_z()) wrap(z, wrap_into->width);
+  }
+  h5::write(group, "x", x), h5::write(group, "y", gather(g.y)), h5::write(group, "z", z);
   h5::write(group, "vx", gather(g.vx)), h5::write(group, "vy", gather(g.vy)), h5::write(group, "vz", gather(g.vz));
   std::vector<std::uint32_t> ids(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) ids[k] = g.id[order[k]];

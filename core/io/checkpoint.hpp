@@ -15,7 +15,10 @@ namespace saltation {
 // Grains as datasets in `group`: diameter, x, y, z, vx, vy, vz, id. A checkpoint stores them in
 // memory order with the forces of the last step (`memory_order`), so that a restored run is the
 // same run; beds and snapshots store them in id order, without forces, for any tool to read.
-void write_grains(hid_t group, const Grains& g, bool memory_order);
+// With `wrap_into`, x (and z in 3D) are written inside that box's periodic period [0, L): the
+// core wraps positions only when it rebuilds its pair list, and in between a grain may have
+// crossed a periodic edge (a grain in flight by up to half its gap to the nearest grain).
+void write_grains(hid_t group, const Grains& g, bool memory_order, const Box* wrap_into = nullptr);
 Grains read_grains(hid_t group);
 
 struct Checkpoint {

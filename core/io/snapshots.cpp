@@ -29,12 +29,12 @@ SnapshotWriter::SnapshotWriter(std::filesystem::path directory, double length_sc
   }
 }
 
-void SnapshotWriter::write(const Grains& g, double time_reduced) {
+void SnapshotWriter::write(const Grains& g, const Box& box, double time_reduced) {
   const std::string file = "snapshots/" + snapshot_name(count_);
   const double time_s = time_reduced * time_scale_;
   {
     auto f = h5::create_file(partial_path(dir_ / file));
-    write_grains(f.id(), g, /*memory_order=*/false);
+    write_grains(f.id(), g, /*memory_order=*/false, &box);
     h5::write_attribute(f.id(), "time_s", time_s);
     h5::write_attribute(f.id(), "time_reduced", time_reduced);
     h5::write_attribute(f.id(), "grains", static_cast<double>(g.size()));

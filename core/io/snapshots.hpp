@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../box.hpp"
 #include "../grains.hpp"
 
 namespace saltation {
@@ -17,7 +18,8 @@ class SnapshotWriter {
   // Continues the numbering at `already_written` (a resumed run).
   SnapshotWriter(std::filesystem::path directory, double length_scale_m, double time_scale_s,
                  std::uint64_t already_written = 0);
-  void write(const Grains& g, double time_reduced);
+  // The grains in id order, positions wrapped into the box's periodic period (write_grains).
+  void write(const Grains& g, const Box& box, double time_reduced);
   std::uint64_t written() const { return count_; }
   std::filesystem::path index_path() const { return dir_ / "snapshots.xdmf"; }
 

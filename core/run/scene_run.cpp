@@ -175,7 +175,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   };
   if (!options.resume) {
     write_row();
-    if (snapshot_every) snapshots.write(sim.grains(), sim.time());
+    if (snapshot_every) snapshots.write(sim.grains(), sim.box(), sim.time());
   }
 
   RunSummary summary;
@@ -188,7 +188,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     if (wind) sim.set_bed_height(wind->bed_height());  // h0 of this step for the next step's contacts
     const std::uint64_t s = sim.steps();
     if (s % series_every == 0) write_row();
-    if (snapshot_every && s % snapshot_every == 0) snapshots.write(sim.grains(), sim.time());
+    if (snapshot_every && s % snapshot_every == 0) snapshots.write(sim.grains(), sim.box(), sim.time());
     if (scene.checkpoint_interval_steps && s % scene.checkpoint_interval_steps == 0) write_checkpoint_now();
     if ((s & 1023) == 0) progress.update(static_cast<double>(s), (s - start_steps) * summary.grains);
   }
@@ -206,7 +206,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   // final.h5: the last state in id order, for cases and tools to pick up.
   {
     auto f = h5::create_file(partial_path(dir / "final.h5"));
-    write_grains(f.id(), sim.grains(), /*memory_order=*/false);
+    write_grains(f.id(), sim.grains(), /*memory_order=*/false, &sim.box());
     h5::write_attribute(f.id(), "time_reduced", sim.time());
   }
   commit_partial(dir / "final.h5");

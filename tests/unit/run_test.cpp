@@ -93,6 +93,35 @@ std::vector<std::string> snapshot_files(const fs::path& dir) {
   return names;
 }
 
+// A grain alone in the air, crossing the periodic edge at x = L: the core wraps positions only
+// when it rebuilds its pair list, and a lonely grain may move half its gap to the nearest grain
+// (here ~10 D) before one, so in memory it ends at x ~ 22 > L = 20. The outputs hold it at
+// x ~ 2, inside the box, where a reader of final.h5 or of the snapshots looks for it.
+TEST(Run, OutputsHoldEveryGrainInsideThePeriodicBox) {
+  test::TempDir tmp("run-wrap");
+  // 0.003 s, some 600 steps of dt = t_c/50 = 0.001 sqrt(D/g): the flyer moves ~3 D along x.
+  std::ostringstream s;
+  s << "[scene]\ndimension = 2\nseed = 1\nduration_s = 0.003\n"
+       "[domain]\nlength_D = 20\nheight_D = 30\n"
+       "[contact]\ntau_c = 0.05\nrestitution = 0.7\n"
+       "[bed]\nsource = \"grains\"\n"
+       "[output]\ndirectory = \"" << (tmp / "out").string() << "\"\nsnapshot_interval_s = 0.003\nprogress = false\n"
+       "[[grain]]\nd = 1\nx = 10\ny = 0.5\n"
+       "[[grain]]\nd = 1\nx = 19\ny = 20\nvx = 5\n";
+  const RunSummary summary = run(s.str());
+  const double travelled = 5.0 * 0.001 * static_cast<double>(summary.steps);  // no force along x in flight
+  ASSERT_GT(19.0 + travelled, 20.5) << "the flyer must cross the edge for the test to mean anything";
+  for (const fs::path& file : {tmp / "out/final.h5", tmp / "out/snapshots" / snapshot_files(tmp / "out").back()}) {
+    const Grains g = test::read_grains_file(file);
+    ASSERT_EQ(g.size(), 2u);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      EXPECT_GE(g.x[i], 0.0) << file;
+      EXPECT_LT(g.x[i], 20.0) << file;
+    }
+    EXPECT_NEAR(g.x[1], 19.0 + travelled - 20.0, 1e-9) << file << ": the flyer crossed the edge once";
+  }
+}
+
 // Stopped at step 1000 (between two checkpoints), resumed, stopped again at 1500, resumed to the
 // end: series.tsv, the final grains and the snapshots are those of the run that never stopped.
 TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
