@@ -55,7 +55,7 @@ NeighbourList::Grid NeighbourList::make_grid(const std::vector<double>& y,
   return g;
 }
 
-void NeighbourList::build(Grains& grains, const Box& box) {
+void NeighbourList::sort_grains(Grains& grains, const Box& box) {
   const std::size_t n = grains.size();
   // Wrap periodic coordinates: between builds grains may leave the box by less than skin/2.
   for (std::size_t i = 0; i < n; ++i) {
@@ -81,8 +81,12 @@ void NeighbourList::build(Grains& grains, const Box& box) {
   grains.permute(order_);
 
   x_ref = grains.x, y_ref = grains.y, z_ref = grains.z;
-  list_pairs(grains, box);
   ++builds_;
+}
+
+void NeighbourList::build(Grains& grains, const Box& box) {
+  sort_grains(grains, box);
+  list_pairs(grains, box);
 }
 
 void NeighbourList::rebuild_from_reference(const Grains& grains, const Box& box) {
@@ -91,23 +95,38 @@ void NeighbourList::rebuild_from_reference(const Grains& grains, const Box& box)
 }
 
 void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
-  const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref, &radius = grains.radius;
+  index_cells(grains, box);
+  prepare_parts(1);
+  search_pairs(grains, box, 0, grains.size(), 0);
+  finish_pairs(grains, box, 1);
+}
+
+void NeighbourList::index_cells(const Grains& grains, const Box& box) {
+  const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref;
   const std::size_t n = x.size();
-  const Grid g = make_grid(y, radius, box);
+  grid_ = make_grid(y, grains.radius, box);
+  const Grid& g = grid_;
   const int cells = g.nx * g.ny * g.nz;
   // Grains are sorted by cell here (build sorted them, or a checkpoint stored them sorted).
   cell_start_.assign(cells + 1, 0);
   cells_.resize(n);
   for (std::size_t i = 0; i < n; ++i) cells_[i] = g.cell_of(x[i], y[i], z[i]), ++cell_start_[g.index(cells_[i]) + 1];
   for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  start.assign(n + 1, 0);
+}
+
+void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size_t begin, std::size_t end,
+                                 std::size_t part) {
+  const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref, &radius = grains.radius;
+  const Grid& g = grid_;
+  std::vector<std::uint32_t>& found = found_[part];
+  found.clear();
 
   // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
   // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once. With
   // z fastest in memory, the cells of one (dx, dy) at dz = -1, 0, +1 are one contiguous run of
   // grains, except across the periodic z edge: five runs per grain instead of fourteen cells.
   const double Lx = box.length, Lz = box.width_periodic();
-  start.assign(n + 1, 0);
-  partners.clear();
   // Candidates across a periodic edge are seen through the image that the edge implies
   // (shift = +-L): cells are at least one reach wide and at least three per period, so that
   // image is the nearest one for any pair within reach.
@@ -115,7 +134,7 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
     const double xi = x[i] + shift_x, yi = y[i], zi = z[i] + shift_z, ri = radius[i] + skin_;
     for (std::uint32_t j = j_begin; j < j_end; ++j) {
       const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], reach = ri + radius[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach) partners.push_back(j);
+      if (dx * dx + dy * dy + dz * dz < reach * reach) found.push_back(j);
     }
   };
   // Cells (jx, jy, iz + dz) for dz = dz_from .. +1, in that order, from grain j_from on.
@@ -131,7 +150,8 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
   const int dz_low = g.nz > 1 ? -1 : 0;
   // Grain by grain (in memory order, so by cell), not cell by cell: a tall domain has many empty
   // cells, and a saltating bed lists its pairs every few steps.
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
+    const std::size_t before = found.size();
     const auto [ix, iy, iz] = cells_[i];
     const int next_x = ix + 1 < g.nx ? ix + 1 : 0;
     const double next_shift_x = ix + 1 < g.nx ? 0.0 : -Lx;
@@ -139,8 +159,18 @@ void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
     if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);           // dy = +1 (no periodicity in y)
     for (int jy = std::max(iy - 1, 0); jy <= std::min(iy + 1, g.ny - 1); ++jy)  // dx = +1
       try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);
-    start[i + 1] = static_cast<std::uint32_t>(partners.size());
+    start[i + 1] = static_cast<std::uint32_t>(found.size() - before);  // a count until finish_pairs
   }
+}
+
+void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size_t parts) {
+  const std::size_t n = grains.size();
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  partners.resize(start[n]);
+  std::size_t at = 0;
+  for (std::size_t t = 0; t < parts; ++t)
+    at = static_cast<std::size_t>(std::copy(found_[t].begin(), found_[t].end(), partners.begin() + static_cast<std::ptrdiff_t>(at)) -
+                                  partners.begin());
   tabulate_pairs(grains, box);
   set_allowances(grains, box);
 }

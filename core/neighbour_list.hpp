@@ -34,6 +34,17 @@ class NeighbourList {
   // used after a checkpoint restore, so that the resumed run sees exactly the same list.
   void rebuild_from_reference(const Grains& grains, const Box& box);
 
+  // build() in phases, for a team of threads (Simulation::rebuild_list): on one thread
+  // sort_grains, index_cells and prepare_parts(threads); search_pairs by every thread on its
+  // share of the grains, into its own part; finish_pairs on one thread, which joins the parts
+  // in order. The search, three quarters of a build, is then shared, and the list is the same
+  // whatever the split: each grain's partners are found in the same order.
+  void sort_grains(Grains& grains, const Box& box);
+  void index_cells(const Grains& grains, const Box& box);
+  void prepare_parts(std::size_t parts) { found_.resize(parts); }
+  void search_pairs(const Grains& grains, const Box& box, std::size_t begin, std::size_t end, std::size_t part);
+  void finish_pairs(const Grains& grains, const Box& box, std::size_t parts);
+
   // True once a grain has moved farther than its allowance since the build, from the largest
   // d_i^2 - a_i^2 (the caller's drift pass computes it with `allowance2`; periodic wrap is applied
   // only at builds, so plain differences are displacements).
@@ -71,7 +82,7 @@ class NeighbourList {
   std::vector<double> allowance2;
 
  private:
-  void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref
+  void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref, on one thread
   void tabulate_pairs(const Grains& grains, const Box& box);
   void tabulate_block_partners();  // from block_pairs and second
   void set_allowances(const Grains& grains, const Box& box);
@@ -97,6 +108,8 @@ class NeighbourList {
   std::vector<std::uint32_t> cell_start_, order_;
   std::vector<int> cell_of_grain_;
   std::vector<Grid::Cell> cells_;  // each grain's cell at the last listing
+  Grid grid_;                      // the cells of the last listing
+  std::vector<std::vector<std::uint32_t>> found_;  // search_pairs' partners, one part per thread
 };
 
 }  // namespace saltation

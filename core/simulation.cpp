@@ -171,15 +171,10 @@ DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
   return grain_pass<false, true>(grains_, pass_setup(0.0), begin, end).drift;
 }
 
-// Between drift and forces, on one thread: the lid count, the pair list if a grain has moved far
-// enough, the clock.
+// Between drift and forces, on one thread: the lid count and the clock (after the pair list, if
+// it was rebuilt: grain_steps).
 void Simulation::after_drift(const DriftTally& drift) {
   lid_hits_ += drift.lid_hits;
-  if (NeighbourList::needs_rebuild(drift.largest_excess2)) {
-    sync_grains();
-    list_.build(grains_, setup_.box);  // reorders the grains: the records are packed afresh
-    pack_records(grains_, pair_forces_.records, 0, grains_.size());
-  }
   time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
   prepare_pair_forces(grains_, list_, pair_forces_);
 }
@@ -271,21 +266,56 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   tallies.resize(static_cast<std::size_t>(omp_get_max_threads()));
   on_grain_team(n, [&](std::size_t begin, std::size_t end) {
     const int team = omp_get_num_threads();
-    ThreadTallies& mine = tallies[static_cast<std::size_t>(omp_get_thread_num())];
-    mine.pass.drift = drift_stage(begin, end);
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    ThreadTallies& mine = tallies[t];
+    // After a drift: `first` (the last step's tallies) on one thread, then the pair list if a
+    // grain has moved too far, its search shared by the team (NeighbourList::search_pairs), then
+    // after_drift. Every thread folds the same tallies, so all take the same branch.
+    const auto past_drift = [&](auto first) {
+      const DriftTally drift = fold(tallies, team, &ThreadTallies::pass).drift;
+      if (!NeighbourList::needs_rebuild(drift.largest_excess2)) {
+#pragma omp single
+        first(), after_drift(drift);
+        return;
+      }
+#pragma omp single
+      {
+        first();
+        sync_grains();
+        list_.sort_grains(grains_, setup_.box);  // reorders the grains: the records are packed afresh
+        list_.index_cells(grains_, setup_.box);
+        list_.prepare_parts(static_cast<std::size_t>(team));
+      }
+      list_.search_pairs(grains_, setup_.box, begin, end, t);
 #pragma omp barrier
 #pragma omp single
-    after_drift(fold(tallies, team, &ThreadTallies::pass).drift);
+      {
+        list_.finish_pairs(grains_, setup_.box, static_cast<std::size_t>(team));
+        pack_records(grains_, pair_forces_.records, 0, grains_.size());
+        after_drift(drift);
+      }
+    };
+    mine.pass.drift = drift_stage(begin, end);
+#pragma omp barrier
+    past_drift([] {});
     for (std::uint64_t s = 0; s < steps; ++s) {
-      const Closing closing{kick, fuse && s + 1 < steps};
+      const bool last = s + 1 == steps;
+      const Closing closing{kick, fuse && !last};
       GrainPassTally closed;  // a local: it changes with every block closed
       mine.pairs = pair_stage(begin, end, closing, closed);
 #pragma omp barrier
       close_stage(begin, end, closing, closed);
       mine.pass = closed;
 #pragma omp barrier
+      const auto after_step = [&] {
+        between(fold(tallies, team, &ThreadTallies::pairs), fold(tallies, team, &ThreadTallies::pass), last);
+      };
+      if (closing.drift) {
+        past_drift(after_step);
+      } else {
 #pragma omp single
-      between(fold(tallies, team, &ThreadTallies::pairs), fold(tallies, team, &ThreadTallies::pass), s + 1 == steps);
+        after_step();
+      }
     }
   });
 }
@@ -314,10 +344,9 @@ void Simulation::run(std::uint64_t steps) {
     return;
   }
   const double kick = 0.5 * dt_;
-  grain_steps(steps, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool last) {
+  grain_steps(steps, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
     after_forces(pairs, pass.deepest, kick);
     ++steps_;
-    if (!last) after_drift(pass.drift);
   });
 }
 
