@@ -59,7 +59,7 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
                          1.0 / material.density_ratio(), setup_.log_interpolation);
   keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);
   filled_.assign(profile_.nodes() - 1, 0.0);
-  partial_drag_.assign(4 * filled_.size(), 0.0), partial_filled_.assign(4 * filled_.size(), 0.0);
+  partials_.assign(2 * 4 * filled_.size(), 0.0);
 }
 
 // Drag (and lift) on grains [begin, end) from the current profile; sink(i, k, fx, fy, fz) receives
@@ -114,8 +114,7 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
 void WindField::bin(const Grains& g, bool cells_known) {
   constexpr std::size_t lanes = 4;
   const std::size_t n = g.size(), stale = lanes * (filled_top_ + 1);
-  std::fill(partial_drag_.begin(), partial_drag_.begin() + static_cast<std::ptrdiff_t>(stale), 0.0);
-  std::fill(partial_filled_.begin(), partial_filled_.begin() + static_cast<std::ptrdiff_t>(stale), 0.0);
+  std::fill(partials_.begin(), partials_.begin() + 2 * static_cast<std::ptrdiff_t>(stale), 0.0);
   // Volume weight r^3 (3D spheres) or r^2 (2D great circles): r^2 (a r + b).
   const double a = dimension_ == 3 ? 1.0 : 0.0, b = 1.0 - a;
   const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
@@ -131,13 +130,17 @@ void WindField::bin(const Grains& g, bool cells_known) {
 #pragma omp simd reduction(max : highest)
   for (std::size_t i = 0; i < n; ++i) highest = cell[i] > highest ? cell[i] : highest;
   const std::size_t top = highest;
-  double *drag = partial_drag_.data(), *filled = partial_filled_.data();
+  // A slot's drag and volume side by side, in one cache line. In two arrays, the same loop ran
+  // 1.3x slower in one build than in the other (perf: the stores stalled), which made "off costs
+  // nothing" read +3%; a store to one array and a load from the other at a distance that the
+  // core's store-to-load check confuses (4 KiB) is the likely cause. Interleaved, +0.4%.
+  double* partial = partials_.data();
   // The volumes only for the packing rule: the loop is compiled with and without them.
   auto bin_grains = [&](auto with_volumes) {
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t slot = lanes * cell[i] + (i & (lanes - 1));
-      drag[slot] += drag_x[i];
-      if constexpr (decltype(with_volumes)::value) filled[slot] += radius[i] * radius[i] * (a * radius[i] + b);
+      const std::size_t slot = 2 * (lanes * cell[i] + (i & (lanes - 1)));
+      partial[slot] += drag_x[i];
+      if constexpr (decltype(with_volumes)::value) partial[slot + 1] += radius[i] * radius[i] * (a * radius[i] + b);
     }
   };
   if (setup_.bed_height_rule == BedHeightRule::packing) bin_grains(std::true_type{});
@@ -145,9 +148,9 @@ void WindField::bin(const Grains& g, bool cells_known) {
   profile_.clear_drag();
   std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
   for (std::size_t k = 0; k <= top && n > 0; ++k) {
-    const std::size_t s = lanes * k;
-    if (setup_.feedback) profile_.add_drag(k, ((drag[s] + drag[s + 1]) + drag[s + 2]) + drag[s + 3]);
-    filled_[k] = ((filled[s] + filled[s + 1]) + filled[s + 2]) + filled[s + 3];
+    const double* d = partial + 2 * lanes * k;  // drag at d[0], d[2], d[4], d[6]; volume at d[1] ...
+    if (setup_.feedback) profile_.add_drag(k, ((d[0] + d[2]) + d[4]) + d[6]);
+    filled_[k] = ((d[1] + d[3]) + d[5]) + d[7];
   }
   filled_top_ = top;
 }

@@ -19,7 +19,7 @@ WindProfile::WindProfile(double height, double shear_velocity, double kappa, dou
   u_.assign(nodes, 0.0), tau_.assign(nodes, 0.0), ell_.assign(nodes, 0.0);
   shear_.assign(nodes, 0.0), slope_of_deficit_.assign(nodes, 0.0), deficit_.assign(nodes, 0.0);
   drag_.assign(nodes - 1, 0.0);
-  base_x_.assign(nodes - 1, 0.0), base_u_.assign(nodes - 1, 0.0), slope_.assign(nodes - 1, 0.0);
+  base_x_.assign(nodes - 1, 0.0), slope_.assign(nodes - 1, 0.0);
   set_log_law(0.0);
 }
 
@@ -125,34 +125,35 @@ void WindProfile::raise_bed(double h) {
 
 void WindProfile::build_cells() {
   const std::size_t cells = drag_.size();
+  // A cell's wind starts from u at its lower node, which is 0 in the bed and in the cell holding
+  // its surface (relax and raise_bed zero the nodes at or below h0), so `at` reads u itself;
+  // a cell needs its slope, and with log interpolation its lower abscissa (cell_base).
   // In the bed and in the cell holding its surface, case by case; above, each cell runs from
   // its lower node to its upper one, in one vectorised pass.
   std::size_t k = 0;
   for (; k < cells && static_cast<double>(k) <= h0_; ++k) {
     const double y_low = static_cast<double>(k), y_high = y_low + 1.0;
     if (y_high <= h0_) {  // inside the bed: no wind
-      base_x_[k] = base_u_[k] = slope_[k] = 0.0;
+      base_x_[k] = slope_[k] = 0.0;
       continue;
     }
     // The cell that holds the bed surface runs from (h0, 0).
     const double x_low = log_interpolation_ ? 0.0 : h0_;
     const double x_high = log_interpolation_ ? ell_[k + 1] : y_high;
     base_x_[k] = x_low;
-    base_u_[k] = 0.0;
     slope_[k] = x_high > x_low ? u_[k + 1] / (x_high - x_low) : 0.0;
   }
   const double *u = u_.data(), *ell = ell_.data();
-  double *base_x = base_x_.data(), *base_u = base_u_.data(), *slope = slope_.data();
+  double *base_x = base_x_.data(), *slope = slope_.data();
   if (log_interpolation_) {
 #pragma omp simd
     for (std::size_t c = k; c < cells; ++c) {
-      base_x[c] = ell[c], base_u[c] = u[c];
+      base_x[c] = ell[c];
       slope[c] = ell[c + 1] > ell[c] ? (u[c + 1] - u[c]) / (ell[c + 1] - ell[c]) : 0.0;
     }
   } else {
 #pragma omp simd
-    for (std::size_t c = k; c < cells; ++c)  // a full cell is 1 D wide
-      base_x[c] = static_cast<double>(c), base_u[c] = u[c], slope[c] = u[c + 1] - u[c];
+    for (std::size_t c = k; c < cells; ++c) slope[c] = u[c + 1] - u[c];  // a full cell is 1 D wide
   }
 }
 

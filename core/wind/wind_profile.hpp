@@ -108,7 +108,7 @@ class WindProfile {
   template <bool Log>
   double at(double y, std::size_t k) const {  // k = cell(y)
     const double above = abscissa<Log>(y) - cell_base<Log>(k);
-    return base_u_[k] + slope_[k] * (above > 0.0 ? above : 0.0);
+    return u_[k] + slope_[k] * (above > 0.0 ? above : 0.0);
   }
   template <bool Log>
   double shear_at(double y) const {
@@ -159,7 +159,7 @@ class WindProfile {
   std::vector<double> u_, tau_, ell_;        // per node
   std::vector<double> shear_, slope_of_deficit_, deficit_;  // per node, relax's scratch
   std::vector<double> drag_;                 // per cell
-  std::vector<double> base_x_, base_u_, slope_;  // per cell: u = base_u + slope max(0, x - base_x)
+  std::vector<double> base_x_, slope_;  // per cell: u = u_k + slope max(0, x - base_x) (base_x: log only)
 };
 
 }  // namespace saltation
