@@ -34,7 +34,7 @@ class NeighbourList {
   // used after a checkpoint restore, so that the resumed run sees exactly the same list.
   void rebuild_from_reference(const Grains& grains, const Box& box);
 
-  // build() in phases, for a team of threads (Simulation::rebuild_list): on one thread
+  // build() in phases, for a team of threads (Simulation::grain_steps): on one thread
   // sort_grains, index_cells and prepare_parts(threads); search_pairs by every thread on its
   // share of the grains, into its own part; finish_pairs on one thread, which joins the parts
   // in order. The search, three quarters of a build, is then shared, and the list is the same

@@ -88,9 +88,9 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
 // Where the state lives: a drift leaves each grain's x and v in its pair-kernel record, and a
 // close, which always follows one (or pack_records), reads them there. The fused pass then
 // touches neither the grains' x, y, z, vx, vy, vz nor their radius and 1/m arrays: 72 bytes a
-// grain less to pass through the cache each step, which let a bed of 18,000 grains stay in this
-// VM's cache (bench/README.md). It leaves those arrays behind; a close alone, the last pass of
-// every run() and step(), writes them, and so does Simulation::sync_grains before a rebuild.
+// grain less to pass through the cache each step (+5% on 4,500 grains, +11% on 18,000:
+// bench/README.md). It leaves those arrays behind; a close alone, the last pass of every run()
+// and step(), writes them, and so does Simulation::sync_grains before a rebuild.
 template <bool close, bool drift>
 GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin, std::size_t end) {
   const double half = 0.5 * c.dt, dt = c.dt, lid = c.lid, gravity = c.gravity, close_kick = c.close_kick;
@@ -252,9 +252,9 @@ void Simulation::compute_forces() {
   after_forces(pairs, closed.deepest, 0.0);
 }
 
-// The grains' part of `steps` steps: drift, then the pair list and the clock on one thread, pairs
-// (closing the blocks they complete), close the rest; `between` runs on one thread after each
-// step's close, with its tallies. With `fuse`, the close of each step but the last and the next
+// The grains' part of `steps` steps: drift, then the pair list if needed (its search shared by
+// the team) and the clock, pairs (closing the blocks they complete), close the rest; `between`
+// runs on one thread after each step's close, with its tallies. With `fuse`, the close of each step but the last and the next
 // step's drift are one pass (close_block). On several threads it is all one parallel region
 // (on_grain_team); the barrier and single directives bind to it, and on one thread, called
 // outside any region, they are a no-op and a plain block.

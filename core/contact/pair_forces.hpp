@@ -143,9 +143,9 @@ inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, Pair
 // (neighbour_list.hpp) all lie in the share is closed, close_block(b), as soon as the last of
 // them has had its pairs: its sums are complete (its grains subtract their incoming forces in
 // close_block), no pair still to come reads its grains, and its grains are still in this core's
-// cache. On a bed larger than the cache, closing the blocks in a later sweep had read every
-// grain's state, pair sum and incoming force from memory a second time each step. The other
-// blocks wait for every thread's pairs (close_remaining_blocks).
+// cache. Closed in a later sweep, every grain's state, pair sum and incoming forces were read a
+// second time each step (4% of the step on 18,000 grains, bench/README.md). The other blocks
+// wait for every thread's pairs (close_remaining_blocks).
 template <bool tangential, class ClassRule, class CloseBlock>
 ContactTally pair_forces_of_blocks(const NeighbourList& list, const Box& box, const ClassRule& rule,
                                    PairForces& out, std::size_t grain_begin, std::size_t grain_end,

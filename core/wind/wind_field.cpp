@@ -63,8 +63,9 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
 }
 
 // Drag (and lift) on grains [begin, end) from the current profile; sink(i, k, fx, fy, fz) receives
-// it, with k the profile cell of the grain's centre (the binning takes it from there). The arrays are this function's locals, so that the loop vectorises with plain loads
-// (simulation.cpp says why).
+// it, with k the profile cell of the grain's centre (the binning takes it from there). The arrays
+// are this function's locals, so that the loop vectorises with plain loads (simulation.cpp says
+// why), and the profile's lookups avoid std::min/max on members (wind_profile.hpp says why).
 template <bool Lift, bool Log, class Sink>
 void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const {
   const WindProfile& p = profile_;
@@ -106,8 +107,8 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
 }
 
 // Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the grain
-// volumes by the slice [k, k+1) of their centres. Serial, in
-// memory order, so that the order of summation is fixed whatever the thread count. Grain i adds
+// volumes by the slice [k, k+1) of their centres. Serial, in memory order, so that the order of
+// summation is fixed whatever the thread count. Grain i adds
 // to one of four partial sums per slice (i mod 4), combined in a fixed order afterwards:
 // consecutive grains often share a slice, and four independent chains of additions keep the
 // loop from waiting on each store.
