@@ -19,6 +19,7 @@ settings=(
   "tau_c_0.1|tau_c|0.1|--duration 8 --tau-c 0.1"
   "tau_c_0.02|tau_c|0.02|--duration 8 --tau-c 0.02"
   "tau_c_0.01|tau_c|0.01|--duration 8 --tau-c 0.01"
+  "tau_c_0.01_seed_2|tau_c|0.01 seed 2|--duration 8 --tau-c 0.01 --seed 2"
   "n_c_25|steps_per_contact|25|--duration 8 --steps-per-contact 25"
   "n_c_100|steps_per_contact|100|--duration 8 --steps-per-contact 100"
   "duration_4|duration_s|4|--duration 4"
