@@ -66,7 +66,7 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
 // it, with k the profile cell of the grain's centre (the binning takes it from there). The arrays
 // are this function's locals, so that the loop vectorises with plain loads (simulation.cpp says
 // why), and the profile's lookups avoid std::min/max on members (wind_profile.hpp says why).
-template <bool Lift, bool Log, class Sink>
+template <bool Lift, bool Log, bool Spanwise, class Sink>
 void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const {
   const WindProfile& p = profile_;
   const DragLaw law = drag_;
@@ -75,35 +75,43 @@ void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::s
 #pragma omp simd
   for (std::size_t i = begin; i < end; ++i) {
     const std::size_t cell = p.cell(y[i]);
-    const double sx = vx[i] - p.at<Log>(y[i], cell), sy = vy[i], sz = vz[i];  // v_r = v - u x^
-    const double speed2 = sx * sx + sy * sy + sz * sz;
+    const double sx = vx[i] - p.at<Log>(y[i], cell), sy = vy[i];  // v_r = v - u x^
+    // In 2D v_z is 0: the spanwise terms add exact zeros, and are left out (sink gets no f_z).
+    const double speed2 = Spanwise ? sx * sx + sy * sy + vz[i] * vz[i] : sx * sx + sy * sy;
     const double diameter = 2.0 * radius[i];
     const double k = law.factor(diameter, speed2);  // F_d = -k v_r (eq. 2.36)
     double fy = -transverse * k * sy;
     if constexpr (Lift) fy += DragLaw::lift(ratio, diameter, k, sx, speed2, p.shear_at<Log>(y[i]));
-    sink(i, cell, -k * sx, fy, -transverse * k * sz);
+    if constexpr (Spanwise) sink(i, cell, -k * sx, fy, -transverse * k * vz[i]);
+    else sink(i, cell, -k * sx, fy);
   }
 }
 
 // Every grain, each thread taking a block aligned to the SIMD width, so that a grain's force is
 // computed the same way whatever the thread count (threads.hpp; small scenes stay on one thread).
-template <bool Lift, bool Log, class Sink>
+template <bool Lift, bool Log, bool Spanwise, class Sink>
 void WindField::for_each_drag(const Grains& g, Sink sink) const {
-  for_grains(g.size(), [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log>(g, sink, begin, end); });
+  for_grains(g.size(), [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log, Spanwise>(g, sink, begin, end); });
 }
 
 template <class Sink>
 void WindField::dispatch_drag(const Grains& g, Sink sink) const {
-  const bool lift = setup_.lift, log = setup_.log_interpolation;
+  const bool lift = setup_.lift, log = setup_.log_interpolation, spanwise = dimension_ == 3;
+  const auto with = [&](auto lift_on, auto log_on) {
+    if (spanwise) for_each_drag<lift_on(), log_on(), true>(g, sink);
+    else for_each_drag<lift_on(), log_on(), false>(g, sink);
+  };
+  using on = std::true_type;
+  using off = std::false_type;
   if constexpr (optional_physics_built) {
     if (lift) {
-      if (log) for_each_drag<true, true>(g, sink);
-      else for_each_drag<true, false>(g, sink);
+      if (log) with(on{}, on{});
+      else with(on{}, off{});
       return;
     }
   }
-  if (log) for_each_drag<false, true>(g, sink);
-  else for_each_drag<false, false>(g, sink);
+  if (log) with(off{}, on{});
+  else with(off{}, off{});
 }
 
 // Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the grain
@@ -180,7 +188,7 @@ std::size_t WindField::initialise(const Grains& g) {
     const double tolerance = 1e-12 * profile_.shear_velocity();
     const double keep = 1.0 - setup_.relaxation;  // one sweep of eq. 2.35
     while (initial_sweeps_taken_ < static_cast<std::size_t>(setup_.initial_sweeps)) {
-      dispatch_drag(g, [=](std::size_t i, std::size_t, double fx, double, double) { drag_x[i] = fx; });
+      dispatch_drag(g, [=](std::size_t i, std::size_t, double fx, double, auto...) { drag_x[i] = fx; });
       bin(g);
       const double h_before = profile_.bed_height();
       const double change = update_profile(h_before, keep);
@@ -201,8 +209,9 @@ void WindField::add_forces(Grains& g, const Box& box, double /*time*/) {
   cell_.resize(g.size());
   double *fx = g.fx.data(), *fy = g.fy.data(), *fz = g.fz.data(), *drag_x = drag_x_.data();
   std::uint32_t* cell = cell_.data();
-  dispatch_drag(g, [=](std::size_t i, std::size_t k, double ax, double ay, double az) {
-    fx[i] += ax, fy[i] += ay, fz[i] += az;
+  dispatch_drag(g, [=](std::size_t i, std::size_t k, double ax, double ay, auto... az) {
+    fx[i] += ax, fy[i] += ay;
+    ((fz[i] += az), ...);  // in 3D only
     drag_x[i] = ax, cell[i] = static_cast<std::uint32_t>(k);
   });
   bin(g, true);

@@ -84,9 +84,9 @@ class WindField : public ForceField {
   double drag_x(const Grains& g, std::size_t i) const;
 
  private:
-  template <bool Lift, bool Log, class Sink>
+  template <bool Lift, bool Log, bool Spanwise, class Sink>
   void drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const;
-  template <bool Lift, bool Log, class Sink>
+  template <bool Lift, bool Log, bool Spanwise, class Sink>
   void for_each_drag(const Grains& g, Sink sink) const;
   template <class Sink>
   void dispatch_drag(const Grains& g, Sink sink) const;
