@@ -219,6 +219,28 @@ TEST(WindDrag, FieldAppliesDragAndLiftAtTheGrain) {
   }
 }
 
+// In 3D the drag acts on the whole relative velocity, spanwise too: F = -k(|v_r|) v_r with
+// |v_r|^2 = (v_x - u)^2 + v_y^2 + v_z^2. (In 2D v_z = 0, and the kernel leaves those terms out; a
+// 3D scene given the 2D kernel would show f_z = 0 and a k without v_z^2.) The kernel and the
+// formula are the same expressions, so they agree to a few ulps.
+TEST(WindDrag, SpanwiseMotionIsDraggedIn3D) {
+  const Material m;
+  Box box = box_2d(20.0, 60.0);
+  box.dimension = 3, box.width = 6.0;
+  WindSetup w = wind_with_shields(0.1);
+  w.feedback = false;
+  WindField wind(w, m, box);
+  Grains g = lattice_bed(box.length, 4);
+  const std::size_t flyer = g.size();
+  g.add(1.0, 3.0, 10.0, 2.0, 0.0, 0.0, 3.0);  // at the node y = 10, moving spanwise at 3 sqrt(g D)
+  wind.add_forces(g, box, 0.0);
+  ASSERT_EQ(wind.bed_height(), 4.0);
+  const double u = wind.profile().log_law(10.0, 4.0);
+  const double k = wind.drag_law().factor(1.0, u * u + 9.0);
+  EXPECT_NEAR(g.fx[flyer] / (k * u), 1.0, 4 * eps);
+  EXPECT_NEAR(g.fz[flyer] / (-k * 3.0), 1.0, 4 * eps);
+}
+
 // The drag, the binning and the profile do not depend on the number of threads (threads.hpp):
 // the same grains on 1 and 2 threads give the same forces and the same profile, to the bit.
 // The test lowers parallel_threshold() to 0 so that 2 threads do split the work; 2333 grains, odd,
