@@ -30,4 +30,8 @@ inline double minimum_image(double d, double period, double inv_period) {
   return d - period * std::nearbyint(d * inv_period);
 }
 
+// A periodic coordinate brought into [0, period): the pair list wraps positions with it at its
+// builds, and the outputs with it when they write them.
+inline double wrap_into_period(double v, double period) { return v - period * std::floor(v / period); }
+
 }  // namespace saltation

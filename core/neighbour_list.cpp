@@ -59,8 +59,8 @@ void NeighbourList::sort_grains(Grains& grains, const Box& box) {
   const std::size_t n = grains.size();
   // Wrap periodic coordinates: between builds grains may leave the box by less than skin/2.
   for (std::size_t i = 0; i < n; ++i) {
-    grains.x[i] -= box.length * std::floor(grains.x[i] / box.length);
-    if (box.periodic_z()) grains.z[i] -= box.width * std::floor(grains.z[i] / box.width);
+    grains.x[i] = wrap_into_period(grains.x[i], box.length);
+    if (box.periodic_z()) grains.z[i] = wrap_into_period(grains.z[i], box.width);
   }
   const Grid g = make_grid(grains.y, grains.radius, box);
   const int cells = g.nx * g.ny * g.nz;

@@ -17,10 +17,6 @@ namespace saltation::simd {
 inline constexpr int width = 8;
 using Pack = double __attribute__((vector_size(64)));
 using Mask = std::int64_t __attribute__((vector_size(64)));  // all ones or all zeros per lane
-inline Pack gather(const double* base, const std::uint32_t* index) {
-  return reinterpret_cast<Pack>(
-      _mm512_i32gather_pd(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), base, 8));
-}
 // base[8 index[l]], l = 0..7: one field of eight 64-byte records (Record below).
 inline Pack gather_field(const double* base, const std::uint32_t* index) {
   const __m256i row = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 3);

@@ -39,32 +39,39 @@ inline std::size_t& parallel_threshold() {
   return items;
 }
 
-// Runs body(begin, end) on every thread's block of the n items (thread_share(n, align)), or on
-// [0, n) directly when there is one thread or fewer than parallel_threshold() items. A body that
-// returns a value (a tally) has the blocks' values folded with combine(a, b) in thread order, starting
-// from the first block's, so that the fold is the same on every run with that thread count; the
-// tallies folded here (maxima, counts) do not depend on the thread count at all.
+// body(begin, end) on every thread of one parallel region, each with its block of the n items
+// (thread_share(n, align)), or on [0, n) directly when there is one thread or fewer than
+// parallel_threshold() items. The body may hold barriers and single directives: they bind to the
+// region, and outside one they are a no-op and a plain block.
+template <class Body>
+void on_team(std::size_t n, std::size_t align, Body body) {
+  const int threads = omp_get_max_threads();
+  if (threads == 1 || n < parallel_threshold()) return body(std::size_t{0}, n);
+#pragma omp parallel num_threads(threads)
+  {
+    const auto [begin, end] = thread_share(n, align);
+    body(begin, end);
+  }
+}
+
+// on_team for a loop body: a body that returns a value (a tally) has the blocks' values folded
+// with combine(a, b) in thread order, starting from the first block's, so that the fold is the
+// same on every run with that thread count; the tallies folded here (maxima, counts) do not
+// depend on the thread count at all.
 template <class Body, class Combine = std::nullptr_t>
 auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = nullptr) {
   using Tally = decltype(body(std::size_t{0}, std::size_t{0}));
-  const int threads = omp_get_max_threads();
-  if (threads == 1 || n < parallel_threshold()) return body(std::size_t{0}, n);
   if constexpr (std::is_void_v<Tally>) {
-#pragma omp parallel num_threads(threads)
-    {
-      const auto [begin, end] = thread_share(n, align);
-      body(begin, end);
-    }
+    on_team(n, align, body);
   } else {
-    std::vector<Tally> tallies(static_cast<std::size_t>(threads));
-    int team = threads;
-#pragma omp parallel num_threads(threads)
-    {
-      const auto [begin, end] = thread_share(n, align);
+    if (omp_get_max_threads() == 1 || n < parallel_threshold()) return body(std::size_t{0}, n);
+    std::vector<Tally> tallies(static_cast<std::size_t>(omp_get_max_threads()));
+    int team = 1;
+    on_team(n, align, [&](std::size_t begin, std::size_t end) {
       tallies[static_cast<std::size_t>(omp_get_thread_num())] = body(begin, end);
 #pragma omp single nowait
       team = omp_get_num_threads();
-    }
+    });
     Tally total = tallies[0];
     for (int t = 1; t < team; ++t) total = combine(total, tallies[static_cast<std::size_t>(t)]);
     return total;
@@ -82,20 +89,10 @@ auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = n
 inline constexpr std::size_t work_block = 256;
 inline std::size_t work_blocks(std::size_t grains) { return (grains + work_block - 1) / work_block; }
 
-// body(begin, end) on every thread of one parallel region, each with its share of the n grains in
-// whole work blocks, or on [0, n) directly, as for_blocks decides. The body may hold barriers and
-// single directives: they bind to the region, and outside one they are a no-op and a plain block.
+// on_team over the grains in whole work blocks.
 template <class Body>
 void on_grain_team(std::size_t grains, Body body) {
-  if (omp_get_max_threads() > 1 && grains >= parallel_threshold()) {
-#pragma omp parallel num_threads(omp_get_max_threads())
-    {
-      const auto [begin, end] = thread_share(grains, work_block);
-      body(begin, end);
-    }
-  } else {
-    body(std::size_t{0}, grains);
-  }
+  on_team(grains, work_block, body);
 }
 
 // for_blocks over the grains in whole work blocks.

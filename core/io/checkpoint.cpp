@@ -1,6 +1,5 @@
 #include "checkpoint.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 #include "atomic_file.hpp"
@@ -21,11 +20,9 @@ void write_grains(hid_t group, const Grains& g, bool memory_order, const Box* wr
   h5::write(group, "diameter", gather(g.radius, 2.0));
   std::vector<double> x = gather(g.x), z = gather(g.z);
   if (wrap_into) {
-    const auto wrap = [](std::vector<double>& a, double period) {
-      for (double& v : a) v -= period * std::floor(v / period);  // as NeighbourList::build wraps
-    };
-    wrap(x, wrap_into->length);
-    if (wrap_into->periodic_z()) wrap(z, wrap_into->width);
+    for (double& v : x) v = wrap_into_period(v, wrap_into->length);
+    if (wrap_into->periodic_z())
+      for (double& v : z) v = wrap_into_period(v, wrap_into->width);
   }
   h5::write(group, "x", x), h5::write(group, "y", gather(g.y)), h5::write(group, "z", z);
   h5::write(group, "vx", gather(g.vx)), h5::write(group, "vy", gather(g.vy)), h5::write(group, "vz", gather(g.vz));
