@@ -10,6 +10,7 @@
 #include "../optional_physics.hpp"
 #include "../threads.hpp"
 #include "bed_height.hpp"
+#include "slice_sums.hpp"
 
 namespace saltation {
 
@@ -59,7 +60,7 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
                          1.0 / material.density_ratio(), setup_.log_interpolation);
   keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);
   filled_.assign(profile_.nodes() - 1, 0.0);
-  partials_.assign(2 * 4 * filled_.size(), 0.0);
+  partials_.assign(slice_slots(filled_.size()), 0.0);
 }
 
 // Drag (and lift) on grains [begin, end) from the current profile; sink(i, k, fx, fy, fz) receives
@@ -115,15 +116,11 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
 }
 
 // Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the grain
-// volumes by the slice [k, k+1) of their centres. Serial, in memory order, so that the order of
-// summation is fixed whatever the thread count. Grain i adds
-// to one of four partial sums per slice (i mod 4), combined in a fixed order afterwards:
-// consecutive grains often share a slice, and four independent chains of additions keep the
-// loop from waiting on each store.
+// volumes by the slice [k, k+1) of their centres (slice_sums.hpp), in an order fixed by the
+// grains' order whatever the thread count.
 void WindField::bin(const Grains& g, bool cells_known) {
-  constexpr std::size_t lanes = 4;
-  const std::size_t n = g.size(), stale = lanes * (filled_top_ + 1);
-  std::fill(partials_.begin(), partials_.begin() + 2 * static_cast<std::ptrdiff_t>(stale), 0.0);
+  const std::size_t n = g.size();
+  std::fill(partials_.begin(), partials_.begin() + static_cast<std::ptrdiff_t>(slice_slots(filled_top_ + 1)), 0.0);
   // Volume weight r^3 (3D spheres) or r^2 (2D great circles): r^2 (a r + b).
   const double a = dimension_ == 3 ? 1.0 : 0.0, b = 1.0 - a;
   const double *y = g.y.data(), *radius = g.radius.data(), *drag_x = drag_x_.data();
@@ -139,27 +136,25 @@ void WindField::bin(const Grains& g, bool cells_known) {
 #pragma omp simd reduction(max : highest)
   for (std::size_t i = 0; i < n; ++i) highest = cell[i] > highest ? cell[i] : highest;
   const std::size_t top = highest;
-  // A slot's drag and volume side by side, in one cache line. In two arrays, the same loop ran
-  // 1.3x slower in one build than in the other (perf: the stores stalled), which made "off costs
-  // nothing" read +3%; a store to one array and a load from the other at a distance that the
-  // core's store-to-load check confuses (4 KiB) is the likely cause. Interleaved, +0.4%.
+  // Windows of eight slices up to a slice above the bed surface (the last step's h0), at most
+  // four: the grains above them are few and go one by one.
+  const auto surface = static_cast<std::size_t>(std::max(profile_.bed_height(), 0.0)) + 1;
+  const std::size_t windows = std::min({dense_slices / slice_lanes, top / slice_lanes + 1, surface / slice_lanes + 1});
+  // A slot's drag and volume side by side, in one cache line. In two arrays, the one-by-one loop
+  // ran 1.3x slower in one build than in the other (perf: the stores stalled), which made "off
+  // costs nothing" read +3%; a store to one array and a load from the other at a distance that
+  // the core's store-to-load check confuses (4 KiB) is the likely cause.
   double* partial = partials_.data();
   // The volumes only for the packing rule: the loop is compiled with and without them.
-  auto bin_grains = [&](auto with_volumes) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t slot = 2 * (lanes * cell[i] + (i & (lanes - 1)));
-      partial[slot] += drag_x[i];
-      if constexpr (decltype(with_volumes)::value) partial[slot + 1] += radius[i] * radius[i] * (a * radius[i] + b);
-    }
-  };
-  if (setup_.bed_height_rule == BedHeightRule::packing) bin_grains(std::true_type{});
-  else bin_grains(std::false_type{});
+  if (setup_.bed_height_rule == BedHeightRule::packing)
+    add_to_slices<true>(cell, drag_x, radius, a, b, n, filled_.size(), windows, partial);
+  else
+    add_to_slices<false>(cell, drag_x, radius, a, b, n, filled_.size(), windows, partial);
   profile_.clear_drag();
   std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
   for (std::size_t k = 0; k <= top && n > 0; ++k) {
-    const double* d = partial + 2 * lanes * k;  // drag at d[0], d[2], d[4], d[6]; volume at d[1] ...
-    if (setup_.feedback) profile_.add_drag(k, ((d[0] + d[2]) + d[4]) + d[6]);
-    filled_[k] = ((d[1] + d[3]) + d[5]) + d[7];
+    if (setup_.feedback) profile_.add_drag(k, slice_total(partial, k, 0));
+    filled_[k] = slice_total(partial, k, 1);
   }
   filled_top_ = top;
 }

@@ -108,7 +108,7 @@ class WindField : public ForceField {
   std::vector<double> drag_x_;  // per grain, this step (scratch)
   std::vector<std::uint32_t> cell_;  // per grain, its profile cell this step (scratch)
   std::vector<double> filled_;  // grain volume per slice [k, k+1) (scratch)
-  std::vector<double> partials_;  // four partial sums of drag and of volume per slice, interleaved (scratch)
+  std::vector<double> partials_;  // lane sums of drag and volume per slice (slice_sums.hpp; scratch)
   std::size_t filled_top_ = 0;  // highest slice holding a grain at the last binning
   int dimension_;
 };

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +27,7 @@
 #include "units.hpp"
 #include "wind/bed_height.hpp"
 #include "wind/drag.hpp"
+#include "wind/slice_sums.hpp"
 #include "wind/wind_field.hpp"
 #include "wind/wind_profile.hpp"
 
@@ -414,6 +416,50 @@ double surface_height(const Grains& g, const Box& box) {
 // stress: by its definition the first node above h0 exceeds 0.1 u* and every node at or below
 // is 0; it lies in the top 2.5 D of the bed (measured 1.9-2.0 D below the surface in 2D and
 // 1.4-1.7 D in 3D over six seeds: the top two layers take the stress; nodes are 1 D apart).
+// The grain stress and the volumes per slice are sums in the order slice_sums.hpp fixes: lane
+// i mod 8 in index order below dense_slices, one sum in index order above, the lanes combined as a
+// pairwise tree. Whatever the number of SIMD windows the binning uses (0: one by one), every sum
+// equals that order written out plainly, to the last bit: the windows are a way of computing the
+// same sums, not other sums. Grains crowd the bed's slices (as in a run), some fly up to slice
+// 90, and 1,003 grains leave a partial pack of eight. With a window that missed a grain, added one
+// twice or took a lane out of order the sums would differ (additions of these values do not
+// commute to the bit).
+TEST(WindSlices, EveryWayOfBinningGivesTheSameSumsToTheLastBit) {
+  const std::size_t n = 1003, slices = 100;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::uint32_t> slice(n);
+  std::vector<double> drag(n), radius(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double y = unit(rng) < 0.9 ? 12.0 * unit(rng) : 12.0 + 78.0 * unit(rng);
+    slice[i] = static_cast<std::uint32_t>(y);
+    drag[i] = (unit(rng) - 0.3) * std::pow(10.0, 4.0 * unit(rng) - 2.0);
+    radius[i] = 0.4 + 0.2 * unit(rng);
+  }
+  for (const double a : {1.0, 0.0}) {  // spheres, disks
+    const double b = 1.0 - a;
+    // The order written out: per slice, per lane, in index order from +0.0.
+    std::vector<double> drag_lane(slices * 8, 0.0), volume_lane(slices * 8, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t lane = slice[i] < dense_slices ? i % 8 : 0;
+      drag_lane[8 * slice[i] + lane] += drag[i];
+      double& volume = volume_lane[8 * slice[i] + lane];
+      volume = std::fma(radius[i] * radius[i], std::fma(a, radius[i], b), volume);  // one rounding, as documented
+    }
+    const auto tree = [](const double* l) { return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7])); };
+    for (std::size_t windows = 0; windows <= dense_slices / slice_lanes; ++windows) {
+      std::vector<double> partial(slice_slots(slices), 0.0);
+      add_to_slices<true>(slice.data(), drag.data(), radius.data(), a, b, n, slices, windows, partial.data());
+      for (std::size_t k = 0; k < slices; ++k) {
+        const double drag_sum = k < dense_slices ? tree(&drag_lane[8 * k]) : drag_lane[8 * k];
+        const double volume_sum = k < dense_slices ? tree(&volume_lane[8 * k]) : volume_lane[8 * k];
+        ASSERT_EQ(slice_total(partial.data(), k, 0), drag_sum) << "drag, slice " << k << ", windows " << windows;
+        ASSERT_EQ(slice_total(partial.data(), k, 1), volume_sum) << "volume, slice " << k << ", windows " << windows;
+      }
+    }
+  }
+}
+
 TEST(WindBedHeight, NearTheSurfaceOfASettledBed) {
   test::TempDir store("wind-bed");
   SettleReport report;
