@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "simd.hpp"
 #include "threads.hpp"
 
 namespace saltation {
@@ -119,8 +120,10 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
                                  std::size_t part) {
   const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref, &radius = grains.radius;
   const Grid& g = grid_;
+  // The partners found go to found_[part], which keeps its length between builds as room: a
+  // run of candidates writes a whole SIMD pack of indices, the ones in reach first.
   std::vector<std::uint32_t>& found = found_[part];
-  found.clear();
+  std::size_t count = 0;
 
   // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
   // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once. With
@@ -130,12 +133,38 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
   // Candidates across a periodic edge are seen through the image that the edge implies
   // (shift = +-L): cells are at least one reach wide and at least three per period, so that
   // image is the nearest one for any pair within reach.
+  // A run's candidates in SIMD packs: their distances, and the indices of those in reach
+  // compressed to the front of the pack, in order. Tested one by one, each hit was a branch
+  // that no predictor learns (one candidate in eight is a partner): 70% of a build.
+  // The squared distance is written out with its fused multiply-adds, so that both paths
+  // compare the same number.
   auto try_run = [&](std::uint32_t i, std::uint32_t j_begin, std::uint32_t j_end, double shift_x, double shift_z) {
+    if (j_begin >= j_end) return;
+    if (count + (j_end - j_begin) + simd::width > found.size())
+      found.resize(std::max(2 * found.size(), count + (j_end - j_begin) + simd::width + 4096));
     const double xi = x[i] + shift_x, yi = y[i], zi = z[i] + shift_z, ri = radius[i] + skin_;
-    for (std::uint32_t j = j_begin; j < j_end; ++j) {
-      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], reach = ri + radius[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach) found.push_back(j);
+    std::uint32_t* out = found.data() + count;
+    std::uint32_t j = j_begin;
+#if defined(__AVX512F__)
+    const __m512d pxi = _mm512_set1_pd(xi), pyi = _mm512_set1_pd(yi), pzi = _mm512_set1_pd(zi), pri = _mm512_set1_pd(ri);
+    for (; j < j_end; j += simd::width) {
+      const __mmask8 left = static_cast<__mmask8>(_bzhi_u32(0xffu, std::min<std::uint32_t>(j_end - j, simd::width)));
+      const __m512d dx = _mm512_sub_pd(pxi, _mm512_maskz_loadu_pd(left, x.data() + j));
+      const __m512d dy = _mm512_sub_pd(pyi, _mm512_maskz_loadu_pd(left, y.data() + j));
+      const __m512d dz = _mm512_sub_pd(pzi, _mm512_maskz_loadu_pd(left, z.data() + j));
+      const __m512d reach = _mm512_add_pd(pri, _mm512_maskz_loadu_pd(left, radius.data() + j));
+      const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
+      const __mmask8 near = _mm512_mask_cmp_pd_mask(left, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+      const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_maskz_compress_epi32(near, index));
+      out += __builtin_popcount(near);
     }
+#endif
+    for (; j < j_end; ++j) {
+      const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j], reach = ri + radius[j];
+      if (std::fma(dz, dz, std::fma(dy, dy, dx * dx)) < reach * reach) *out++ = j;
+    }
+    count = static_cast<std::size_t>(out - found.data());
   };
   // Cells (jx, jy, iz + dz) for dz = dz_from .. +1, in that order, from grain j_from on.
   auto try_column = [&](std::uint32_t i, std::uint32_t j_from, int jx, int jy, int iz, int dz_from, double shift_x) {
@@ -151,16 +180,25 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
   // Grain by grain (in memory order, so by cell), not cell by cell: a tall domain has many empty
   // cells, and a saltating bed lists its pairs every few steps.
   for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
-    const std::size_t before = found.size();
+    const std::size_t before = count;
     const auto [ix, iy, iz] = cells_[i];
     const int next_x = ix + 1 < g.nx ? ix + 1 : 0;
     const double next_shift_x = ix + 1 < g.nx ? 0.0 : -Lx;
-    try_column(i, i + 1, ix, iy, iz, 0, 0.0);                                   // itself, then dz = +1
-    if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);           // dy = +1 (no periodicity in y)
-    for (int jy = std::max(iy - 1, 0); jy <= std::min(iy + 1, g.ny - 1); ++jy)  // dx = +1
-      try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);
-    start[i + 1] = static_cast<std::uint32_t>(found.size() - before);  // a count until finish_pairs
+    const int dy_low = std::max(iy - 1, 0), dy_high = std::min(iy + 1, g.ny - 1);  // no periodicity in y
+    if (g.nz == 1) {
+      // In 2D a column of cells is a contiguous run of grains: the cell and the one above it
+      // are one run, and so are the three cells at dx = +1. The same candidates, in the same
+      // order, as the 3D stencil's five runs give.
+      try_run(i, i + 1, cell_start_[g.index(ix, dy_high, 0) + 1], 0.0, 0.0);
+      try_run(i, cell_start_[g.index(next_x, dy_low, 0)], cell_start_[g.index(next_x, dy_high, 0) + 1], next_shift_x, 0.0);
+    } else {
+      try_column(i, i + 1, ix, iy, iz, 0, 0.0);                                  // itself, then dz = +1
+      if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);          // dy = +1
+      for (int jy = dy_low; jy <= dy_high; ++jy) try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);  // dx = +1
+    }
+    start[i + 1] = static_cast<std::uint32_t>(count - before);  // a count until finish_pairs
   }
+  found_count_[part] = count;
 }
 
 void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size_t parts) {
@@ -169,7 +207,7 @@ void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size
   partners.resize(start[n]);
   std::size_t at = 0;
   for (std::size_t t = 0; t < parts; ++t)
-    at = static_cast<std::size_t>(std::copy(found_[t].begin(), found_[t].end(), partners.begin() + static_cast<std::ptrdiff_t>(at)) -
+    at = static_cast<std::size_t>(std::copy_n(found_[t].begin(), found_count_[t], partners.begin() + static_cast<std::ptrdiff_t>(at)) -
                                   partners.begin());
   tabulate_pairs(grains, box);
   set_allowances(grains, box);

@@ -41,7 +41,7 @@ class NeighbourList {
   // whatever the split: each grain's partners are found in the same order.
   void sort_grains(Grains& grains, const Box& box);
   void index_cells(const Grains& grains, const Box& box);
-  void prepare_parts(std::size_t parts) { found_.resize(parts); }
+  void prepare_parts(std::size_t parts) { found_.resize(parts), found_count_.assign(parts, 0); }
   void search_pairs(const Grains& grains, const Box& box, std::size_t begin, std::size_t end, std::size_t part);
   void finish_pairs(const Grains& grains, const Box& box, std::size_t parts);
 
@@ -109,7 +109,8 @@ class NeighbourList {
   std::vector<int> cell_of_grain_;
   std::vector<Grid::Cell> cells_;  // each grain's cell at the last listing
   Grid grid_;                      // the cells of the last listing
-  std::vector<std::vector<std::uint32_t>> found_;  // search_pairs' partners, one part per thread
+  std::vector<std::vector<std::uint32_t>> found_;  // search_pairs' partners, one part per thread,
+  std::vector<std::size_t> found_count_;           // in the first found_count_[part] entries
 };
 
 }  // namespace saltation
