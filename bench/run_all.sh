@@ -25,11 +25,22 @@ for t in 1 2; do
   add "3D bed 18,000 (4 x along x), $t thread(s)" "$bed" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t --seconds "$seconds"
   add "2D bed 500 (LAMMPS bed), $t thread(s)" "$bed" --grains "$here/beds/bed2d_500.txt" --threads $t --seconds "$seconds"
 done
+# The machine's own ceiling for two threads: two one-thread runs of the LAMMPS bed at the same
+# time, one on each vCPU, their rates added. On this VM it is well below twice one run alone
+# (bench/README.md): no two-thread code can beat it, so it is the yardstick for the line above.
+(($(nproc) >= 2)) && add "3D bed 4,500, two 1-thread runs at once (sum)" ceiling
 add "2D saltation, theta 0.1, 250 D, 1 thread" "$salt" --seconds "$seconds"
 add "2D saltation, theta 0.1, 1000 D, 1 thread" "$salt" --seconds "$seconds" --height 1000
 declare -a rates
 for ((r = 1; r <= rounds; ++r)); do
   for k in "${!commands[@]}"; do
+    if [[ ${commands[$k]} == ceiling ]]; then
+      one=("$bed" --grains "$here/beds/bed3d_4500.txt" --threads 1 --seconds "$seconds")
+      rate=$( (taskset -c 0 "${one[@]}" 2>/dev/null | tail -1 & taskset -c 1 "${one[@]}" 2>/dev/null | tail -1; wait) |
+        awk '{s += $2} END {print s}')
+      rates[$k]="${rates[$k]:-} $rate"
+      continue
+    fi
     # shellcheck disable=SC2086
     rate=$(${commands[$k]} 2>/dev/null | tail -1 | awk '{print $2}')
     rates[$k]="${rates[$k]:-} $rate"

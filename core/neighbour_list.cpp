@@ -220,13 +220,19 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   block_pairs.assign(2 * blocks + 1, 0);
   incoming_start.assign(n + 1, 0);
   std::uint32_t k = 0;
+  // Through local pointers: the byte stores of the images may alias anything, and through the
+  // members every store made the compiler load the vectors' data pointers again.
+  std::uint32_t *first_of = first.data(), *second_of = second.data(), *incoming_count = incoming_start.data();
+  std::int8_t *image_x_of = image_x.data(), *image_z_of = image_z.data();
+  const std::uint32_t *start_of = start.data(), *partner = partners.data();
+  const double *x = x_ref.data(), *z = z_ref.data();
   const auto add = [&](std::uint32_t i, std::uint32_t j) {
-    first[k] = i, second[k] = j;
+    first_of[k] = i, second_of[k] = j;
     // Grains are wrapped into the box at builds only, so the image that is nearest now stays
     // the nearest until the next build (a grain with a listed pair moves less than skin/2 in
     // between; only a grain with none may move farther, neighbour_list.hpp).
-    image_x[k] = static_cast<std::int8_t>(-std::nearbyint((x_ref[i] - x_ref[j]) * inv_Lx));
-    image_z[k] = static_cast<std::int8_t>(-std::nearbyint((z_ref[i] - z_ref[j]) * inv_Lz));
+    image_x_of[k] = static_cast<std::int8_t>(-std::nearbyint((x[i] - x[j]) * inv_Lx));
+    image_z_of[k] = static_cast<std::int8_t>(-std::nearbyint((z[i] - z[j]) * inv_Lz));
     ++k;
   };
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -234,12 +240,12 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
     const std::uint32_t end = static_cast<std::uint32_t>(std::min(n, (b + 1) * work_block));
     const auto inner = [&](std::uint32_t j) { return j >= begin && j < end; };
     for (std::uint32_t i = begin; i < end; ++i)
-      for (std::uint32_t p = start[i]; p < start[i + 1]; ++p)
-        if (inner(partners[p])) add(i, partners[p]);
+      for (std::uint32_t p = start_of[i]; p < start_of[i + 1]; ++p)
+        if (inner(partner[p])) add(i, partner[p]);
     block_pairs[2 * b + 1] = k;
     for (std::uint32_t i = begin; i < end; ++i)
-      for (std::uint32_t p = start[i]; p < start[i + 1]; ++p)
-        if (!inner(partners[p])) add(i, partners[p]), ++incoming_start[partners[p] + 1];
+      for (std::uint32_t p = start_of[i]; p < start_of[i + 1]; ++p)
+        if (!inner(partner[p])) add(i, partner[p]), ++incoming_count[partner[p] + 1];
     block_pairs[2 * b + 2] = k;
   }
   for (std::size_t i = 0; i < n; ++i) incoming_start[i + 1] += incoming_start[i];
