@@ -42,7 +42,7 @@ m_full=$(median "${rate_full[@]}")
 m_bare=$(median "${rate_bare[@]}")
 m_ratio=$(median "${ratios[@]}")
 if [[ $distinct -ne 1 ]]; then
-  echo "off_costs_nothing: the two builds ended in different states ($distinct checksums): they do not run the same physics" >&2
+  echo "off_costs_nothing: the two builds ended in different states ($distinct checksums): they do not run the same physics (if one binary is older than the other, make bench rebuilds both)" >&2
   exit 1
 fi
 awk -v f="$m_full" -v b="$m_bare" -v r="$m_ratio" -v lo="$(printf '%s\n' "${ratios[@]}" | sort -g | head -1)" \

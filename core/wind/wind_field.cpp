@@ -150,12 +150,32 @@ void WindField::bin(const Grains& g, bool cells_known) {
     add_to_slices<true>(cell, drag_x, radius, a, b, n, filled_.size(), windows, partial);
   else
     add_to_slices<false>(cell, drag_x, radius, a, b, n, filled_.size(), windows, partial);
-  profile_.clear_drag();
-  std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
-  for (std::size_t k = 0; k <= top && n > 0; ++k) {
-    if (setup_.feedback) profile_.add_drag(k, slice_total(partial, k, 0));
-    filled_[k] = slice_total(partial, k, 1);
+  // The totals of slices [0, top]: the dense ones from their lanes, the others copied out of
+  // their one slot each (a loop that vectorises; slice by slice through add_drag this was 8% of
+  // the wind).
+  if (n == 0) {
+    profile_.clear_drag();
+    std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
+    filled_top_ = 0;
+    return;
   }
+  if (filled_top_ > top)
+    std::fill(filled_.begin() + static_cast<std::ptrdiff_t>(top) + 1, filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
+  if (!setup_.feedback) profile_.clear_drag();
+  double* drag = setup_.feedback ? profile_.drag_to_fill(top) : nullptr;
+  double* filled = filled_.data();
+  const std::size_t dense_end = std::min(top + 1, dense_slices);
+  for (std::size_t k = 0; k < dense_end; ++k) {
+    if (drag) drag[k] = slice_total(partial, k, 0);
+    filled[k] = slice_total(partial, k, 1);
+  }
+  const double* sparse = partial + slice_slot(dense_slices, 0) - 2 * dense_slices;  // slice k's at 2k
+  if (drag) {
+#pragma omp simd
+    for (std::size_t k = dense_end; k <= top; ++k) drag[k] = sparse[2 * k];
+  }
+#pragma omp simd
+  for (std::size_t k = dense_end; k <= top; ++k) filled[k] = sparse[2 * k + 1];
   filled_top_ = top;
 }
 

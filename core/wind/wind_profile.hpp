@@ -93,6 +93,14 @@ class WindProfile {
     drag_[cell_index] += fx;
     top_ = std::max(top_, cell_index);
   }
+  // The whole step's drag at once: cells [0, top] for the caller to write (every one of them),
+  // the cells above top cleared. Replaces clear_drag and add_drag.
+  double* drag_to_fill(std::size_t top) {
+    top = std::min(top, drag_.size() - 1);
+    if (top_ > top) std::fill(drag_.begin() + static_cast<std::ptrdiff_t>(top) + 1, drag_.begin() + static_cast<std::ptrdiff_t>(top_) + 1, 0.0);
+    top_ = top;
+    return drag_.data();
+  }
 
   // One time step's update over bed height h0 with bed area `area`: the target U from the binned
   // drag, then u <- U + keep (u - U) with keep = (1 - w)^sweeps (0: u = U). Returns max |U - u|
