@@ -38,6 +38,10 @@ inline std::size_t slice_slot(std::size_t slice, std::size_t grain) {
   return slice < dense_slices ? 2 * (slice_lanes * slice + (grain & (slice_lanes - 1)))
                               : 2 * (slice_lanes * dense_slices + slice - dense_slices);
 }
+// Above the dense slices, slice k's drag at sparse_slots(partial)[2 k], its volume next to it.
+inline const double* sparse_slots(const double* partial) {
+  return partial + slice_slot(dense_slices, 0) - 2 * dense_slices;
+}
 // The length of the partial sums that slices [0, slices) take.
 inline std::size_t slice_slots(std::size_t slices) { return slices == 0 ? 0 : slice_slot(slices - 1, slice_lanes - 1) + 2; }
 

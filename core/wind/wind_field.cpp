@@ -169,13 +169,15 @@ void WindField::bin(const Grains& g, bool cells_known) {
     if (drag) drag[k] = slice_total(partial, k, 0);
     filled[k] = slice_total(partial, k, 1);
   }
-  const double* sparse = partial + slice_slot(dense_slices, 0) - 2 * dense_slices;  // slice k's at 2k
-  if (drag) {
+  if (top >= dense_slices) {  // (a column shorter than the dense slices has no sparse ones)
+    const double* sparse = sparse_slots(partial);
+    if (drag) {
 #pragma omp simd
-    for (std::size_t k = dense_end; k <= top; ++k) drag[k] = sparse[2 * k];
+      for (std::size_t k = dense_end; k <= top; ++k) drag[k] = sparse[2 * k];
+    }
+#pragma omp simd
+    for (std::size_t k = dense_end; k <= top; ++k) filled[k] = sparse[2 * k + 1];
   }
-#pragma omp simd
-  for (std::size_t k = dense_end; k <= top; ++k) filled[k] = sparse[2 * k + 1];
   filled_top_ = top;
 }
 
