@@ -152,16 +152,10 @@ void WindField::bin(const Grains& g, bool cells_known) {
     add_to_slices<false>(cell, drag_x, radius, a, b, n, filled_.size(), windows, partial);
   // The totals of slices [0, top]: the dense ones from their lanes, the others copied out of
   // their one slot each (a loop that vectorises; slice by slice through add_drag this was 8% of
-  // the wind).
-  if (n == 0) {
-    profile_.clear_drag();
-    std::fill(filled_.begin(), filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
-    filled_top_ = 0;
-    return;
-  }
+  // the wind). Without feedback the profile never takes drag. With no grains, top = 0 and slice
+  // 0's sums are zero.
   if (filled_top_ > top)
     std::fill(filled_.begin() + static_cast<std::ptrdiff_t>(top) + 1, filled_.begin() + static_cast<std::ptrdiff_t>(filled_top_) + 1, 0.0);
-  if (!setup_.feedback) profile_.clear_drag();
   double* drag = setup_.feedback ? profile_.drag_to_fill(top) : nullptr;
   double* filled = filled_.data();
   const std::size_t dense_end = std::min(top + 1, dense_slices);

@@ -35,11 +35,6 @@ void WindProfile::set_log_law(double h0) {
   build_cells();
 }
 
-void WindProfile::clear_drag() {
-  std::fill(drag_.begin(), drag_.begin() + static_cast<std::ptrdiff_t>(top_) + 1, 0.0);
-  top_ = 0;
-}
-
 void WindProfile::update_ell() {
   if (h0_ == ell_h0_) return;
   for (std::size_t j = 0; j < ell_.size(); ++j) {

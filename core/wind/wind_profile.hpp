@@ -80,7 +80,6 @@ class WindProfile {
   void set_log_law(double h0);
 
   // Grain stress input: the wind's drag x-force on each grain, binned by the cell of its centre.
-  void clear_drag();
   std::size_t cell(double y) const {
     // Through a signed integer: one conversion instruction (to unsigned, x86 needs a branch).
     // y >= 0 here and below the lid, so the value always fits. Ternaries on values, not std::min
@@ -94,7 +93,8 @@ class WindProfile {
     top_ = std::max(top_, cell_index);
   }
   // The whole step's drag at once: cells [0, top] for the caller to write (every one of them),
-  // the cells above top cleared. Replaces clear_drag and add_drag.
+  // the cells above top cleared. WindField's binning fills the profile this way; add_drag adds
+  // to one cell of a profile built by hand (tests).
   double* drag_to_fill(std::size_t top) {
     top = std::min(top, drag_.size() - 1);
     if (top_ > top) std::fill(drag_.begin() + static_cast<std::ptrdiff_t>(top) + 1, drag_.begin() + static_cast<std::ptrdiff_t>(top_) + 1, 0.0);
