@@ -214,45 +214,77 @@ void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size
 }
 
 void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
-  const std::size_t n = grains.size(), pairs = partners.size(), blocks = work_blocks(n);
+  const std::size_t n = grains.size(), blocks = work_blocks(n);
+  constexpr std::uint32_t lanes = simd::width;
   const double inv_Lx = box.inv_length(), inv_Lz = box.inv_width_periodic();
-  first.resize(pairs), second.resize(pairs), image_x.resize(pairs), image_z.resize(pairs);
   block_pairs.assign(2 * blocks + 1, 0);
   incoming_start.assign(n + 1, 0);
-  std::uint32_t k = 0;
-  // Through local pointers: the byte stores of the images may alias anything, and through the
-  // members every store made the compiler load the vectors' data pointers again.
-  std::uint32_t *first_of = first.data(), *second_of = second.data(), *incoming_count = incoming_start.data();
-  std::int8_t *image_x_of = image_x.data(), *image_z_of = image_z.data();
   const std::uint32_t *start_of = start.data(), *partner = partners.data();
   const double *x = x_ref.data(), *z = z_ref.data();
-  const auto add = [&](std::uint32_t i, std::uint32_t j) {
-    first_of[k] = i, second_of[k] = j;
-    // Grains are wrapped into the box at builds only, so the image that is nearest now stays
-    // the nearest until the next build (a grain with a listed pair moves less than skin/2 in
-    // between; only a grain with none may move farther, neighbour_list.hpp).
-    image_x_of[k] = static_cast<std::int8_t>(-std::nearbyint((x[i] - x[j]) * inv_Lx));
-    image_z_of[k] = static_cast<std::int8_t>(-std::nearbyint((z[i] - z[j]) * inv_Lz));
-    ++k;
+  // Per block and part: each grain's pairs in the part (run_length), the grains with any sorted
+  // by it, longest first and by memory order among equals (a counting sort), and the packs.
+  std::vector<std::uint32_t> run_length(work_block), by_length(work_block), length_start;
+  first.clear(), second.clear(), image_x.clear(), image_z.clear(), group_packs.clear();
+  first.reserve(partners.size() + partners.size() / 4), second.reserve(first.capacity());
+  image_x.reserve(first.capacity()), image_z.reserve(first.capacity());
+  const auto add_part = [&](std::uint32_t begin, std::uint32_t end, bool inner_part) {
+    const auto in_part = [&](std::uint32_t j) { return (j >= begin && j < end) == inner_part; };
+    std::uint32_t longest = 0;
+    for (std::uint32_t i = begin; i < end; ++i) {
+      std::uint32_t c = 0;
+      for (std::uint32_t p = start_of[i]; p < start_of[i + 1]; ++p) c += in_part(partner[p]);
+      run_length[i - begin] = c, longest = std::max(longest, c);
+    }
+    length_start.assign(longest + 2, 0);
+    for (std::uint32_t i = begin; i < end; ++i) ++length_start[longest - run_length[i - begin] + 1];
+    for (std::uint32_t c = 0; c <= longest; ++c) length_start[c + 1] += length_start[c];
+    for (std::uint32_t i = begin; i < end; ++i) by_length[length_start[longest - run_length[i - begin]]++] = i;
+    const std::uint32_t with_pairs = end - begin - (length_start[longest + 1] - length_start[longest]);
+    for (std::uint32_t q = 0; q < with_pairs; q += lanes) {
+      // One group: `lanes` grains, one per lane, its packs as long as its first (longest) run.
+      const std::uint32_t grains_in_group = std::min(lanes, with_pairs - q);
+      const std::uint32_t packs = run_length[by_length[q] - begin];
+      const std::size_t base = first.size();
+      group_packs.resize(base / lanes + 1), group_packs[base / lanes] = packs;
+      first.resize(base + std::size_t{lanes} * packs), second.resize(first.size());
+      image_x.resize(first.size()), image_z.resize(first.size());
+      for (std::uint32_t lane = 0; lane < lanes; ++lane) {
+        // A lane past the group's grains, or past its grain's run, holds padding: the grain
+        // paired with itself one image far along x (simd.hpp, padding_image), out of contact,
+        // so its force is zero and no contact is counted.
+        const std::uint32_t i = by_length[q + (lane < grains_in_group ? lane : 0)];
+        std::size_t at = base + lane;
+        if (lane < grains_in_group)
+          for (std::uint32_t p = start_of[i]; p < start_of[i + 1]; ++p)
+            if (const std::uint32_t j = partner[p]; in_part(j)) {
+              first[at] = i, second[at] = j;
+              // Grains are wrapped into the box at builds only, so the image that is nearest
+              // now stays the nearest until the next build (a grain with a listed pair moves
+              // less than skin/2 in between; only a grain with none may move farther).
+              image_x[at] = static_cast<std::int8_t>(-std::nearbyint((x[i] - x[j]) * inv_Lx));
+              image_z[at] = static_cast<std::int8_t>(-std::nearbyint((z[i] - z[j]) * inv_Lz));
+              if (!inner_part) ++incoming_start[j + 1];
+              at += lanes;
+            }
+        for (; at < first.size(); at += lanes) first[at] = second[at] = i, image_x[at] = simd::padding_image, image_z[at] = 0;
+      }
+    }
   };
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::uint32_t begin = static_cast<std::uint32_t>(b * work_block);
     const std::uint32_t end = static_cast<std::uint32_t>(std::min(n, (b + 1) * work_block));
-    const auto inner = [&](std::uint32_t j) { return j >= begin && j < end; };
-    for (std::uint32_t i = begin; i < end; ++i)
-      for (std::uint32_t p = start_of[i]; p < start_of[i + 1]; ++p)
-        if (inner(partner[p])) add(i, partner[p]);
-    block_pairs[2 * b + 1] = k;
-    for (std::uint32_t i = begin; i < end; ++i)
-      for (std::uint32_t p = start_of[i]; p < start_of[i + 1]; ++p)
-        if (!inner(partner[p])) add(i, partner[p]), ++incoming_count[partner[p] + 1];
-    block_pairs[2 * b + 2] = k;
+    add_part(begin, end, true);
+    block_pairs[2 * b + 1] = static_cast<std::uint32_t>(first.size());
+    add_part(begin, end, false);
+    block_pairs[2 * b + 2] = static_cast<std::uint32_t>(first.size());
   }
+  group_packs.resize(first.size() / lanes);
   for (std::size_t i = 0; i < n; ++i) incoming_start[i + 1] += incoming_start[i];
   incoming.resize(incoming_start[n]);
   std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
   for (std::size_t b = 0; b < blocks; ++b)
-    for (std::uint32_t p = block_pairs[2 * b + 1]; p < block_pairs[2 * b + 2]; ++p) incoming[fill[second[p]]++] = p;
+    for (std::uint32_t k = block_pairs[2 * b + 1]; k < block_pairs[2 * b + 2]; ++k)
+      if (first[k] != second[k]) incoming[fill[second[k]]++] = k;
   tabulate_block_partners();
 }
 
@@ -262,7 +294,7 @@ void NeighbourList::tabulate_block_partners() {
   for (std::uint32_t b = 0; b < blocks; ++b) block_partner_low[b] = block_partner_high[b] = b;
   for (std::uint32_t b = 0; b < blocks; ++b)
     for (std::uint32_t p = block_pairs[2 * b + 1]; p < block_pairs[2 * b + 2]; ++p) {
-      const std::uint32_t c = static_cast<std::uint32_t>(second[p] / work_block);
+      const std::uint32_t c = static_cast<std::uint32_t>(second[p] / work_block);  // padding: c = b
       block_partner_low[b] = std::min(block_partner_low[b], c), block_partner_high[b] = std::max(block_partner_high[b], c);
       block_partner_low[c] = std::min(block_partner_low[c], b), block_partner_high[c] = std::max(block_partner_high[c], b);
     }

@@ -57,15 +57,23 @@ class NeighbourList {
   std::vector<std::uint32_t> start;     // size N + 1
   std::vector<std::uint32_t> partners;  // size = pairs
 
-  // The same pairs as flat arrays for the pair-force kernel, pair k = (first[k], second[k]), with
-  // the periodic image, constant between builds: dx = x_i - x_j + image_x[k] L_x, the same for z.
+  // The same pairs as tables for the pair-force kernel, entry k = (first[k], second[k]), with the
+  // periodic image, constant between builds: dx = x_i - x_j + image_x[k] L_x, the same for z.
   // They are ordered by work block (threads.hpp) of the first grain: work block b holds its inner
-  // pairs, both grains in the block, as [block_pairs[2b], block_pairs[2b + 1]), then its outer
-  // pairs, the second grain in another block, up to block_pairs[2b + 2]; in each part the pairs
-  // keep the order of the CSR list above.
+  // pairs, both grains in the block, as entries [block_pairs[2b], block_pairs[2b + 1]), then its
+  // outer pairs, the second grain in another block, up to block_pairs[2b + 2].
+  // Each part is sliced into groups of simd::width grains, one per SIMD lane, the grains sorted
+  // by their number of pairs in the part, most first: a group of P packs is P x width entries,
+  // pack p holding each lane grain's p-th pair (entry base + p width + lane), in CSR order. A
+  // lane whose grain has fewer pairs, or a lane past the last grain, is padded with the grain
+  // paired with itself (first = second), simd::padding_image lengths away along x: out of
+  // contact, so its force is exactly zero. group_packs[base / width] = P. Every pack's first
+  // grains are then fixed for a whole group, and the kernel sums their forces in registers,
+  // with no test for the end of a run: a branch whose pattern no predictor learns on a large bed
+  // (bench/README.md).
   std::vector<std::uint32_t> first, second;
   std::vector<std::int8_t> image_x, image_z;
-  std::vector<std::uint32_t> block_pairs;
+  std::vector<std::uint32_t> block_pairs, group_packs;
   // The outer pairs in which grain i is the second grain, as pair indices in ascending order:
   // incoming[incoming_start[i] .. incoming_start[i + 1]).
   std::vector<std::uint32_t> incoming_start, incoming;

@@ -14,21 +14,20 @@
 namespace saltation::simd {
 
 #if defined(__AVX512F__)
-inline constexpr int width = 8;
+inline constexpr std::uint32_t width = 8;
 using Pack = double __attribute__((vector_size(64)));
 using Mask = std::int64_t __attribute__((vector_size(64)));  // all ones or all zeros per lane
-// base[8 index[l]], l = 0..7: one field of eight 64-byte records (Record below).
-inline Pack gather_field(const double* base, const std::uint32_t* index) {
-  const __m256i row = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(index)), 3);
-  return reinterpret_cast<Pack>(_mm512_i32gather_pd(row, base, 8));
-}
 inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(v))); }
 inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
   return reinterpret_cast<Pack>(_mm512_cvtepi32_pd(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
 }
 #else
-inline constexpr int width = 1;
+inline constexpr std::uint32_t width = 1;
 #endif
+// The image along x of a padding entry of the pair tables (neighbour_list.hpp), a grain paired
+// with itself: 100 box lengths apart is out of contact for any grain (a box is at least three
+// diameters long), and far from overflowing a square.
+inline constexpr std::int8_t padding_image = 100;
 
 // One grain as the pair kernel reads it, x y z R vx vy vz 1/m, in one cache line.
 struct alignas(64) Record {
@@ -52,26 +51,12 @@ inline void subtract_slot(Slot& sum, const Slot& slot) {
 #endif
 }
 
-// One pair's force F on the running sums of its grains: sums[i] += F, and sums[j] -= F unless the
-// second grain is outside the block (j_sum = nullptr).
-inline void add_pair_force(Slot& i_sum, Slot* j_sum, double fx, double fy, double fz) {
-  i_sum.v[0] += fx, i_sum.v[1] += fy, i_sum.v[2] += fz;
-  if (j_sum) j_sum->v[0] -= fx, j_sum->v[1] -= fy, j_sum->v[2] -= fz;
-}
-
 #if defined(__AVX512F__)
-// For W = 8 pairs (i[l], j[l]): from the records of their grains, by an 8 x 8 transpose, the
-// columns dx, dy, dz, dvx, dvy, dvz of the differences records[i[l]] - records[j[l]], and the
-// sums R_i + R_j (touch) and 1/m_i + 1/m_j (inverse_mass_sum) of the two constant lanes.
-inline void record_differences(const Record* records, const std::uint32_t* i, const std::uint32_t* j, Pack& dx,
-                               Pack& dy, Pack& dz, Pack& dvx, Pack& dvy, Pack& dvz, Pack& touch,
-                               Pack& inverse_mass_sum) {
-  constexpr __mmask8 sum_lanes = 0x88;  // lanes 3 (R) and 7 (1/m) are added, the others subtracted
+// The records of 8 grains index[l], l = 0..7, as columns, by an 8 x 8 transpose: column c holds
+// field c (x y z R vx vy vz 1/m) of the 8 grains, lane l that of grain index[l].
+inline void record_columns(const Record* records, const std::uint32_t* index, Pack column[8]) {
   __m512d r[8];
-  for (int l = 0; l < 8; ++l) {
-    const __m512d a = _mm512_load_pd(records[i[l]].v), b = _mm512_load_pd(records[j[l]].v);
-    r[l] = _mm512_mask_add_pd(_mm512_sub_pd(a, b), sum_lanes, a, b);
-  }
+  for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(records[index[l]].v);
   __m512d t[8];
   for (int l = 0; l < 4; ++l) {
     t[2 * l] = _mm512_unpacklo_pd(r[2 * l], r[2 * l + 1]);
@@ -79,19 +64,16 @@ inline void record_differences(const Record* records, const std::uint32_t* i, co
   }
   const __m512i lo2 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi2 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   const __m512i lo4 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), hi4 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-  // s[c] holds component c (and c + 4) of rows 0-3 (s[c]) or rows 4-7 (s[4 + c]).
+  // s[c] holds field c (and c + 4) of rows 0-3 (s[c]) or rows 4-7 (s[4 + c]).
   const __m512d s0 = _mm512_permutex2var_pd(t[0], lo2, t[2]), s4 = _mm512_permutex2var_pd(t[4], lo2, t[6]);
   const __m512d s1 = _mm512_permutex2var_pd(t[1], lo2, t[3]), s5 = _mm512_permutex2var_pd(t[5], lo2, t[7]);
   const __m512d s2 = _mm512_permutex2var_pd(t[0], hi2, t[2]), s6 = _mm512_permutex2var_pd(t[4], hi2, t[6]);
   const __m512d s3 = _mm512_permutex2var_pd(t[1], hi2, t[3]), s7 = _mm512_permutex2var_pd(t[5], hi2, t[7]);
-  dx = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s0, lo4, s4));
-  dvx = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s0, hi4, s4));
-  dy = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s1, lo4, s5));
-  dvy = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s1, hi4, s5));
-  dz = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s2, lo4, s6));
-  dvz = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s2, hi4, s6));
-  touch = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s3, lo4, s7));
-  inverse_mass_sum = reinterpret_cast<Pack>(_mm512_permutex2var_pd(s3, hi4, s7));
+  const __m512d c[8] = {_mm512_permutex2var_pd(s0, lo4, s4), _mm512_permutex2var_pd(s1, lo4, s5),
+                        _mm512_permutex2var_pd(s2, lo4, s6), _mm512_permutex2var_pd(s3, lo4, s7),
+                        _mm512_permutex2var_pd(s0, hi4, s4), _mm512_permutex2var_pd(s1, hi4, s5),
+                        _mm512_permutex2var_pd(s2, hi4, s6), _mm512_permutex2var_pd(s3, hi4, s7)};
+  for (int f = 0; f < 8; ++f) column[f] = reinterpret_cast<Pack>(c[f]);
 }
 
 // For W = 8 pairs: their forces F_l = (fx, fy, fz)[l] as 256-bit vectors (fx fy fz 0), two to
@@ -114,31 +96,23 @@ inline __m256d pair_force_of(const __m512d f[4], int l) {
   return l % 2 ? _mm512_extractf64x4_pd(f[l / 2], 1) : _mm512_castpd512_pd256(f[l / 2]);
 }
 
-// For W = 8 pairs (i[l], j[l]) with forces f (pair_forces_by_pair): sums[i[l]] += F_l and, for
-// pairs inside the block (`inner`), then sums[j[l]] -= F_l, in lane order. The list is sorted by
-// first grain, so the lanes of one first grain are neighbours: their forces are summed in a
-// register and added to its sum once (a chain of read-modify-writes on one grain's sum would
-// wait for each store to reach the next load: 6% of the bed step, A/B on 2026-12-15).
-template <bool inner>
-inline void add_pair_forces(Slot* sums, const std::uint32_t* i, const std::uint32_t* j, const __m512d f[4]) {
-  __m256d run = pair_force_of(f, 0);
-  for (int l = 1; l < 8; ++l) {
-    const __m256d F = pair_force_of(f, l);
-    if (i[l] != i[l - 1]) {
-      double* a = sums[i[l - 1]].v;
-      _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), run));
-      run = F;
-    } else {
-      run = _mm256_add_pd(run, F);
-    }
+// For W = 8 pairs (i[l], j[l]) with forces f (pair_forces_by_pair): sums[j[l]] -= F_l, in lane
+// order (two lanes may share a second grain).
+inline void subtract_pair_forces(Slot* sums, const std::uint32_t* j, const __m512d f[4]) {
+  for (int l = 0; l < 8; ++l) {
+    double* b = sums[j[l]].v;
+    _mm256_store_pd(b, _mm256_sub_pd(_mm256_load_pd(b), pair_force_of(f, l)));
   }
-  double* a = sums[i[7]].v;
-  _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), run));
-  if constexpr (inner)
-    for (int l = 0; l < 8; ++l) {
-      double* b = sums[j[l]].v;
-      _mm256_store_pd(b, _mm256_sub_pd(_mm256_load_pd(b), pair_force_of(f, l)));
-    }
+}
+
+// For the 8 first grains i[l] of a group of packs (neighbour_list.hpp) with their summed forces
+// f (pair_forces_by_pair): sums[i[l]] += F_l, in lane order (padding lanes repeat lane 0's
+// grain with a zero force).
+inline void add_lane_sums(Slot* sums, const std::uint32_t* i, const __m512d f[4]) {
+  for (int l = 0; l < 8; ++l) {
+    double* a = sums[i[l]].v;
+    _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), pair_force_of(f, l)));
+  }
 }
 
 // For W = 8 pairs: their forces to slots[l], l = 0..7, two slots per 512-bit store.
@@ -155,7 +129,7 @@ inline int count(Mask m) {  // lanes set: one mask extraction and a popcount, no
 }
 inline double max_lane(Pack v) {
   double m = v[0];
-  for (int l = 1; l < width; ++l) m = v[l] > m ? v[l] : m;
+  for (std::uint32_t l = 1; l < width; ++l) m = v[l] > m ? v[l] : m;
   return m;
 }
 #endif

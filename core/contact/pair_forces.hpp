@@ -81,61 +81,85 @@ inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T 
   overlap_in_contact = simd::select(in_contact, overlap, T{});
 }
 
-// Pairs [begin, end) of the list, all inner (`inner`) or all outer pairs of one block: SIMD packs
-// of simd::width pairs, then the rest one by one, each added to the sums as it comes.
+// Entries [begin, end) of the tables, all inner (`inner`) or all outer pairs of one block, group
+// by group (neighbour_list.hpp): a group's first grains are the same in each of its packs, so
+// their forces are summed in registers, lane by lane, and added to their sums once at the end.
+// The second grains' sums take each pair as it comes (inner pairs) or its slot does (outer).
 template <bool tangential, bool inner, class ClassRule>
 ContactTally pair_force_run(const NeighbourList& list, const Box& box, const ClassRule& rule,
                             PairForces& out, std::size_t begin, std::size_t end) {
   const double Lx = box.length, Lz = box.width_periodic();
-  const std::uint32_t *first = list.first.data(), *second = list.second.data();
+  const std::uint32_t *first = list.first.data(), *second = list.second.data(), *group_packs = list.group_packs.data();
   const std::int8_t *image_x = list.image_x.data(), *image_z = list.image_z.data();
   simd::Slot *sums = out.sums.data(), *slots = out.slots.data();
   const simd::Record* records = out.records.data();
+  constexpr std::size_t W = simd::width;
   ContactTally tally;
-  std::size_t k = begin;
 #if defined(__AVX512F__)
   using simd::Pack, simd::widen;
-  constexpr std::size_t W = simd::width;
   Pack max_overlap{};
-  for (; k + W <= end; k += W) {
-    const std::uint32_t *i = first + k, *j = second + k;
-    Pack dx, dy, dz, dvx, dvy, dvz, touch, inverse_mass_sum;  // r_i - r_j, v_i - v_j, R_i + R_j, 1/m_i + 1/m_j
-    simd::record_differences(records, i, j, dx, dy, dz, dvx, dvy, dvz, touch, inverse_mass_sum);
-    dx += Lx * widen(image_x + k), dz += Lz * widen(image_z + k);
-    Pack y_i{}, y_j{};
-    if constexpr (ClassRule::needs_heights)
-      y_i = simd::gather_field(&records[0].v[1], i), y_j = simd::gather_field(&records[0].v[1], j);
-    Pack f_x, f_y, f_z, overlap;
-    pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z,
-                           overlap);
-    __m512d forces[4];
-    simd::pair_forces_by_pair(f_x, f_y, f_z, forces);
-    simd::add_pair_forces<inner>(sums, i, j, forces);
-    if constexpr (!inner) simd::store_slots(slots + k, forces);
-    max_overlap = simd::max(max_overlap, overlap);
-    tally.contacts += simd::count(overlap > 0.0);
+  for (std::size_t k = begin; k < end;) {
+    const std::uint32_t* i = first + k;  // the group's first grains, one per lane
+    Pack a[8], b[8];                      // their records and the second grains', as columns
+    simd::record_columns(records, i, a);
+    Pack sum_x{}, sum_y{}, sum_z{};
+    for (const std::size_t group_end = k + W * group_packs[k / W]; k < group_end; k += W) {
+      const std::uint32_t* j = second + k;
+      simd::record_columns(records, j, b);
+      // r_i - r_j, v_i - v_j, R_i + R_j, 1/m_i + 1/m_j
+      Pack dx = a[0] - b[0] + Lx * widen(image_x + k), dy = a[1] - b[1], dz = a[2] - b[2] + Lz * widen(image_z + k);
+      const Pack dvx = a[4] - b[4], dvy = a[5] - b[5], dvz = a[6] - b[6], touch = a[3] + b[3], inverse_mass_sum = a[7] + b[7];
+      Pack y_i{}, y_j{};
+      if constexpr (ClassRule::needs_heights) y_i = a[1], y_j = b[1];
+      Pack f_x, f_y, f_z, overlap;
+      pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z,
+                             overlap);
+      sum_x += f_x, sum_y += f_y, sum_z += f_z;
+      __m512d forces[4];
+      simd::pair_forces_by_pair(f_x, f_y, f_z, forces);
+      if constexpr (inner)
+        simd::subtract_pair_forces(sums, j, forces);
+      else
+        simd::store_slots(slots + k, forces);
+      max_overlap = simd::max(max_overlap, overlap);
+      tally.contacts += simd::count(overlap > 0.0);
+    }
+    __m512d group_sums[4];
+    simd::pair_forces_by_pair(sum_x, sum_y, sum_z, group_sums);
+    simd::add_lane_sums(sums, i, group_sums);
   }
   tally.max_overlap = simd::max_lane(max_overlap);
-#endif
-  for (; k < end; ++k) {
-    const double *a = records[first[k]].v, *b = records[second[k]].v;  // x y z R vx vy vz 1/m
-    double overlap, f_x, f_y, f_z;
-    pair_force<tangential>(rule, a[0] - b[0] + Lx * image_x[k], a[1] - b[1], a[2] - b[2] + Lz * image_z[k],
-                           a[4] - b[4], a[5] - b[5], a[6] - b[6], a[1], b[1], a[3] + b[3], 1.0 / (a[7] + b[7]),
-                           f_x, f_y, f_z, overlap);
-    const std::uint32_t i = first[k], j = second[k];
-    simd::add_pair_force(sums[i], inner ? &sums[j] : nullptr, f_x, f_y, f_z);
-    if constexpr (!inner) slots[k] = {{f_x, f_y, f_z, 0.0}};
-    tally.max_overlap = std::max(tally.max_overlap, overlap);
-    tally.contacts += overlap > 0.0;
+#else
+  static_assert(W == 1, "a SIMD width without a kernel for it");
+  for (std::size_t k = begin; k < end;) {
+    const std::uint32_t i = first[k];  // the group's one first grain
+    const double* a = records[i].v;    // x y z R vx vy vz 1/m
+    double sum_x = 0.0, sum_y = 0.0, sum_z = 0.0;
+    for (const std::size_t group_end = k + group_packs[k]; k < group_end; ++k) {
+      const std::uint32_t j = second[k];
+      const double* b = records[j].v;
+      double overlap, f_x, f_y, f_z;
+      pair_force<tangential>(rule, a[0] - b[0] + Lx * image_x[k], a[1] - b[1], a[2] - b[2] + Lz * image_z[k],
+                             a[4] - b[4], a[5] - b[5], a[6] - b[6], a[1], b[1], a[3] + b[3], 1.0 / (a[7] + b[7]),
+                             f_x, f_y, f_z, overlap);
+      sum_x += f_x, sum_y += f_y, sum_z += f_z;
+      if constexpr (inner)
+        sums[j].v[0] -= f_x, sums[j].v[1] -= f_y, sums[j].v[2] -= f_z;
+      else
+        slots[k] = {{f_x, f_y, f_z, 0.0}};
+      tally.max_overlap = std::max(tally.max_overlap, overlap);
+      tally.contacts += overlap > 0.0;
+    }
+    sums[i].v[0] += sum_x, sums[i].v[1] += sum_y, sums[i].v[2] += sum_z;
   }
+#endif
   return tally;
 }
 
 // Sizes the kernel's working memory to the grains and the list, before any thread computes.
 inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, PairForces& out) {
   out.sums.resize(g.size());
-  out.slots.resize(list.pair_count());
+  out.slots.resize(list.first.size());
 }
 
 // The pairs of the work blocks of grains [grain_begin, grain_end), a thread's share (for_grains),

@@ -127,9 +127,11 @@ INSTANTIATE_TEST_SUITE_P(Configurations, PairSearch,
 // The kernel's tables (neighbour_list.hpp) hold the CSR list's pairs, each once, ordered by the
 // work block of the first grain (threads.hpp): inner pairs have both grains in that block, outer
 // pairs have the second grain elsewhere; every grain's own pairs are the ranges it names, and each
-// outer pair is listed once at its second grain, by ascending index. Exact, no tolerance: these
-// are bookkeeping identities. 1,500 grains make six blocks, with many pairs across block faces
-// and across the periodic edges.
+// outer pair is listed once at its second grain, by ascending index. Each part is sliced into
+// groups of simd::width lanes: a lane keeps one first grain through its group, groups come
+// longest first, and padding entries (a grain with itself, far along x) fill only the lanes of
+// shorter runs. Exact, no tolerance: these are bookkeeping identities. 1,500 grains make six
+// blocks, with many pairs across block faces and across the periodic edges.
 TEST(PairSearch, KernelTablesHoldEveryPairOnceByWorkBlock) {
   Box box;
   box.dimension = 3;
@@ -138,22 +140,49 @@ TEST(PairSearch, KernelTablesHoldEveryPairOnceByWorkBlock) {
   NeighbourList list(0.1);
   list.build(g, box);
   const std::size_t blocks = work_blocks(g.size());
+  constexpr std::size_t W = simd::width;
   ASSERT_EQ(blocks, 6u);
   ASSERT_EQ(list.block_pairs.size(), 2 * blocks + 1);
-  ASSERT_EQ(list.block_pairs.back(), list.pair_count());
+  ASSERT_EQ(list.block_pairs.back(), list.first.size());
   const auto block_of = [](std::uint32_t i) { return i / work_block; };
   test::PairSet from_tables;
-  std::size_t outer = 0;
+  std::size_t outer = 0, padding = 0;
   std::vector<std::uint32_t> outer_at(g.size(), 0);
   for (std::size_t b = 0; b < blocks; ++b)
-    for (std::uint32_t k = list.block_pairs[2 * b]; k < list.block_pairs[2 * b + 2]; ++k) {
-      const std::uint32_t i = list.first[k], j = list.second[k];
-      const bool is_inner = k < list.block_pairs[2 * b + 1];
-      EXPECT_EQ(block_of(i), b) << "pair " << k;
-      EXPECT_EQ(block_of(j) == b, is_inner) << "pair " << k << " (" << i << ", " << j << ")";
-      from_tables.insert(test::ordered(g.id[i], g.id[j]));
-      if (!is_inner) ++outer, ++outer_at[j];
+    for (int part = 0; part < 2; ++part) {
+      std::uint32_t previous_packs = ~0u;
+      for (std::size_t k = list.block_pairs[2 * b + part]; k < list.block_pairs[2 * b + part + 1];) {
+        ASSERT_EQ(k % W, 0u) << "a group starts off a pack boundary";
+        const std::uint32_t packs = list.group_packs[k / W];
+        ASSERT_GT(packs, 0u);
+        EXPECT_LE(packs, previous_packs) << "groups are not longest first";
+        previous_packs = packs;
+        for (std::size_t lane = 0; lane < W; ++lane) {
+          bool padded = false;
+          for (std::size_t p = 0; p < packs; ++p) {
+            const std::size_t e = k + p * W + lane;
+            const std::uint32_t i = list.first[e], j = list.second[e];
+            EXPECT_EQ(i, list.first[k + lane]) << "entry " << e << " leaves its lane's grain";
+            EXPECT_EQ(block_of(i), b) << "entry " << e;
+            if (i == j) {
+              EXPECT_EQ(list.image_x[e], simd::padding_image) << "entry " << e;
+              padded = true, ++padding;
+              continue;
+            }
+            EXPECT_FALSE(padded) << "entry " << e << ": a pair after padding in its lane";
+            EXPECT_EQ(block_of(j) == b, part == 0) << "entry " << e << " (" << i << ", " << j << ")";
+            from_tables.insert(test::ordered(g.id[i], g.id[j]));
+            if (part == 1) ++outer, ++outer_at[j];
+          }
+          if (lane == 0) {
+            EXPECT_FALSE(padded) << "the first lane holds the group's longest run";
+          }
+        }
+        k += packs * W;
+      }
     }
+  EXPECT_EQ(list.first.size(), list.pair_count() + padding);
+  EXPECT_LT(padding, list.pair_count() / 5) << "the slicing pads more than a fifth";
   EXPECT_EQ(from_tables.size(), list.pair_count()) << "some pair is in the kernel tables twice";
   EXPECT_EQ(from_tables, test::listed_pairs(list, g).pairs);
   EXPECT_GT(outer, 500u) << "too few pairs across block faces for the test to mean much";

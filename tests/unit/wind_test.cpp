@@ -507,7 +507,7 @@ TEST(WindBedHeight, PackingRuleOnKnownSlices) {
 
 // A run resumed from a state taken mid-way continues bit for bit: a settled bed, a few grains
 // kicked into the wind at theta = 0.1 (so the feedback, h0 and the restitution classes all move),
-// 300 steps, the state, 300 more; a second simulation restored from that state must end with the
+// 10 steps, the state, 590 more; a second simulation restored from that state must end with the
 // same grains and the same wind state, to the bit. For both bed-height rules, with lift.
 class WindCheckpoint : public ::testing::TestWithParam<BedHeightRule> {};
 }  // namespace
@@ -533,26 +533,33 @@ TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
     return sim;
   };
   auto wind_of = [](const Simulation& s) { return static_cast<const WindField*>(s.fields()[0].get()); };
+  int h0_moves = 0;  // steps of the resumed stretch at which h0 changed
   auto run = [&](Simulation& s, int steps) {
     for (int k = 0; k < steps; ++k) {
       s.step();
+      h0_moves += wind_of(s)->bed_height() != s.bed_height();
       s.set_bed_height(wind_of(s)->bed_height());  // the hook the scene runner provides
     }
   };
+  // The state is taken early, while the splash still lifts h0 under the threshold rule (whose
+  // h0 sits on the profile's nodes and moves a few times in the whole run).
   auto first = make(bed);
-  run(*first, 300);
+  run(*first, 10);
   const Simulation::State mid = first->state();
-  run(*first, 300);
+  h0_moves = 0;
+  run(*first, 590);
+  const int h0_moves_first = h0_moves;
 
   auto second = make(mid.grains);
   second->restore(mid);
-  run(*second, 300);
+  run(*second, 590);
   const Grains &a = first->grains(), &b = second->grains();
   test::expect_same_grains(a, b, "restored wind run", /*with_forces=*/true);
   EXPECT_EQ(first->fields()[0]->state(), second->fields()[0]->state());
   EXPECT_EQ(wind_of(*first)->bed_height(), wind_of(*second)->bed_height());
   EXPECT_NE(mid.field_states[0], first->fields()[0]->state()) << "the wind should have changed, or the test proves nothing";
-  EXPECT_NE(mid.bed_height, first->bed_height()) << "h0 should have moved, or the test proves little";
+  // Compared at every step, not only between the two ends: h0 can move and come back.
+  EXPECT_GT(h0_moves_first, 0) << "h0 should have moved in the resumed stretch, or the test proves little";
 }
 
 INSTANTIATE_TEST_SUITE_P(BothRules, WindCheckpoint,
