@@ -4,9 +4,10 @@
 // -F_k) is computed once per step, in SIMD lanes and with no branch: pairs out of contact get a
 // zero force. The grains are summed block by block (work blocks, threads.hpp), so that the result
 // is the same for any number of threads:
-//  1. a pair inside a block adds F_k to its first grain's running sum and subtracts it from its
-//     second's; a pair reaching out of the block adds F_k to its first grain and stores it (slot k);
-//     the block's pairs go in a fixed order (neighbour_list.hpp), inner then outer;
+//  1. a pair inside a block subtracts F_k from its second grain's running sum; a pair reaching
+//     out of the block stores F_k (slot k); either adds F_k to its first grain's sum in a SIMD
+//     lane, which joins that grain's running sum at the end of its group of packs. The block's
+//     pairs go in a fixed order (neighbour_list.hpp), inner then outer;
 //  2. once every pair it is in is done, every grain subtracts the stored forces of the outer pairs
 //     it is second in, by ascending pair index (subtract_incoming_pair_forces), block by block,
 //     as soon as a block is complete (pair_forces_of_blocks).
