@@ -20,17 +20,23 @@ line_cost() { [[ -x $build/bench/region_cost ]] && echo "$1: $("$build/bench/reg
 line_cost before
 labels=() commands=()
 add() { labels+=("$1"); shift; commands+=("$*"); }
+# One-thread runs are pinned to vCPU 0, so that a round compares them on one vCPU (the two
+# drift apart, bench/README.md), and the 4,500 and 18,000-grain beds run back to back.
+pin=()
+command -v taskset >/dev/null && pin=(taskset -c 0)
 for t in 1 2; do
-  add "3D bed 4,500 (LAMMPS bed), $t thread(s)" "$bed" --grains "$here/beds/bed3d_4500.txt" --threads $t --seconds "$seconds"
-  add "3D bed 18,000 (4 x along x), $t thread(s)" "$bed" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t --seconds "$seconds"
-  add "2D bed 500 (LAMMPS bed), $t thread(s)" "$bed" --grains "$here/beds/bed2d_500.txt" --threads $t --seconds "$seconds"
+  p=()
+  ((t == 1)) && p=("${pin[@]}")
+  add "3D bed 4,500 (LAMMPS bed), $t thread(s)" "${p[@]}" "$bed" --grains "$here/beds/bed3d_4500.txt" --threads $t --seconds "$seconds"
+  add "3D bed 18,000 (4 x along x), $t thread(s)" "${p[@]}" "$bed" --grains "$here/beds/bed3d_4500.txt" --replicate 4 --threads $t --seconds "$seconds"
+  add "2D bed 500 (LAMMPS bed), $t thread(s)" "${p[@]}" "$bed" --grains "$here/beds/bed2d_500.txt" --threads $t --seconds "$seconds"
 done
 # The machine's own ceiling for two threads: two one-thread runs of the LAMMPS bed at the same
 # time, one on each vCPU, their rates added. On this VM it is well below twice one run alone
 # (bench/README.md): no two-thread code can beat it, so it is the yardstick for the line above.
 (($(nproc) >= 2)) && add "3D bed 4,500, two 1-thread runs at once (sum)" ceiling
-add "2D saltation, theta 0.1, 250 D, 1 thread" "$salt" --seconds "$seconds"
-add "2D saltation, theta 0.1, 1000 D, 1 thread" "$salt" --seconds "$seconds" --height 1000
+add "2D saltation, theta 0.1, 250 D, 1 thread" "${pin[@]}" "$salt" --seconds "$seconds"
+add "2D saltation, theta 0.1, 1000 D, 1 thread" "${pin[@]}" "$salt" --seconds "$seconds" --height 1000
 declare -a rates
 for ((r = 1; r <= rounds; ++r)); do
   for k in "${!commands[@]}"; do
@@ -51,5 +57,7 @@ for k in "${!commands[@]}"; do
     awk -v label="${labels[$k]}" '{a[NR] = $1} END {printf "%-44s median %.3g particle-steps/s (%.3g to %.3g)\n", label, a[int((NR + 1) / 2)], a[1], a[NR]}'
 done
 line_cost after
+# How the cost per particle-step grows with the bed (issue #4: by 10% at most to 18,000 grains).
+bash "$here/size_scaling.sh" "$build" 5 "$seconds" | tail -1
 # What the optional physics costs when it is off (issue #4: within 2%).
 bash "$here/off_costs_nothing.sh" "$build" 3 | tail -1
