@@ -149,9 +149,9 @@ ContactTally combine(const ContactTally& a, const ContactTally& b) { return Cont
 
 // The threads' tallies (one member of them) folded in thread order, as for_blocks does.
 template <class Tally>
-Tally fold(const std::vector<ThreadTallies>& tallies, int team, Tally ThreadTallies::*member) {
+Tally fold(const ThreadTallies* tallies, int team, Tally ThreadTallies::*member) {
   Tally total = tallies[0].*member;
-  for (int t = 1; t < team; ++t) total = combine(total, tallies[static_cast<std::size_t>(t)].*member);
+  for (int t = 1; t < team; ++t) total = combine(total, tallies[t].*member);
   return total;
 }
 }  // namespace
@@ -173,10 +173,10 @@ DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
 
 // Between drift and forces, on one thread: the lid count and the clock (after the pair list, if
 // it was rebuilt: grain_steps).
+// Writes only what no stage reads, so that the next step's stages may start alongside it.
 void Simulation::after_drift(const DriftTally& drift) {
   lid_hits_ += drift.lid_hits;
   time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
-  prepare_pair_forces(grains_, list_, pair_forces_);
 }
 
 // The grains' positions and velocities from the records, where a fused pass left them.
@@ -261,20 +261,26 @@ void Simulation::compute_forces() {
 template <class Between>
 void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between) {
   const std::size_t n = grains_.size();
-  // One record per thread, kept between calls: step() with force fields comes here every step.
+  // Two records per thread, kept between calls (step() with force fields comes here every
+  // step): a step writes one set, by its parity, while the last step's single thread may still
+  // be reading the other (below).
   std::vector<ThreadTallies>& tallies = thread_tallies_;
-  tallies.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto max_team = static_cast<std::size_t>(omp_get_max_threads());
+  tallies.resize(2 * max_team);
   on_grain_team(n, [&](std::size_t begin, std::size_t end) {
     const int team = omp_get_num_threads();
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    ThreadTallies& mine = tallies[t];
+    const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
     // After a drift: `first` (the last step's tallies) on one thread, then the pair list if a
     // grain has moved too far, its search shared by the team (NeighbourList::search_pairs), then
-    // after_drift. Every thread folds the same tallies, so all take the same branch.
-    const auto past_drift = [&](auto first) {
-      const DriftTally drift = fold(tallies, team, &ThreadTallies::pass).drift;
+    // after_drift. Every thread folds the same tallies, so all take the same branch. Without a
+    // rebuild the other threads go on at once (nowait): the next step's stages read nothing
+    // that `first` and after_drift write, and write their tallies to the other set; the
+    // barrier after the next pair stage waits for the single thread.
+    const auto past_drift = [&](const ThreadTallies* drifted, auto first) {
+      const DriftTally drift = fold(drifted, team, &ThreadTallies::pass).drift;
       if (!NeighbourList::needs_rebuild(drift.largest_excess2)) {
-#pragma omp single
+#pragma omp single nowait
         first(), after_drift(drift);
         return;
       }
@@ -291,27 +297,29 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
 #pragma omp single
       {
         list_.finish_pairs(grains_, setup_.box, static_cast<std::size_t>(team));
+        prepare_pair_forces(grains_, list_, pair_forces_);
         pack_records(grains_, pair_forces_.records, 0, grains_.size());
         after_drift(drift);
       }
     };
-    mine.pass.drift = drift_stage(begin, end);
+    set(0)[t].pass.drift = drift_stage(begin, end);
 #pragma omp barrier
-    past_drift([] {});
+    past_drift(set(0), [] {});
     for (std::uint64_t s = 0; s < steps; ++s) {
       const bool last = s + 1 == steps;
       const Closing closing{kick, fuse && !last};
+      ThreadTallies* mine = set((s + 1) % 2);
       GrainPassTally closed;  // a local: it changes with every block closed
-      mine.pairs = pair_stage(begin, end, closing, closed);
+      mine[t].pairs = pair_stage(begin, end, closing, closed);
 #pragma omp barrier
       close_stage(begin, end, closing, closed);
-      mine.pass = closed;
+      mine[t].pass = closed;
 #pragma omp barrier
       const auto after_step = [&] {
-        between(fold(tallies, team, &ThreadTallies::pairs), fold(tallies, team, &ThreadTallies::pass), last);
+        between(fold(mine, team, &ThreadTallies::pairs), fold(mine, team, &ThreadTallies::pass), last);
       };
       if (closing.drift) {
-        past_drift(after_step);
+        past_drift(mine, after_step);
       } else {
 #pragma omp single
         after_step();
@@ -367,6 +375,7 @@ void Simulation::restore(const State& s) {
   grains_ = s.grains;
   list_.x_ref = s.x_ref, list_.y_ref = s.y_ref, list_.z_ref = s.z_ref;
   list_.rebuild_from_reference(grains_, setup_.box);
+  prepare_pair_forces(grains_, list_, pair_forces_);
   time_ = s.time, bed_height_ = s.bed_height, max_overlap_seen_ = s.max_overlap_seen;
   steps_ = s.steps, lid_hits_ = s.lid_hits;
   for (std::size_t k = 0; k < fields_.size(); ++k) fields_[k]->restore(s.field_states[k]);
