@@ -180,8 +180,8 @@ double WindField::current_bed_height() const {
   return bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_);
 }
 
-double WindField::update_profile(double h0, double keep) {
-  const double change = profile_.relax(h0, area_, setup_.feedback ? keep : 0.0);
+double WindField::update_profile(double h0, double keep, bool track_change) {
+  const double change = profile_.relax(h0, area_, setup_.feedback ? keep : 0.0, track_change);
   if (setup_.bed_height_rule == BedHeightRule::wind_threshold)
     profile_.raise_bed(bed_height_from_wind(profile_.velocity(), profile_.bed_height(),
                                             setup_.wind_threshold * profile_.shear_velocity()));
@@ -226,7 +226,7 @@ void WindField::add_forces(Grains& g, const Box& box, double /*time*/) {
     drag_x[i] = ax, cell[i] = static_cast<std::uint32_t>(k);
   });
   bin(g, true);
-  update_profile(current_bed_height(), keep_per_step_);
+  update_profile(current_bed_height(), keep_per_step_, false);
 }
 
 double WindField::drag_x(const Grains& g, std::size_t i) const {

@@ -94,7 +94,7 @@ class WindField : public ForceField {
   // a grain, in SIMD lanes, instead of a second one in this serial loop).
   void bin(const Grains& g, bool cells_known = false);
   double current_bed_height() const;
-  double update_profile(double h0, double keep);  // returns the largest change of u
+  double update_profile(double h0, double keep, bool track_change = true);  // returns the largest change of u (0 without track_change)
 
   WindSetup setup_;
   Material material_;

@@ -44,7 +44,12 @@ void WindProfile::update_ell() {
   ell_h0_ = h0_;
 }
 
-double WindProfile::relax(double h0, double area, double keep) {
+double WindProfile::relax(double h0, double area, double keep, bool track_change) {
+  return track_change ? relax_tracked<true>(h0, area, keep) : relax_tracked<false>(h0, area, keep);
+}
+
+template <bool track_change>
+double WindProfile::relax_tracked(double h0, double area, double keep) {
   h0_ = h0;
   if (u_star_ == 0.0) return 0.0;  // still air: the profile is zero and stays so
   update_ell();
@@ -93,7 +98,7 @@ double WindProfile::relax(double h0, double area, double keep) {
 #pragma omp simd reduction(max : change)
     for (std::size_t j = j0 + 1; j < free_from; ++j) {
       const double target = node_value(ell_of[j], deficit[j]);
-      change = std::max(change, std::abs(target - u[j]));
+      if constexpr (track_change) change = std::max(change, std::abs(target - u[j]));
       u[j] = target + keep * (u[j] - target);  // eq. 2.35, n sweeps at once
     }
   }
@@ -103,7 +108,7 @@ double WindProfile::relax(double h0, double area, double keep) {
 #pragma omp simd reduction(max : change)
   for (std::size_t j = free_from; j < n; ++j) {
     const double target = node_value(ell[j], deficit_above);
-    change = std::max(change, std::abs(target - u[j]));
+    if constexpr (track_change) change = std::max(change, std::abs(target - u[j]));
     u[j] = target + keep * (u[j] - target);
   }
   build_cells();

@@ -104,8 +104,10 @@ class WindProfile {
 
   // One time step's update over bed height h0 with bed area `area`: the target U from the binned
   // drag, then u <- U + keep (u - U) with keep = (1 - w)^sweeps (0: u = U). Returns max |U - u|
-  // before the update (how far from stationary the profile was).
-  double relax(double h0, double area, double keep);
+  // before the update (how far from stationary the profile was), or 0 without `track_change`
+  // (a time step's caller does not use it, and its maximum over every node of a tall domain
+  // was a third of the free air's cost).
+  double relax(double h0, double area, double keep, bool track_change = true);
   // Moves the bed up to h >= h0 without a new target (the thesis rule): u = 0 at and below h.
   void raise_bed(double h);
 
@@ -159,6 +161,8 @@ class WindProfile {
   void build_cells();
 
   double u_star_ = 0.0, kappa_ = 0.4, y0_ = 1.0 / 30.0, inv_y0_ = 30.0, inv_stress_ = 0.0;
+  template <bool track_change>
+  double relax_tracked(double h0, double area, double keep);
   bool log_interpolation_ = false;
   double h0_ = 0.0, ell_h0_ = NAN;
   std::size_t top_ = 0;
