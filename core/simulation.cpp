@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -267,10 +268,38 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   std::vector<ThreadTallies>& tallies = thread_tallies_;
   const auto max_team = static_cast<std::size_t>(omp_get_max_threads());
   tallies.resize(2 * max_team);
-  on_grain_team(n, [&](std::size_t begin, std::size_t end) {
+  const std::size_t blocks = work_blocks(n);
+  on_grain_team(n, [&](std::size_t, std::size_t) {
     const int team = omp_get_num_threads();
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
+    // The shares: whole work blocks, kept between calls. Every `rebalance_every` steps each
+    // thread moves the edge between two neighbouring shares by one block towards the thread
+    // whose pair stages took longer, if the difference is more than a block's worth: this VM's
+    // two vCPUs run at different speeds, and on equal shares one thread waited up to a quarter
+    // of the other's pair stage at the barrier (bench/README.md). Every thread computes the same
+    // edges from the same tallies; no result depends on them (work blocks, threads.hpp).
+    constexpr std::uint64_t rebalance_every = 64;
+#pragma omp single
+    if (share_edges_.size() != static_cast<std::size_t>(team) + 1 || share_edges_.back() != blocks) {
+      share_edges_.resize(static_cast<std::size_t>(team) + 1);
+      for (std::size_t k = 0; k <= static_cast<std::size_t>(team); ++k) share_edges_[k] = blocks * k / static_cast<std::size_t>(team);
+    }
+    std::vector<std::size_t> edges = share_edges_;
+    std::vector<double> spent(static_cast<std::size_t>(team), 0.0);
+    std::size_t begin = 0, end = 0;
+    const auto take_share = [&] { begin = std::min(n, edges[t] * work_block), end = std::min(n, edges[t + 1] * work_block); };
+    take_share();
+    const auto rebalance = [&] {
+      for (std::size_t k = 1; k < static_cast<std::size_t>(team); ++k) {
+        const double left = spent[k - 1], right = spent[k];
+        const auto left_blocks = static_cast<double>(edges[k] - edges[k - 1]), right_blocks = static_cast<double>(edges[k + 1] - edges[k]);
+        if (left > right + left / left_blocks && edges[k] - edges[k - 1] > 1) --edges[k];
+        else if (right > left + right / right_blocks && edges[k + 1] - edges[k] > 1) ++edges[k];
+      }
+      std::fill(spent.begin(), spent.end(), 0.0);
+      take_share();
+    };
     // After a drift: `first` (the last step's tallies) on one thread, then the pair list if a
     // grain has moved too far, its search shared by the team (NeighbourList::search_pairs), then
     // after_drift. Every thread folds the same tallies, so all take the same branch. Without a
@@ -310,11 +339,15 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       const Closing closing{kick, fuse && !last};
       ThreadTallies* mine = set((s + 1) % 2);
       GrainPassTally closed;  // a local: it changes with every block closed
+      const auto pairs_from = std::chrono::steady_clock::now();
       mine[t].pairs = pair_stage(begin, end, closing, closed);
+      mine[t].pair_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pairs_from).count();
 #pragma omp barrier
       close_stage(begin, end, closing, closed);
       mine[t].pass = closed;
 #pragma omp barrier
+      for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) spent[k] += mine[k].pair_seconds;
+      if ((s + 1) % rebalance_every == 0) rebalance();
       const auto after_step = [&] {
         between(fold(mine, team, &ThreadTallies::pairs), fold(mine, team, &ThreadTallies::pass), last);
       };
@@ -325,7 +358,20 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
         after_step();
       }
     }
+    if (t == 0) share_edges_ = edges;
   });
+}
+
+void Simulation::share_blocks(const std::vector<std::size_t>& edges) {
+  const auto blocks = static_cast<double>(work_blocks(grains_.size()));
+  require(edges.size() >= 2, "share_blocks: the number of edges", static_cast<double>(edges.size()), "2 or more");
+  require(edges.front() == 0, "share_blocks: edges[0]", static_cast<double>(edges.front()), "0");
+  require(static_cast<double>(edges.back()) == blocks, "share_blocks: the last edge", static_cast<double>(edges.back()),
+          "the work block count, " + std::to_string(work_blocks(grains_.size())));
+  for (std::size_t k = 1; k < edges.size(); ++k)
+    require(edges[k] > edges[k - 1], "share_blocks: edges[" + std::to_string(k) + "]", static_cast<double>(edges[k]),
+            "above edges[" + std::to_string(k - 1) + "] = " + std::to_string(edges[k - 1]) + " (a share of at least one block)");
+  share_edges_ = edges;
 }
 
 void Simulation::step() {

@@ -61,6 +61,7 @@ struct GrainPassTally {
 struct alignas(64) ThreadTallies {
   GrainPassTally pass;
   ContactTally pairs;
+  double pair_seconds = 0.0;  // the wall time of the thread's pair stage (for its share's size)
 };
 
 // What the last step saw, for diagnostics and outputs.
@@ -79,6 +80,13 @@ class Simulation {
   // fields (one pass over the grains between two steps' pair forces, one parallel region).
   void run(std::uint64_t steps);
   void add_field(std::unique_ptr<ForceField> field);
+
+  // How the threads of run() and step() share the work blocks (threads.hpp): thread t takes
+  // blocks [edges[t], edges[t + 1]), edges[0] = 0, edges.back() = the block count, each share at
+  // least one block. By default equal shares, which the run then moves a block at a time towards
+  // the faster thread; results do not depend on them (tests/unit/run_test.cpp sets skewed ones).
+  void share_blocks(const std::vector<std::size_t>& edges);
+  const std::vector<std::size_t>& block_shares() const { return share_edges_; }
 
   // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule).
   void set_bed_height(double h0) { bed_height_ = h0; }
@@ -138,6 +146,8 @@ class Simulation {
   SpringDashpot bed_law_, midair_law_, wall_law_;
   PairForces pair_forces_;
   std::vector<ThreadTallies> thread_tallies_;  // for grain_steps
+  // grain_steps' shares of the work blocks: thread t takes blocks [share_edges_[t], [t + 1]).
+  std::vector<std::size_t> share_edges_;
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;

@@ -228,6 +228,36 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(end[0].fy, end[1].fy);
 }
 
+// The threads' shares of the work blocks move as the run goes (towards the faster vCPU,
+// simulation.cpp), so the result must not depend on them either: a gas of six blocks run on one
+// thread, and on two with the shares skewed to one block and five, and to five and one, ends in
+// the same state to the bit. The shares are what was set (the run moves them only on timings
+// that differ by more than a block's worth, and the tallies are folded in any case).
+TEST(Run, ResultsDoNotDependOnTheThreadsShares) {
+  DenseGas gas = dense_gas(8);
+  test::GasSpec spec;
+  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 8;
+  gas.setup.box.length = 30.0;
+  gas.start = test::random_gas(gas.setup.box, spec);
+  ASSERT_EQ(work_blocks(gas.start.size()), 6u);
+  const SplitAmongThreads split;
+  omp_set_num_threads(1);
+  Simulation one(gas.setup, gas.start);
+  one.run(200);
+  omp_set_num_threads(2);
+  for (const std::vector<std::size_t>& edges : {std::vector<std::size_t>{0, 1, 6}, std::vector<std::size_t>{0, 5, 6}}) {
+    Simulation two(gas.setup, gas.start);
+    two.share_blocks(edges);
+    two.run(200);
+    const std::string what = "two threads from shares " + std::to_string(edges[1]) + " + " + std::to_string(6 - edges[1]);
+    expect_same_grains(one.grains(), two.grains(), what);
+    EXPECT_EQ(one.grains().fx, two.grains().fx) << what;
+  }
+  Simulation bad(gas.setup, gas.start);
+  EXPECT_THROW(bad.share_blocks({0, 3, 3, 6}), std::invalid_argument);
+  EXPECT_THROW(bad.share_blocks({0, 5}), std::invalid_argument);
+}
+
 // Simulation::run fuses each step's closing pass with the next step's drift, and on several
 // threads keeps all its steps in one parallel region; it must end where the same number of
 // step() calls ends, bit for bit (the same operations in the same order), on one thread and on
