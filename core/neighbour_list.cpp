@@ -259,7 +259,7 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   }
 
   // The layout: per block and part, the grains with pairs sorted by their number, most first
-  // (a counting sort, stable), `lanes` to a group; entry_of[part][i], grain i's first entry.
+  // (sort_by_length), `lanes` to a group; entry_of[part][i], grain i's first entry.
   std::vector<std::uint32_t> entry_of[2] = {std::vector<std::uint32_t>(n), std::vector<std::uint32_t>(n)};
   group_packs.clear();
   std::vector<std::uint32_t> by_length(work_block + 16), lane_grains, packs_of_group;  // 16: room for a SIMD store
