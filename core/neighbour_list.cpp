@@ -248,7 +248,7 @@ void NeighbourList::tabulate_pairs(const Grains& grains, const Box& box) {
   const double inv_Lx = box.inv_length(), inv_Lz = box.inv_width_periodic();
   const std::uint32_t *start_of = start.data(), *partner = partners.data();
   const double *x = x_ref.data(), *z = z_ref.data();
-  const auto inner = [](std::uint32_t i, std::uint32_t j) { return (i ^ j) < work_block && i / work_block == j / work_block; };
+  const auto inner = [](std::uint32_t i, std::uint32_t j) { return i / work_block == j / work_block; };
 
   // Each grain's pairs in the two parts of its block: inner, then outer.
   std::vector<std::uint32_t> run_length[2] = {std::vector<std::uint32_t>(n), std::vector<std::uint32_t>(n)};

@@ -285,10 +285,14 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       share_edges_.resize(static_cast<std::size_t>(team) + 1);
       for (std::size_t k = 0; k <= static_cast<std::size_t>(team); ++k) share_edges_[k] = blocks * k / static_cast<std::size_t>(team);
     }
-    std::vector<std::size_t> edges = share_edges_;
-    std::vector<double> spent(static_cast<std::size_t>(team), 0.0);
+    // One thread has nothing to balance: no copies and no clock (step() comes here every step).
+    const bool balancing = team > 1;
+    std::vector<std::size_t> edges;  // this thread's copy of share_edges_ while balancing
+    std::vector<double> spent;
+    if (balancing) edges = share_edges_, spent.assign(static_cast<std::size_t>(team), 0.0);
+    const std::vector<std::size_t>& share = balancing ? edges : share_edges_;
     std::size_t begin = 0, end = 0;
-    const auto take_share = [&] { begin = std::min(n, edges[t] * work_block), end = std::min(n, edges[t + 1] * work_block); };
+    const auto take_share = [&] { begin = std::min(n, share[t] * work_block), end = std::min(n, share[t + 1] * work_block); };
     take_share();
     const auto rebalance = [&] {
       for (std::size_t k = 1; k < static_cast<std::size_t>(team); ++k) {
@@ -339,15 +343,18 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       const Closing closing{kick, fuse && !last};
       ThreadTallies* mine = set((s + 1) % 2);
       GrainPassTally closed;  // a local: it changes with every block closed
-      const auto pairs_from = std::chrono::steady_clock::now();
+      using clock = std::chrono::steady_clock;
+      const clock::time_point pairs_from = balancing ? clock::now() : clock::time_point{};
       mine[t].pairs = pair_stage(begin, end, closing, closed);
-      mine[t].pair_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - pairs_from).count();
+      if (balancing) mine[t].pair_seconds = std::chrono::duration<double>(clock::now() - pairs_from).count();
 #pragma omp barrier
       close_stage(begin, end, closing, closed);
       mine[t].pass = closed;
 #pragma omp barrier
-      for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) spent[k] += mine[k].pair_seconds;
-      if ((s + 1) % rebalance_every == 0) rebalance();
+      if (balancing) {
+        for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) spent[k] += mine[k].pair_seconds;
+        if ((s + 1) % rebalance_every == 0) rebalance();
+      }
       const auto after_step = [&] {
         between(fold(mine, team, &ThreadTallies::pairs), fold(mine, team, &ThreadTallies::pass), last);
       };
@@ -358,7 +365,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
         after_step();
       }
     }
-    if (t == 0) share_edges_ = edges;
+    if (balancing && t == 0) share_edges_ = edges;
   });
 }
 
