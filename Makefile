@@ -33,7 +33,7 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 bench: deps configure
-	cmake --build $(BUILD) -j $(JOBS) --target bench_bed bench_saltation bench_saltation_bare region_cost
+	cmake --build $(BUILD) -j $(JOBS) --target bench_bed bench_saltation bench_saltation_bare region_cost kernel_cost
 
 # The standard bed, the peer engines' beds (bench/beds), on one and two threads.
 bench-run: bench

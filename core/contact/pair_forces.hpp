@@ -104,9 +104,25 @@ ContactTally pair_force_run(const NeighbourList& list, const Box& box, const Cla
     Pack a[8], b[8];                      // their records and the second grains', as columns
     simd::record_columns(records, i, a);
     Pack sum_x{}, sum_y{}, sum_z{};
+    // Each pack's forces reach its second grains' sums (or its slots) one pack late, after the
+    // next pack's arithmetic: by then they are computed, and the writes do not wait in the core
+    // for the long chain of the square root and the division (-7% on the kernel alone,
+    // bench/README.md). Nothing in the arithmetic reads the sums, so the order of the writes,
+    // and every bit, is the same.
+    Pack late_x{}, late_y{}, late_z{};
+    std::size_t late_k = 0;
+    bool late = false;
+    const auto write_late_pack = [&] {
+      if (!late) return;
+      __m512d forces[4];
+      simd::pair_forces_by_pair(late_x, late_y, late_z, forces);
+      if constexpr (inner)
+        simd::subtract_pair_forces(sums, second + late_k, forces);
+      else
+        simd::store_slots(slots + late_k, forces);
+    };
     for (const std::size_t group_end = k + W * group_packs[k / W]; k < group_end; k += W) {
-      const std::uint32_t* j = second + k;
-      simd::record_columns(records, j, b);
+      simd::record_columns(records, second + k, b);
       // r_i - r_j, v_i - v_j, R_i + R_j, 1/m_i + 1/m_j
       Pack dx = a[0] - b[0] + Lx * widen(image_x + k), dy = a[1] - b[1], dz = a[2] - b[2] + Lz * widen(image_z + k);
       const Pack dvx = a[4] - b[4], dvy = a[5] - b[5], dvz = a[6] - b[6], touch = a[3] + b[3], inverse_mass_sum = a[7] + b[7];
@@ -116,15 +132,12 @@ ContactTally pair_force_run(const NeighbourList& list, const Box& box, const Cla
       pair_force<tangential>(rule, dx, dy, dz, dvx, dvy, dvz, y_i, y_j, touch, 1.0 / inverse_mass_sum, f_x, f_y, f_z,
                              overlap);
       sum_x += f_x, sum_y += f_y, sum_z += f_z;
-      __m512d forces[4];
-      simd::pair_forces_by_pair(f_x, f_y, f_z, forces);
-      if constexpr (inner)
-        simd::subtract_pair_forces(sums, j, forces);
-      else
-        simd::store_slots(slots + k, forces);
+      write_late_pack();
+      late_x = f_x, late_y = f_y, late_z = f_z, late_k = k, late = true;
       max_overlap = simd::max(max_overlap, overlap);
       tally.contacts += simd::count(overlap > 0.0);
     }
+    write_late_pack();
     __m512d group_sums[4];
     simd::pair_forces_by_pair(sum_x, sum_y, sum_z, group_sums);
     simd::add_lane_sums(sums, i, group_sums);
