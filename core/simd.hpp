@@ -96,24 +96,23 @@ inline __m256d pair_force_of(const __m512d f[4], int l) {
   return l % 2 ? _mm512_extractf64x4_pd(f[l / 2], 1) : _mm512_castpd512_pd256(f[l / 2]);
 }
 
-// For W = 8 pairs (i[l], j[l]) with forces f (pair_forces_by_pair): sums[j[l]] -= F_l, in lane
-// order (two lanes may share a second grain).
-inline void subtract_pair_forces(Slot* sums, const std::uint32_t* j, const __m512d f[4]) {
+// sums[index[l]] += F_l (`add`) or -= F_l, l = 0..7, in lane order (two lanes may name the same
+// grain), for forces f from pair_forces_by_pair.
+template <bool add>
+inline void add_by_lane(Slot* sums, const std::uint32_t* index, const __m512d f[4]) {
   for (int l = 0; l < 8; ++l) {
-    double* b = sums[j[l]].v;
-    _mm256_store_pd(b, _mm256_sub_pd(_mm256_load_pd(b), pair_force_of(f, l)));
+    double* s = sums[index[l]].v;
+    const __m256d v = _mm256_load_pd(s), force = pair_force_of(f, l);
+    _mm256_store_pd(s, add ? _mm256_add_pd(v, force) : _mm256_sub_pd(v, force));
   }
 }
 
+// For W = 8 pairs (i[l], j[l]) with forces f: sums[j[l]] -= F_l.
+inline void subtract_pair_forces(Slot* sums, const std::uint32_t* j, const __m512d f[4]) { add_by_lane<false>(sums, j, f); }
+
 // For the 8 first grains i[l] of a group of packs (neighbour_list.hpp) with their summed forces
-// f (pair_forces_by_pair): sums[i[l]] += F_l, in lane order (padding lanes repeat lane 0's
-// grain with a zero force).
-inline void add_lane_sums(Slot* sums, const std::uint32_t* i, const __m512d f[4]) {
-  for (int l = 0; l < 8; ++l) {
-    double* a = sums[i[l]].v;
-    _mm256_store_pd(a, _mm256_add_pd(_mm256_load_pd(a), pair_force_of(f, l)));
-  }
-}
+// f: sums[i[l]] += F_l (padding lanes repeat lane 0's grain with a zero force).
+inline void add_lane_sums(Slot* sums, const std::uint32_t* i, const __m512d f[4]) { add_by_lane<true>(sums, i, f); }
 
 // For W = 8 pairs: their forces to slots[l], l = 0..7, two slots per 512-bit store.
 inline void store_slots(Slot* slots, const __m512d f[4]) {
