@@ -52,6 +52,12 @@ inline void subtract_slot(Slot& sum, const Slot& slot) {
 }
 
 #if defined(__AVX512F__)
+// vunpcklpd / vunpckhpd: the even (odd) elements of a and b interleaved within each 128-bit lane.
+// As vector shuffles rather than the intrinsics, whose "undefined" pass-through operand GCC 12
+// reports as uninitialised where they are inlined (the same instructions).
+inline __m512d unpack_low(__m512d a, __m512d b) { return __builtin_shufflevector(a, b, 0, 8, 2, 10, 4, 12, 6, 14); }
+inline __m512d unpack_high(__m512d a, __m512d b) { return __builtin_shufflevector(a, b, 1, 9, 3, 11, 5, 13, 7, 15); }
+
 // The records of 8 grains index[l], l = 0..7, as columns, by an 8 x 8 transpose: column c holds
 // field c (x y z R vx vy vz 1/m) of the 8 grains, lane l that of grain index[l].
 inline void record_columns(const Record* records, const std::uint32_t* index, Pack column[8]) {
@@ -59,8 +65,8 @@ inline void record_columns(const Record* records, const std::uint32_t* index, Pa
   for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(records[index[l]].v);
   __m512d t[8];
   for (int l = 0; l < 4; ++l) {
-    t[2 * l] = _mm512_unpacklo_pd(r[2 * l], r[2 * l + 1]);
-    t[2 * l + 1] = _mm512_unpackhi_pd(r[2 * l], r[2 * l + 1]);
+    t[2 * l] = unpack_low(r[2 * l], r[2 * l + 1]);
+    t[2 * l + 1] = unpack_high(r[2 * l], r[2 * l + 1]);
   }
   const __m512i lo2 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi2 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
   const __m512i lo4 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), hi4 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);

@@ -269,10 +269,22 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   const auto max_team = static_cast<std::size_t>(omp_get_max_threads());
   tallies.resize(2 * max_team);
   const std::size_t blocks = work_blocks(n);
+  SpinBarrier step_barrier;  // shared by the team: below
   on_grain_team(n, [&](std::size_t, std::size_t) {
     const int team = omp_get_num_threads();
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
+    // The two meetings of every step: the spinning barrier (threads.hpp) while every thread has a
+    // core of its own, the OpenMP one when there are more threads than cores, where a spinning
+    // thread would hold a core that the thread it waits for needs (10x slower, bench/README.md).
+    const bool spinning = team <= omp_get_num_procs();
+    const auto meet = [&] {
+      if (spinning) {
+        step_barrier.wait(static_cast<unsigned>(team));
+      } else {
+#pragma omp barrier
+      }
+    };
     // The shares: whole work blocks, kept between calls. Every `rebalance_every` steps each
     // thread moves the edge between two neighbouring shares by one block towards the thread
     // whose pair stages took longer, if the difference is more than a block's worth: this VM's
@@ -347,10 +359,10 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       const clock::time_point pairs_from = balancing ? clock::now() : clock::time_point{};
       mine[t].pairs = pair_stage(begin, end, closing, closed);
       if (balancing) mine[t].pair_seconds = std::chrono::duration<double>(clock::now() - pairs_from).count();
-#pragma omp barrier
+      meet();
       close_stage(begin, end, closing, closed);
       mine[t].pass = closed;
-#pragma omp barrier
+      meet();
       if (balancing) {
         for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) spent[k] += mine[k].pair_seconds;
         if ((s + 1) % rebalance_every == 0) rebalance();

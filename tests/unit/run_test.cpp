@@ -258,6 +258,29 @@ TEST(Run, ResultsDoNotDependOnTheThreadsShares) {
   EXPECT_THROW(bad.share_blocks({0, 5}), std::invalid_argument);
 }
 
+// A team of three. On a machine of fewer cores (the project's has two) its steps meet at the
+// OpenMP barrier, since a spinning thread would hold a core the others need; on a larger one, at
+// the spinning barrier (threads.hpp) with three members. Either way the run ends in the same
+// state as on one thread, to the bit; a barrier that let a thread through early would show here
+// as a different state (a grain's record read before its drift).
+TEST(Run, ResultsDoNotDependOnTheThreadCountAboveTheCores) {
+  DenseGas gas = dense_gas(9);
+  test::GasSpec spec;
+  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 9;
+  gas.setup.box.length = 30.0;
+  gas.start = test::random_gas(gas.setup.box, spec);
+  ASSERT_EQ(work_blocks(gas.start.size()), 6u);  // two blocks a thread
+  const SplitAmongThreads split;
+  omp_set_num_threads(1);
+  Simulation one(gas.setup, gas.start);
+  one.run(200);
+  omp_set_num_threads(3);
+  Simulation three(gas.setup, gas.start);
+  three.run(200);
+  expect_same_grains(one.grains(), three.grains(), "one thread against three");
+  EXPECT_EQ(one.grains().fx, three.grains().fx);
+}
+
 // Simulation::run fuses each step's closing pass with the next step's drift, and on several
 // threads keeps all its steps in one parallel region; it must end where the same number of
 // step() calls ends, bit for bit (the same operations in the same order), on one thread and on
