@@ -20,4 +20,5 @@ set_target_properties(kernel_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BI
 # The cost of one OpenMP region and one barrier (bench/README.md, "Not there yet").
 add_executable(region_cost region_cost.cpp)
 target_link_libraries(region_cost PRIVATE OpenMP::OpenMP_CXX)
+target_include_directories(region_cost PRIVATE ${PROJECT_SOURCE_DIR}/core)  # threads.hpp, header only
 set_target_properties(region_cost PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

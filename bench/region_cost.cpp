@@ -7,6 +7,7 @@
 // passed back and forth between threads 0 and 1 (ping-pong on one atomic): what every line
 // written by one core and read by the other costs. On this project's VM it was 230-245 ns at
 // some moments and 65 ns at others, as the host moved the vCPUs (bench/README.md).
+// It also times the spinning barrier that the grains' steps meet at (core/threads.hpp).
 // Usage: build/bench/region_cost [threads] [repetitions]
 #include <omp.h>
 
@@ -16,6 +17,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
+
+#include "threads.hpp"
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
@@ -41,8 +44,15 @@ int main(int argc, char** argv) {
 #pragma omp barrier
   }
   const auto t2 = clock::now();
-  std::printf("threads: %d  region (fork and join): %.2f us  barrier inside one region: %.2f us\n", threads,
-              us_per_rep(t0, t1), us_per_rep(t1, t2));
+  saltation::SpinBarrier spinning;  // the steps' barrier (core/threads.hpp)
+#pragma omp parallel num_threads(threads)
+  for (int r = 0; r < reps; ++r) {
+    lines[static_cast<std::size_t>(omp_get_thread_num()) * 8] += 1.0;
+    spinning.wait(static_cast<unsigned>(omp_get_num_threads()));
+  }
+  const auto t2s = clock::now();
+  std::printf("threads: %d  region (fork and join): %.2f us  barrier inside one region: %.2f us  spinning barrier: %.2f us\n",
+              threads, us_per_rep(t0, t1), us_per_rep(t1, t2), us_per_rep(t2, t2s));
   if (threads >= 2) {
     alignas(64) std::atomic<long> turn{0};
     const long passes = 200000;
@@ -57,6 +67,6 @@ int main(int argc, char** argv) {
     }
     const auto t3 = clock::now();
     std::printf("cache line from one thread to the other: %.0f ns\n",
-                std::chrono::duration<double, std::nano>(t3 - t2).count() / (2.0 * passes));
+                std::chrono::duration<double, std::nano>(t3 - t2s).count() / (2.0 * passes));
   }
 }

@@ -277,7 +277,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
     // The two meetings of every step: the spinning barrier (threads.hpp) while every thread has a
     // core of its own, the OpenMP one when there are more threads than cores, where a spinning
     // thread would hold a core that the thread it waits for needs (10x slower, bench/README.md).
-    const bool spinning = team <= omp_get_num_procs();
+    const bool spinning = team > 1 && team <= processors();
     const auto meet = [&] {
       if (spinning) {
         step_barrier.wait(static_cast<unsigned>(team));

@@ -80,6 +80,14 @@ auto for_blocks(std::size_t n, std::size_t align, Body body, Combine combine = n
   }
 }
 
+// The processors this process may run on, asked once: omp_get_num_procs() reads the affinity
+// mask with a system call, ~1 us on this VM, and a saltation step (which asks for every step)
+// takes ~10 us.
+inline int processors() {
+  static const int count = omp_get_num_procs();
+  return count;
+}
+
 // A barrier for the threads of one parallel region: one object, declared outside the region and
 // shared by its team, each thread calling wait(team). libgomp's `#pragma omp barrier` costs
 // 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/README.md); the
