@@ -205,6 +205,17 @@ DenseGas dense_gas(std::uint64_t seed) {
   return d;
 }
 
+// The same gas, 1,400 grains in a box three times as long: six work blocks, enough to share
+// unevenly or among three threads.
+DenseGas six_block_gas(std::uint64_t seed) {
+  DenseGas d = dense_gas(seed);
+  test::GasSpec spec;
+  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
+  d.setup.box.length = 30.0;
+  d.start = test::random_gas(d.setup.box, spec);
+  return d;
+}
+
 // For a test about the split among threads: loops are split even below parallel_threshold()
 // (400 grains are few), and the thread count is restored at the end.
 // The core shares work among OpenMP threads so that every sum is taken in the same order
@@ -234,11 +245,7 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
 // the same state to the bit. The shares are what was set (the run moves them only on timings
 // that differ by more than a block's worth, and the tallies are folded in any case).
 TEST(Run, ResultsDoNotDependOnTheThreadsShares) {
-  DenseGas gas = dense_gas(8);
-  test::GasSpec spec;
-  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 8;
-  gas.setup.box.length = 30.0;
-  gas.start = test::random_gas(gas.setup.box, spec);
+  const DenseGas gas = six_block_gas(8);
   ASSERT_EQ(work_blocks(gas.start.size()), 6u);
   const SplitAmongThreads split;
   omp_set_num_threads(1);
@@ -264,11 +271,7 @@ TEST(Run, ResultsDoNotDependOnTheThreadsShares) {
 // state as on one thread, to the bit; a barrier that let a thread through early would show here
 // as a different state (a grain's record read before its drift).
 TEST(Run, ResultsDoNotDependOnTheThreadCountAboveTheCores) {
-  DenseGas gas = dense_gas(9);
-  test::GasSpec spec;
-  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = 9;
-  gas.setup.box.length = 30.0;
-  gas.start = test::random_gas(gas.setup.box, spec);
+  const DenseGas gas = six_block_gas(9);
   ASSERT_EQ(work_blocks(gas.start.size()), 6u);  // two blocks a thread
   const SplitAmongThreads split;
   omp_set_num_threads(1);
