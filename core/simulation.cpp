@@ -274,9 +274,10 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
     const int team = omp_get_num_threads();
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
-    // The two meetings of every step: the spinning barrier (threads.hpp) while every thread has a
-    // core of its own, the OpenMP one when there are more threads than cores, where a spinning
-    // thread would hold a core that the thread it waits for needs (10x slower, bench/README.md).
+    // Where the threads meet (twice a step, after a call's first drift, after a pair search):
+    // at the spinning barrier (threads.hpp) while every thread has a core of its own, at the
+    // OpenMP one when there are more threads than cores, where a spinning thread would hold a
+    // core that the thread it waits for needs (10x slower, bench/README.md).
     const bool spinning = team > 1 && team <= processors();
     const auto meet = [&] {
       if (spinning) {
@@ -338,7 +339,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
         list_.prepare_parts(static_cast<std::size_t>(team));
       }
       list_.search_pairs(grains_, setup_.box, begin, end, t);
-#pragma omp barrier
+      meet();
 #pragma omp single
       {
         list_.finish_pairs(grains_, setup_.box, static_cast<std::size_t>(team));
@@ -348,7 +349,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       }
     };
     set(0)[t].pass.drift = drift_stage(begin, end);
-#pragma omp barrier
+    meet();  // once per call: every step of a run driven by step() (force fields)
     past_drift(set(0), [] {});
     for (std::uint64_t s = 0; s < steps; ++s) {
       const bool last = s + 1 == steps;
