@@ -6,6 +6,7 @@ set(SALTATION_CORE_SOURCES
   bed.cpp
   random.cpp
   contact/time_step.cpp
+  contact/discrete_restitution.cpp
   io/atomic_file.cpp
   io/grain_file.cpp
   io/hdf5.cpp

@@ -32,6 +32,8 @@ std::string BedRecipe::key() const {
   // Added with the option; absent when off, so the beds stored before it keep their names.
   if (c.wall_tangential_damping) k << " wall_tangential_damping=1";
   if (c.tangential_dashpot) k << " tangential_dashpot=1";
+  if (setup.grain_mass != GrainMass::sphere) k << " grain_mass=" << name(setup.grain_mass);
+  if (c.calibrated_restitution) k << " calibrated_restitution=1";
   return k.str();
 }
 
@@ -73,7 +75,7 @@ Grains settle_bed(const BedRecipe& r, SettleReport& report, const std::function<
   Simulation sim(r.setup, pour_bed(r));
   const auto window_steps = static_cast<std::uint64_t>(std::ceil(r.window / sim.dt()));
   const std::uint64_t samples = 20;
-  const double mean_mass = sphere_mass(1.0);
+  const double mean_mass = grain_mass(r.setup.grain_mass, 1.0);
   const double n = static_cast<double>(sim.grains().size());
   double previous = INFINITY;
   for (;;) {

@@ -28,6 +28,8 @@ void SimulationSetup::validate() const {
     require(e > 0.0 && e <= 1.0, key, e, "0 < e <= 1 (e = 0 would need an infinite dashpot)");
   require(neighbour_skin > 0 && neighbour_skin <= 1.0, "neighbour_skin_D", neighbour_skin, "0 < skin <= 1");
   require(gravity >= 0, "gravity", gravity, ">= 0");
+  if (grain_mass == GrainMass::disk && box.dimension != 2)
+    throw std::invalid_argument("grain_mass = \"disk\" is a 2D rule (a disk of thickness D_mean); a 3D grain is a sphere");
   // The stiffest class sets the bound (smallest e has the strongest dashpot).
   const double e_min = std::min({contact.restitution_bed, contact.restitution_midair, contact.restitution_wall});
   // A dashpot along the sliding direction (grain pairs or the wall) adds the sliding modes' bound.
@@ -48,9 +50,12 @@ void SimulationSetup::validate() const {
 Simulation::Simulation(SimulationSetup setup, Grains grains)
     : setup_(setup), grains_(std::move(grains)), list_(setup.neighbour_skin) {
   setup_.validate();
-  bed_law_ = setup_.contact.bed();
-  midair_law_ = setup_.contact.midair();
-  wall_law_ = setup_.contact.wall();
+  // Every grain weighed by the scene's rule: a checkpoint or a bed settled under another rule
+  // comes back with the masses this run uses.
+  weigh(grains_, setup_.grain_mass);
+  bed_law_ = setup_.bed_law();
+  midair_law_ = setup_.midair_law();
+  wall_law_ = setup_.wall_law();
   dt_ = setup_.time_step();
   list_.build(grains_, setup_.box);
   // The first step's half kick needs forces; the dashpot sees the initial velocities here.
@@ -439,6 +444,7 @@ void Simulation::restore(const State& s) {
     throw std::invalid_argument("checkpoint has " + std::to_string(s.field_states.size()) +
                                 " force fields, the scene has " + std::to_string(fields_.size()));
   grains_ = s.grains;
+  weigh(grains_, setup_.grain_mass);  // the same rule as at construction: the same bits
   list_.x_ref = s.x_ref, list_.y_ref = s.y_ref, list_.z_ref = s.z_ref;
   list_.rebuild_from_reference(grains_, setup_.box);
   prepare_pair_forces(grains_, list_, pair_forces_);

@@ -12,6 +12,7 @@
 #include "contact/pair_forces.hpp"
 #include "contact/restitution_classes.hpp"
 #include "force_field.hpp"
+#include "grain_mass.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
 
@@ -23,6 +24,12 @@ struct SimulationSetup {
   double steps_per_contact = 50.0;  // n_c = t_c / dt
   double gravity = 1.0;             // reduced: 1, or 1 - rho_a/rho_s with buoyancy; 0 switches it off
   double neighbour_skin = 0.1;      // D_mean
+  GrainMass grain_mass = GrainMass::sphere;  // how a grain of diameter D_i weighs (grain_mass.hpp)
+
+  // The contact laws of the classes for this time step (restitution calibrated to dt when asked).
+  SpringDashpot bed_law() const { return contact.bed(steps_per_contact); }
+  SpringDashpot midair_law() const { return contact.midair(steps_per_contact); }
+  SpringDashpot wall_law() const { return contact.wall(steps_per_contact); }
 
   // Throws std::invalid_argument naming the parameter, its value and the valid range.
   void validate() const;

@@ -55,18 +55,20 @@ struct Variant {
   std::size_t grains = 0;         // > 0: instead of the preset's (applied to the preset)
   std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
   bool drag_x_only = false, lift = false, no_trigger = false;
-  // Each grain's mass times this: 1 for a sphere (MODEL.md §1 Choice), 1.5 for a disk of
-  // thickness D (pi D^2/4 x D against pi D^3/6), as a 2D code may weigh its "disks". The contact
-  // law scales with the reduced mass, so a bed at rest is unchanged; the drag accelerates a grain
-  // 1/factor as much, and a moving grain carries factor times the flux.
-  double mass_factor = 1.0;
+  // MODEL.md's revised Choices (§1-§3), each with its alternative: a grain weighs as a disk of
+  // thickness D (--sphere-mass: a sphere), the wind between nodes is linear in ln(y - h0 + y0)
+  // (--linear-interpolation: in y), the damping is calibrated to the time step so that every
+  // contact leaves with its e (--continuous-damping: the continuous eta, e to O(1/n_c)).
+  GrainMass grain_mass = GrainMass::disk;
+  bool log_interpolation = true, calibrated_restitution = true;
   // The grain dashpot acts on the full relative velocity, as eq. 2.17 writes it, not on its normal
   // part only (MODEL.md §2 Choice): with the normal part only, this model's jump lies at
   // theta ~ 0.011, a quarter of the thesis' 0.048; with the full velocity at ~0.033 (README, "dashpot").
   bool tangential_dashpot = true;
   bool changed() const {
     return !wall_tangential_damping || thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
-           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot || mass_factor != 1.0;
+           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot ||
+           grain_mass != GrainMass::disk || !log_interpolation || !calibrated_restitution;
   }
 };
 
@@ -74,6 +76,8 @@ SimulationSetup setup_2d(const JumpPreset& p, const Material& m, const Variant& 
   SimulationSetup s;
   s.contact.wall_tangential_damping = v.wall_tangential_damping;
   s.contact.tangential_dashpot = v.tangential_dashpot;
+  s.contact.calibrated_restitution = v.calibrated_restitution;
+  s.grain_mass = v.grain_mass;
   s.box = Box{2, 75.0, 250.0, 1.3};
   s.contact.contact_time = p.tau_c;
   s.contact.restitution_bed = s.contact.restitution_midair = 0.7;  // e not stated: the 2D baseline (MODEL.md §6)
@@ -98,12 +102,11 @@ Grains bed_2d(const JumpPreset& p, const Material& m, const Variant& v, std::siz
   Grains g = settled_bed(r, store, report);
   std::cerr << "bed: " << g.size() << " grains " << (report.from_store ? "reused" : "settled") << "\n";
   for (auto* velocity : {&g.vx, &g.vy, &g.vz}) std::fill(velocity->begin(), velocity->end(), 0.0);  // "initially at rest"
-  for (std::size_t i = 0; i < g.size(); ++i) g.mass[i] *= v.mass_factor, g.inv_mass[i] /= v.mass_factor;
   return g;
 }
 
 // The canonical text of everything that sets one run (the key of its stored result).
-std::string run_key(const SaltationRunSetup& s, std::size_t grains, double mass_factor) {
+std::string run_key(const SaltationRunSetup& s, std::size_t grains) {
   const ContactClasses& c = s.setup.contact;
   const WindSetup& w = s.wind;
   std::ostringstream k;
@@ -118,7 +121,8 @@ std::string run_key(const SaltationRunSetup& s, std::size_t grains, double mass_
     << " box=" << s.setup.box.length << "x" << s.setup.box.height;
   // Absent at their defaults, so that the keys of runs stored before these options stay valid.
   if (c.tangential_dashpot) k << " tangential_dashpot=1";
-  if (mass_factor != 1.0) k << " mass_factor=" << mass_factor;
+  k << " grain_mass=" << name(s.setup.grain_mass) << " log_interpolation=" << w.log_interpolation
+    << " calibrated_restitution=" << c.calibrated_restitution;
   return k.str();
 }
 
@@ -402,9 +406,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", variant.sweep_seed, "seed of the flux runs (trigger heights), instead of 1");
   app.add_option("--restitution", variant.restitution, "e of every grain pair, instead of 0.7")->check(CLI::Range(0.01, 1.0));
   app.add_flag("--drag-x-only", variant.drag_x_only, "drag on the horizontal relative velocity only (thesis text)");
-  app.add_option("--mass-factor", variant.mass_factor,
-                 "grain mass over the sphere's (MODEL.md §1): 1.5 weighs a grain as a disk of thickness D")
-      ->check(CLI::Range(0.1, 10.0));
+  bool sphere_mass = false, linear_interpolation = false, continuous_damping = false;
+  app.add_flag("--sphere-mass", sphere_mass, "weigh each grain as a sphere, not a disk of thickness D (MODEL.md §1)");
+  app.add_flag("--linear-interpolation", linear_interpolation,
+               "the wind between grid nodes linear in y, not in ln(y - h0 + y0) (MODEL.md §3)");
+  app.add_flag("--continuous-damping", continuous_damping,
+               "the continuous dashpot eta, not calibrated to the time step (e then met to O(1/n_c), MODEL.md §2)");
   bool normal_dashpot = false;
   app.add_flag("--normal-dashpot", normal_dashpot,
                "grain dashpot on the normal relative velocity only (MODEL.md §2), not the full velocity of eq. 2.17");
@@ -416,6 +423,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   variant.wall_tangential_damping = !mirror_wall;
   variant.tangential_dashpot = !normal_dashpot;
+  if (sphere_mass) variant.grain_mass = GrainMass::sphere;
+  variant.log_interpolation = !linear_interpolation, variant.calibrated_restitution = !continuous_damping;
   try {
     JumpPreset p = jump_preset(preset_name);
     if (duration_override > 0) p.duration_s = duration_override, p.transient_s = std::min(p.transient_s, 0.4 * duration_override);
@@ -440,8 +449,9 @@ int main(int argc, char** argv) {
                 << m.shear_velocity_from_shields(p.sweep.back()) << " m/s)\n"
                 << "model: grain dashpot on the " << (variant.tangential_dashpot ? "full" : "normal") << " relative velocity, h0 by the "
                 << (variant.thesis_bed_height ? "thesis' wind rule" : "packing rule") << ", wall "
-                << (variant.wall_tangential_damping ? "damped" : "mirror only") << ", grain mass " << variant.mass_factor
-                << " x the sphere's\n";
+                << (variant.wall_tangential_damping ? "damped" : "mirror only") << ", grains weighed as a "
+                << name(variant.grain_mass) << ", wind " << (variant.log_interpolation ? "log" : "linear")
+                << "-interpolated, damping " << (variant.calibrated_restitution ? "calibrated to dt" : "continuous") << "\n";
       const Grains bed = bed_2d(p, m, variant, p.grains, bed_store);
       const Grains bed_double = p.grain_check.empty() ? Grains{} : bed_2d(p, m, variant, 2 * p.grains, bed_store);
       std::vector<Task> tasks;
@@ -454,6 +464,7 @@ int main(int argc, char** argv) {
         s.setup = setup_2d(p, m, variant);
         s.wind.shields = t.theta;
         s.wind.drag_x_only = variant.drag_x_only, s.wind.lift = variant.lift;
+        s.wind.log_interpolation = variant.log_interpolation;
         const bool thesis_rule = t.kind == "h0_other" ? !variant.thesis_bed_height : variant.thesis_bed_height;
         if (thesis_rule) s.wind.bed_height_rule = BedHeightRule::wind_threshold;
         if (variant.no_trigger) s.trigger.reset();
@@ -473,7 +484,7 @@ int main(int argc, char** argv) {
         name << t.kind << "_theta" << theta_tag(t.theta) << "_seed" << t.seed << (t.double_grains ? "_x2" : "") << ".tsv";
         return out / "runs" / name.str();
       };
-      auto key_of = [&](const Task& t) { return run_key(setup_of(t), (t.double_grains ? bed_double : bed).size(), variant.mass_factor); };
+      auto key_of = [&](const Task& t) { return run_key(setup_of(t), (t.double_grains ? bed_double : bed).size()); };
       // Runs tasks[from, end), reusing what is kept.
       auto run_tasks = [&](std::size_t from, const std::string& stage) {
         std::vector<std::size_t> pending;

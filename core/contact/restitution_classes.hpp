@@ -27,15 +27,23 @@ struct ContactClasses {
   // not on its normal part only (MODEL.md §2 Choice, L1651): a contact then also damps the
   // sliding of the two grains past each other, a viscous stand-in for friction (spring_dashpot.hpp).
   bool tangential_dashpot = false;
+  // true: each class's damping is calibrated to the time step, so that the integrated contact
+  // leaves with its e at any n_c (spring_dashpot.hpp, discrete_restitution.hpp; MODEL.md §2).
+  // false: the continuous eta = -omega ln(e)/pi, which the integrator meets to O(1/n_c).
+  bool calibrated_restitution = true;
 
   // Uniform when every pair has the same law: then the bed height is not needed in the pair loop.
   bool uniform() const { return midair_collisions && restitution_midair == restitution_bed; }
-  SpringDashpot bed() const { return SpringDashpot::from_contact_time(contact_time, restitution_bed); }
-  SpringDashpot midair() const {
-    return midair_collisions ? SpringDashpot::from_contact_time(contact_time, restitution_midair)
-                             : SpringDashpot::pass_through();
+  // The law of a class for n_c = t_c / dt steps per contact.
+  SpringDashpot law(double restitution, double steps_per_contact) const {
+    return calibrated_restitution ? SpringDashpot::for_time_step(contact_time, restitution, steps_per_contact)
+                                  : SpringDashpot::from_contact_time(contact_time, restitution);
   }
-  SpringDashpot wall() const { return SpringDashpot::from_contact_time(contact_time, restitution_wall); }
+  SpringDashpot bed(double steps_per_contact) const { return law(restitution_bed, steps_per_contact); }
+  SpringDashpot midair(double steps_per_contact) const {
+    return midair_collisions ? law(restitution_midair, steps_per_contact) : SpringDashpot::pass_through();
+  }
+  SpringDashpot wall(double steps_per_contact) const { return law(restitution_wall, steps_per_contact); }
 };
 
 // A class rule gives the normal force of a pair from its heights, reduced mass, overlap and normal

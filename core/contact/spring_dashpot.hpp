@@ -30,12 +30,18 @@
 //   step's accuracy. The pull is small: at most 2 eta m_ij |v_n| at separation, where xi = 0.
 // - The stiffness is given as the dimensionless contact time tau_c = t_c / sqrt(D_mean/g); the
 //   thesis' beds were soft (L4119-4127), so tau_c is the main speed/accuracy knob.
+// - The integrated contact leaves with e exactly only after calibration: velocity Verlet meets
+//   exp(-pi eta/omega) to first order in 1/n_c, so the scenes' laws take eta from
+//   for_time_step (discrete_restitution.hpp), the mean over a step's phases equal to e at any n_c.
+//   `[contact] calibrated_restitution = false` keeps the continuous eta.
 //
 // ## Units
 // Reduced (units.hpp): omega and eta in 1/sqrt(D_mean/g), forces in rho_s D_mean^3 g.
 #pragma once
 
 #include <cmath>
+
+#include "discrete_restitution.hpp"
 
 namespace saltation {
 
@@ -50,6 +56,14 @@ struct SpringDashpot {
   static SpringDashpot from_contact_time(double contact_time, double restitution) {
     const double omega = M_PI / contact_time;
     const double eta = -omega * std::log(restitution) / M_PI;
+    return {omega * omega + eta * eta, 2.0 * eta};
+  }
+  // The same for velocity Verlet at dt = contact_time / steps_per_contact: eta calibrated so that
+  // the discrete contact leaves with e on average over where in a step it begins
+  // (discrete_restitution.hpp; MODEL.md §2). The continuous law meets e only to O(1/n_c).
+  static SpringDashpot for_time_step(double contact_time, double restitution, double steps_per_contact) {
+    const double omega = M_PI / contact_time;
+    const double eta = calibrated_eta(contact_time, restitution, steps_per_contact);
     return {omega * omega + eta * eta, 2.0 * eta};
   }
   static SpringDashpot pass_through() { return {0.0, 0.0}; }

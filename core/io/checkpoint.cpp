@@ -18,6 +18,8 @@ void write_grains(hid_t group, const Grains& g, bool memory_order, const Box* wr
     return out;
   };
   h5::write(group, "diameter", gather(g.radius, 2.0));
+  // The masses as the run weighed them (grain_mass.hpp): a reader need not know the rule.
+  h5::write(group, "mass", gather(g.mass));
   std::vector<double> x = gather(g.x), z = gather(g.z);
   if (wrap_into) {
     for (double& v : x) v = wrap_into_period(v, wrap_into->length);
@@ -46,6 +48,12 @@ Grains read_grains(hid_t group) {
   g.reserve(n);
   for (std::size_t i = 0; i < n; ++i) g.add(d[i], x[i], y[i], z[i], vx[i], vy[i], vz[i]);
   g.id = id;
+  // Files written before masses were stored hold spheres (Grains::add's weight).
+  if (h5::exists(group, "mass")) {
+    g.mass = h5::read_doubles(group, "mass");
+    if (g.mass.size() != n) throw std::runtime_error("grain datasets of different lengths");
+    for (std::size_t i = 0; i < n; ++i) g.inv_mass[i] = 1.0 / g.mass[i];
+  }
   if (h5::exists(group, "fx")) g.fx = h5::read_doubles(group, "fx"), g.fy = h5::read_doubles(group, "fy"),
                                g.fz = h5::read_doubles(group, "fz");
   return g;

@@ -92,6 +92,13 @@ const std::vector<Key>& schema() {
        [](Scene& s, N n, W w) { s.material.air_viscosity = positive(n, w); }},
       {"material", "gravity", "number", "9.81", "g, m/s^2 (sets the time unit sqrt(D_mean/g))",
        [](Scene& s, N n, W w) { s.material.gravity = positive(n, w); }},
+      {"material", "grain_mass", "string", "\"disk\" (2D), \"sphere\" (3D)",
+       "how a grain of diameter D_i weighs: \"sphere\" (pi D_i^3/6) or, in 2D, \"disk\" of thickness D_mean (pi D_i^2/4 D_mean)",
+       [](Scene& s, N n, W w) {
+         const std::string v = text(n, w);
+         if (v != "sphere" && v != "disk") fail(w, "value \"" + v + "\" is not one of \"sphere\", \"disk\"");
+         s.setup.grain_mass = grain_mass_named(v);
+       }},
       {"material", "gravity_on", "bool", "true", "false: no gravity (tests of conservation)",
        [](Scene& s, N n, W w) { s.gravity_on = boolean(n, w); }},
       {"material", "buoyancy", "bool", "true", "gravity reduced by (1 - rho_a/rho_s)",
@@ -116,6 +123,9 @@ const std::vector<Key>& schema() {
       {"contact", "tangential_dashpot", "bool", "false",
        "true: the grain-grain dashpot acts on the full relative velocity (eq. 2.17 literally), not its normal part",
        [](Scene& s, N n, W w) { s.setup.contact.tangential_dashpot = boolean(n, w); }},
+      {"contact", "calibrated_restitution", "bool", "true",
+       "true: each class's damping calibrated so that the integrated contact leaves with its e at any n_c; false: continuous eta",
+       [](Scene& s, N n, W w) { s.setup.contact.calibrated_restitution = boolean(n, w); }},
       {"contact", "neighbour_skin_D", "number", "0.1", "Verlet-list skin in D_mean (speed only, never results)",
        [](Scene& s, N n, W w) { s.setup.neighbour_skin = number_in(n, w, 1e-3, 1.0, "0.001 to 1"); }},
       {"bed", "source", "string", "\"generate\"", "\"generate\" (pour and settle), \"file\" (grain file), \"grains\" ([[grain]] list)",
@@ -158,6 +168,15 @@ const std::vector<Key>& schema() {
        }},
       {"wind", "lift", "bool", "false", "shear lift, C_l = 0.425 C_d (eq. 2.39)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.lift = boolean(n, w); }},
+      {"wind", "interpolation", "string", "\"log\"",
+       "the wind between grid nodes: \"log\" (linear in ln(y - h0 + y0), exact for the log law) or \"linear\" in y",
+       [](Scene& s, N n, W w) {
+         s.wind_on = true;
+         const std::string v = text(n, w);
+         if (v == "log") s.wind.log_interpolation = true;
+         else if (v == "linear") s.wind.log_interpolation = false;
+         else fail(w, "value \"" + v + "\" is not one of \"log\", \"linear\"");
+       }},
       {"wind", "drag_x_only", "bool", "false", "drag along x only (the text's reading) instead of the full vector",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.drag_x_only = boolean(n, w); }},
       {"output", "directory", "string", "(required)", "where the run writes; created if missing",
@@ -230,7 +249,7 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   // only be in [scene], so read it first.
   if (const auto* dim = doc["scene"]["dimension"].node()) {
     s.setup.box.dimension = static_cast<int>(integer(*dim, source + ": [scene] dimension", 2, 3));
-    if (s.setup.box.dimension == 2) s.setup.box.width = 1.3;
+    if (s.setup.box.dimension == 2) s.setup.box.width = 1.3, s.setup.grain_mass = GrainMass::disk;
   }
   // [bed] layers needs the box: apply [domain] before [bed].
   const std::vector<std::string> order = {"scene", "domain", "material", "contact", "bed", "wind", "output"};

@@ -155,7 +155,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   SnapshotWriter snapshots(dir, scene.material.length_scale(), scene.material.time_scale(),
                            options.resume ? resumed.snapshots_written : 0);
 
-  const double mean_mass = sphere_mass(1.0);
+  const double mean_mass = grain_mass(scene.setup.grain_mass, 1.0);
   const double n = static_cast<double>(sim.grains().size());
   auto write_row = [&] {
     series.stream() << sim.time() * scene.material.time_scale() << '\t' << sim.steps() << '\t'

@@ -42,7 +42,9 @@ struct WindSetup {
   bool lift = false;                // shear lift (eq. 2.39)
   double lift_ratio = 0.425;        // C_l / C_d (L2866)
   bool drag_x_only = false;         // drop the vertical and spanwise drag (drag.hpp)
-  bool log_interpolation = false;   // u between nodes linear in ln(y - h0 + y0) instead of y
+  // u between nodes linear in ln(y - h0 + y0) (MODEL.md §3 Choice, revised: exact for the log law)
+  // instead of linear in y (60% below the law 0.25 D above h0, 9-13% over a resting bed).
+  bool log_interpolation = true;
   double roughness_D = 1.0 / 30.0;  // y0 / D_mean (L4501)
 
   // Throws std::invalid_argument naming the key, its value and the valid range.

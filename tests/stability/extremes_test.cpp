@@ -68,7 +68,7 @@ TEST(Stiffness, SettlingPileStaysBoundedAcrossTwoDecadesOfTauC) {
     Simulation sim(r.setup, pour_bed(r));
     const double top = *std::max_element(sim.grains().y.begin(), sim.grains().y.end());
     const double v_max = std::sqrt(2.0 * r.setup.gravity * top) + 0.5;
-    const SpringDashpot law = r.setup.contact.bed();
+    const SpringDashpot law = r.setup.bed_law();
     const double layers = static_cast<double>(r.grains) / r.setup.box.length;
     const double bound = std::sqrt(2.0) * peak_overlap(law, 2.0 * v_max) + 2.0 * layers * r.setup.gravity / law.stiffness;
     sim.run(static_cast<std::uint64_t>(5.0 / sim.dt()));
@@ -190,7 +190,7 @@ TEST(Impact, GrainAt50MetresPerSecondOnABed) {
   const std::uint32_t impactor = static_cast<std::uint32_t>(g.size() - 1);
   Simulation sim(s, std::move(g));
   const double e0 = test::mechanical_energy(sim.grains(), s);
-  const SpringDashpot law = s.contact.bed();
+  const SpringDashpot law = s.bed_law();
   const double free_peak = peak_overlap(law, v);
   ASSERT_LT(free_peak, 0.07);
   sim.run(2500);  // 50 t_c = 0.01 time units: the impactor would fly 11 D in that time

@@ -64,7 +64,7 @@ inline Grains random_gas(const Box& box, const GasSpec& spec) {
 // pairs, independent of the neighbour list. Valid for a uniform contact law (one stiffness).
 inline double mechanical_energy(const Grains& g, const SimulationSetup& setup) {
   const Box& box = setup.box;
-  const double k = setup.contact.bed().stiffness, k_wall = setup.contact.wall().stiffness;
+  const double k = setup.bed_law().stiffness, k_wall = setup.wall_law().stiffness;
   double e = g.kinetic_energy();
   for (std::size_t i = 0; i < g.size(); ++i) {
     e += g.mass[i] * setup.gravity * g.y[i];

@@ -13,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "contact/discrete_restitution.hpp"
 #include "contact/spring_dashpot.hpp"
+#include "contact/time_step.hpp"
 #include "support/collisions.hpp"
 #include "support/tolerances.hpp"
 
@@ -92,7 +94,11 @@ TEST_P(ContactLaw, ContactTimeIsTauC) {
   for (double n_c : {50.0, 100.0}) {
     const SimulationSetup setup = test::free_space(tau_c, e, n_c);
     const double dt = setup.time_step();
-    const double tol = test::tolerance::contact_time_in_steps(e) * dt;
+    // The modified equation's shift of t_c is that of the law's own damping: calibrated to the
+    // step (discrete_restitution.hpp), eta is below -omega ln(e)/pi by O(1/n_c), so the bound
+    // takes the e that the law's eta stands for in continuous time.
+    const double e_of_law = std::exp(-0.5 * setup.bed_law().damping * tau_c);
+    const double tol = test::tolerance::contact_time_in_steps(e_of_law) * dt;
     for (const Config& config : configs())
       for (int k = 0; k < phases; ++k) {
         const Collision c = config.collide(setup, k / double(phases));
@@ -145,6 +151,50 @@ TEST(SpringDashpot, CoefficientsEncodeContactTimeAndRestitution) {
   EXPECT_EQ(off.force(1.0, 0.1, -1.0), 0.0);
 }
 
+// The calibrated law (discrete_restitution.hpp; MODEL.md §2): averaged over where in a step the
+// contact begins, the integrated contact leaves with the configured e at any n_c, from the
+// smallest the stability bound accepts to 200, for e from 0.01 to 0.95, grain pairs of equal and
+// unequal size and the wall. The calibration solves the scalar map of the overlap; the grains
+// in 3D do the same arithmetic up to the rounding of their geometry (the distance's square root,
+// the projection on n: ~1e-15 a step over <= 10^3 steps) plus the bisection's 1e-12 in eta: 1e-8.
+// The mean over the phases is not continuous in eta: when a phase's contact gains a step, its
+// restitution jumps by up to 2 e eta dt = 2 e |ln e| / n_c (tolerances.hpp), 1/64 of that in the
+// mean, and the bisection may end on such a jump, on either side of e: that share is added.
+// The continuous law misses by O(1/n_c) (0.0041 for e = 0.01 at n_c = 50), far outside.
+TEST(CalibratedRestitution, MeanOverPhasesIsTheTargetAtAnyTimeStep) {
+  for (double e : {0.01, 0.05, 0.2, 0.7, 0.95}) {
+    const double smallest = min_steps_per_contact(e);
+    for (double n_c : {std::ceil(smallest), 20.0, 50.0, 200.0}) {
+      if (n_c < smallest) continue;
+      const SimulationSetup setup = test::free_space(tau_c, e, n_c);
+      for (const Config& config : configs()) {
+        double mean = 0.0;
+        for (int k = 0; k < restitution_phases; ++k)
+          mean += config.collide(setup, (k + 0.5) / restitution_phases).restitution / restitution_phases;
+        const double jump = 2.0 * e * -std::log(e) / n_c / restitution_phases;
+        EXPECT_NEAR(mean, e, 1e-8 + jump) << config.name << ", n_c = " << n_c;
+      }
+    }
+  }
+  SimulationSetup continuous = test::free_space(tau_c, 0.01, 50.0);
+  continuous.contact.calibrated_restitution = false;
+  double mean = 0.0;
+  for (int k = 0; k < restitution_phases; ++k)
+    mean += test::head_on(continuous, 1.0, 1.0, approach_speed, (k + 0.5) / restitution_phases).restitution / restitution_phases;
+  EXPECT_GT(std::abs(mean - 0.01), 1e-3) << "the continuous law should miss e = 0.01 at n_c = 50 by O(1/n_c)";
+}
+
+// The calibration refuses a step on which no damping gives e (near the integrator's stability
+// limit the discrete contact gains energy as the damping grows), naming the parameter.
+TEST(CalibratedRestitution, TooCoarseAStepIsAClearError) {
+  try {
+    calibrated_eta(tau_c, 0.01, 8.0);
+    FAIL() << "n_c = 8 cannot give e = 0.01";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("steps_per_contact = 8"), std::string::npos) << error.what();
+  }
+}
+
 // The tangential dashpot (ContactClasses::tangential_dashpot, eq. 2.17 literally): a pair that
 // slides while in contact feels -m_ij c v_t, so its sliding velocity v_t decays as exp(-c t) and
 // leaves the contact at e^2 of its value (c = 2 eta, t_c = pi/omega: exp(-2 eta t_c) = e^2),
@@ -160,7 +210,7 @@ TEST(TangentialDashpot, SlidingVelocityLeavesAtESquaredAndNormalRestitutionStays
     for (bool tangential : {false, true}) {
       SimulationSetup setup = test::free_space(tau_c, e, 50.0);
       setup.contact.tangential_dashpot = tangential;
-      const SpringDashpot law = setup.contact.bed();
+      const SpringDashpot law = setup.bed_law();
       // Equal grains approach along x with relative velocity (-v_n, v_t, 0), 3.5 steps apart.
       const double gap = v_n * setup.time_step() * 3.5, c = 6.0;
       Grains g;

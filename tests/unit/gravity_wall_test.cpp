@@ -68,7 +68,7 @@ TEST(Wall, GrainAtRestSitsAtItsStaticOverlap) {
     SimulationSetup setup = tall_box(1.0);
     setup.contact.contact_time = c.tau_c;
     setup.contact.restitution_wall = c.e_w;
-    const double k_w = setup.contact.wall().stiffness;
+    const double k_w = setup.wall_law().stiffness;
     const double expected = setup.gravity / k_w;
     Grains grains;
     for (int k = 0; k < 3; ++k) {
@@ -101,7 +101,7 @@ TEST(Wall, TangentialDampingBrakesSlidingGrainsOnly) {
       SimulationSetup setup = tall_box(1.0);
       setup.contact.restitution_wall = e_w;
       setup.contact.wall_tangential_damping = damped;
-      const double g_w = setup.contact.wall().damping, static_depth = setup.gravity / setup.contact.wall().stiffness;
+      const double g_w = setup.wall_law().damping, static_depth = setup.gravity / setup.wall_law().stiffness;
       Grains grains;
       grains.add(1.0, 2.0, 0.5 - static_depth, 5.0, 0.1, 0.0, -0.05);  // resting on the wall, sliding
       grains.add(1.0, 6.0, 30.0, 5.0, 0.1, 0.0, -0.05);                // in flight: never touches it here
@@ -115,7 +115,10 @@ TEST(Wall, TangentialDampingBrakesSlidingGrainsOnly) {
         const double tol = g_w * t * g_w * sim.dt();
         EXPECT_NEAR(std::log(out.vx[resting] / 0.1), -g_w * t, tol) << "e_w = " << e_w;
         EXPECT_NEAR(std::log(out.vz[resting] / -0.05), -g_w * t, tol) << "e_w = " << e_w;
-        EXPECT_NEAR(std::exp(-g_w * setup.contact.contact_time), e_w * e_w, 1e-12);
+        // The continuous law's rate brakes by e_w^2 over one contact time exactly; the scenes' law is
+        // calibrated to the step (discrete_restitution.hpp) and within a few percent of it.
+        const double continuous = SpringDashpot::from_contact_time(setup.contact.contact_time, e_w).damping;
+        EXPECT_NEAR(std::exp(-continuous * setup.contact.contact_time), e_w * e_w, 1e-12);
       } else {
         EXPECT_EQ(out.vx[resting], 0.1);
         EXPECT_EQ(out.vz[resting], -0.05);

@@ -92,8 +92,8 @@ TEST_P(PairKernel, EqualsBruteForceOverAllPairs) {
     else brute_force<false>(g, setup.box, rule, fx, fy, fz, contacts);
   };
   // h0 = 0 (the simulation's before a wind sets it): with two classes every pair is mid-air.
-  if (setup.contact.uniform()) run(UniformContact{setup.contact.bed()});
-  else run(BedOrMidairContact{setup.contact.bed(), setup.contact.midair(), sim.bed_height()});
+  if (setup.contact.uniform()) run(UniformContact{setup.bed_law()});
+  else run(BedOrMidairContact{setup.bed_law(), setup.midair_law(), sim.bed_height()});
 
   EXPECT_EQ(sim.last_step().contacts, contacts);
   // A square (2D) or cubic (3D) lattice has 2 or 3 neighbours per grain; most of them touch.
@@ -131,7 +131,7 @@ TEST_P(PairKernel, StepsEqualPlainVelocityVerletWithBruteForceForces) {
   Grains plain = start;
   std::vector<double> fx, fy, fz;
   std::size_t contacts = 0;
-  const SpringDashpot bed = setup.contact.bed(), midair = setup.contact.midair();
+  const SpringDashpot bed = setup.bed_law(), midair = setup.midair_law();
   const auto forces = [&] {
     if (c.tangential) {
       if (setup.contact.uniform()) brute_force<true>(plain, setup.box, UniformContact{bed}, fx, fy, fz, contacts);

@@ -188,6 +188,7 @@ TEST(WindDrag, FieldAppliesDragAndLiftAtTheGrain) {
     w.feedback = false;
     w.drag_x_only = variant == 1;
     w.lift = variant == 2;
+    w.log_interpolation = false;  // the lift's reference below takes u and du/dy linear between nodes
     WindField wind(w, m, box);
     Grains g = lattice_bed(box.length, 4);
     const std::size_t resting = g.size();
