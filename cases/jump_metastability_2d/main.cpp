@@ -54,6 +54,7 @@ struct Variant {
   double restitution = 0;         // > 0: e of every grain pair instead of 0.7
   std::size_t grains = 0;         // > 0: instead of the preset's (applied to the preset)
   std::uint64_t sweep_seed = 1;   // the flux runs' seed (trigger heights)
+  std::uint64_t bed_seed = 1;     // the bed's seed (poured diameters and positions)
   bool drag_x_only = false, lift = false, no_trigger = false;
   // MODEL.md's revised Choices (§1-§3), each with its alternative: a grain weighs as a disk of
   // thickness D (--sphere-mass: a sphere), the wind between nodes is linear in ln(y - h0 + y0)
@@ -67,7 +68,7 @@ struct Variant {
   bool tangential_dashpot = true;
   bool changed() const {
     return !wall_tangential_damping || thesis_bed_height || tau_c > 0 || steps_per_contact > 0 || restitution > 0 ||
-           grains > 0 || sweep_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot ||
+           grains > 0 || sweep_seed != 1 || bed_seed != 1 || drag_x_only || lift || no_trigger || !tangential_dashpot ||
            grain_mass != GrainMass::disk || !log_interpolation || !calibrated_restitution;
   }
 };
@@ -97,7 +98,7 @@ Grains bed_2d(const JumpPreset& p, const Material& m, const Variant& v, std::siz
   r.setup = setup_2d(p, m, v);
   r.grains = grains;
   r.diameter_sigma_rel = m.diameter_sigma_rel;
-  r.seed = 1;
+  r.seed = v.bed_seed;
   SettleReport report;
   Grains g = settled_bed(r, store, report);
   std::cerr << "bed: " << g.size() << " grains " << (report.from_store ? "reused" : "settled") << "\n";
@@ -404,6 +405,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(5.0, 10000.0));
   app.add_option("--grains", variant.grains, "grains in the bed, instead of the preset's")->check(CLI::Range(50, 100000));
   app.add_option("--seed", variant.sweep_seed, "seed of the flux runs (trigger heights), instead of 1");
+  app.add_option("--bed-seed", variant.bed_seed, "seed of the settled bed (its grains' sizes and places), instead of 1");
   app.add_option("--restitution", variant.restitution, "e of every grain pair, instead of 0.7")->check(CLI::Range(0.01, 1.0));
   app.add_flag("--drag-x-only", variant.drag_x_only, "drag on the horizontal relative velocity only (thesis text)");
   bool sphere_mass = false, linear_interpolation = false, continuous_damping = false;
