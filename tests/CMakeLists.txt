@@ -30,9 +30,11 @@ saltation_test(extremes_test stability stability/extremes_test.cpp)
 saltation_test(wind_test unit unit/wind_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
 
-# The case helpers: the reference checker can fail.
+# The case helpers: the reference checker can fail; the fits recover known parameters.
 saltation_test(checks_test unit unit/checks_test.cpp)
 target_link_libraries(checks_test PRIVATE saltation_cases)
+saltation_test(fit_test unit unit/fit_test.cpp)
+target_link_libraries(fit_test PRIVATE saltation_cases)
 saltation_test(run_store_test unit unit/run_store_test.cpp)
 target_link_libraries(run_store_test PRIVATE saltation_cases)
 

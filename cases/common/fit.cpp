@@ -6,6 +6,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -30,9 +31,13 @@ int residuals(const gsl_vector* params, void* data, gsl_vector* f) {
 }  // namespace
 
 FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma,
-              const std::function<double(double, const std::vector<double>&)>& model, std::vector<double> start) {
+              const std::function<double(double, const std::vector<double>&)>& model, std::vector<double> start,
+              std::size_t max_iterations) {
   const std::size_t n = x.size(), p = start.size();
-  if (n < p)
+  if (y.size() != n || sigma.size() != n)
+    throw std::runtime_error("fit: " + std::to_string(n) + " x, " + std::to_string(y.size()) + " y and " +
+                             std::to_string(sigma.size()) + " sigma");
+  if (n < p || p == 0)
     throw std::runtime_error("fit: " + std::to_string(n) + " points for " + std::to_string(p) + " parameters");
   Data data{&x, &y, &sigma, &model, p};
   gsl_multifit_nlinear_fdf fdf{};
@@ -42,9 +47,11 @@ FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const 
   gsl_vector_view p0 = gsl_vector_view_array(start.data(), p);
   gsl_multifit_nlinear_init(&p0.vector, &fdf, w);
   int info = 0;
-  const int status = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-10, nullptr, nullptr, &info, w);
+  // GSL_SUCCESS: one of the three tests met (info says which); GSL_EMAXITER: the cap reached, or
+  // no step from the start reduced the cost; anything else: an error of the solver.
+  const int status = gsl_multifit_nlinear_driver(max_iterations, 1e-10, 1e-10, 1e-10, nullptr, nullptr, &info, w);
   FitResult r;
-  r.converged = status == GSL_SUCCESS;
+  r.iterations = gsl_multifit_nlinear_niter(w);
   gsl_matrix* covariance = gsl_matrix_alloc(p, p);
   gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, covariance);
   const gsl_vector* f = gsl_multifit_nlinear_residual(w);
@@ -57,6 +64,9 @@ FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const 
   }
   gsl_matrix_free(covariance);
   gsl_multifit_nlinear_free(w);
+  bool finite = std::isfinite(r.chi2);
+  for (std::size_t k = 0; k < p; ++k) finite = finite && std::isfinite(r.parameters[k]) && std::isfinite(r.errors[k]);
+  r.converged = status == GSL_SUCCESS && finite;
   return r;
 }
 

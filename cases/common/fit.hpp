@@ -9,16 +9,26 @@
 namespace saltation::cases {
 
 struct FitResult {
-  std::vector<double> parameters, errors;  // errors: sqrt(diag(covariance)) scaled by sqrt(chi2/dof)
+  // errors: sqrt(diag(covariance)), scaled by sqrt(chi2/dof) when that is above 1
+  std::vector<double> parameters, errors;
   double chi2 = 0.0;
   std::size_t dof = 0;
+  // true only when GSL's driver reported convergence (its step, gradient or cost test met, status
+  // GSL_SUCCESS) and the parameters, errors and chi2 are finite. false: the iteration cap was
+  // reached, or the solver could make no progress from the start; the parameters are then where
+  // it stopped and mean nothing. Callers must check it before using any other member.
   bool converged = false;
+  std::size_t iterations = 0;
 };
 
-// Fits y ~ model(x, p) with weights 1/sigma^2, starting from `start`. Throws std::runtime_error
-// when there are fewer points than parameters.
+// Fits y ~ model(x, p) with weights 1/sigma^2, starting from `start`, with at most
+// `max_iterations` trust-region iterations. The driver stops when one of GSL's tests is met with
+// xtol = gtol = ftol = 1e-10 (a step below 1e-10 of every parameter, a vanishing scaled
+// gradient, a vanishing change of the residuals). Throws std::runtime_error when there are fewer
+// points than parameters or x, y and sigma differ in length. Check FitResult::converged.
 FitResult fit(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma,
-              const std::function<double(double, const std::vector<double>&)>& model, std::vector<double> start);
+              const std::function<double(double, const std::vector<double>&)>& model, std::vector<double> start,
+              std::size_t max_iterations = 200);
 
 struct LineFit {
   double intercept = 0.0, slope = 0.0;

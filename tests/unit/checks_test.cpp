@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "common/checks.hpp"
-#include "common/fit.hpp"
 #include "support/files.hpp"
 #include "support/temp_dir.hpp"
 
@@ -38,18 +37,6 @@ TEST(Checks, ReferenceTableRoundTripAndBadRowsNameTheLine) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.tsv:2"), std::string::npos) << e.what();
   }
-}
-
-// The straight-line fit behind "the momentum peak grows with theta": points on y = 2 + 3x with
-// residuals +-0.1 placed symmetrically, so that the line is exactly y = 2 + 3x and the slope's
-// error follows by hand: s^2 = 0.04 / (4 - 2), var(slope) = s^2 / sum (x - 1.5)^2 = 0.02 / 5.
-// 1e-12: a handful of roundings of numbers of order 1.
-TEST(Fit, LineSlopeAndItsErrorFromTheScatter) {
-  const LineFit f = fit_line({0, 1, 2, 3}, {2.1, 4.9, 7.9, 11.1});
-  EXPECT_NEAR(f.slope, 3.0, 1e-12);
-  EXPECT_NEAR(f.intercept, 2.0, 1e-12);
-  EXPECT_NEAR(f.slope_error, std::sqrt(0.004), 1e-12);
-  EXPECT_THROW(fit_line({0, 1}, {0, 1}), std::runtime_error);
 }
 
 }  // namespace

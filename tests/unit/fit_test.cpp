@@ -1,0 +1,177 @@
+// The fits of the cases (cases/common/fit.hpp): the weighted nonlinear least-squares fit of the
+// saturated-flux law q = q0 + A (theta - theta_c) sqrt(theta) (thesis ch. 4.1) recovers known
+// parameters, reports errors that are the covariance of its parameters and a chi2 that follows the
+// chi2 distribution, refuses too few points, and says when it has not converged; the straight
+// line's slope and its error from the scatter.
+#include <gtest/gtest.h>
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "common/fit.hpp"
+
+namespace saltation::cases {
+namespace {
+
+// q~ = q0 + A (theta - theta_c) theta^1/2, the law jump_metastability_2d fits (p = {q0, A, theta_c}).
+double flux_law(double theta, const std::vector<double>& p) { return p[0] + p[1] * (theta - p[2]) * std::sqrt(theta); }
+
+// The thesis' 2D values (q~0 ~ 0.02, A = 1.52, theta_c = 0.048) and the case's start, far from them.
+const std::vector<double> truth = {0.02, 1.52, 0.048};
+const std::vector<double> start = {0.01, 1.0, 0.03};
+
+// n Shields numbers evenly spaced over the sustained branch, 0.05 to 0.25.
+std::vector<double> thetas(int n) {
+  std::vector<double> t;
+  for (int i = 0; i < n; ++i) t.push_back(0.05 + 0.2 * i / (n - 1));
+  return t;
+}
+
+using Rng = std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)>;
+
+// The covariance of the parameters of a weighted fit, (J^T W J)^{-1}, from the law's analytic
+// Jacobian at p (dq/dq0 = 1, dq/dA = (theta - theta_c) sqrt(theta), dq/dtheta_c = -A sqrt(theta)),
+// inverted by cofactors: independent of GSL's finite differences and QR.
+std::vector<double> covariance_diagonal(const std::vector<double>& x, const std::vector<double>& sigma,
+                                        const std::vector<double>& p) {
+  double m[3][3] = {};
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double j[3] = {1.0, (x[i] - p[2]) * std::sqrt(x[i]), -p[1] * std::sqrt(x[i])};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) m[a][b] += j[a] * j[b] / (sigma[i] * sigma[i]);
+  }
+  const auto cof = [&](int a, int b) {
+    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3, b1 = (b + 1) % 3, b2 = (b + 2) % 3;
+    return m[a1][b1] * m[a2][b2] - m[a1][b2] * m[a2][b1];
+  };
+  const double det = m[0][0] * cof(0, 0) + m[0][1] * cof(0, 1) + m[0][2] * cof(0, 2);
+  return {cof(0, 0) / det, cof(1, 1) / det, cof(2, 2) / det};
+}
+
+// Points exactly on the law: the fit ends at the truth. The driver stops when a step changes
+// every parameter by less than xtol = 1e-10 of itself, or when the gradient J^T f is below
+// gtol = 1e-10; on a zero-residual problem Gauss-Newton converges quadratically (linearly at a
+// rate of the finite-difference Jacobian's relative error, ~1e-8), so what is left after the last
+// step is smaller than that step: 1e-10 relative; a gradient below 1e-10 leaves at most
+// sqrt(3) |cov| 1e-10 ~ 3e-13 (the largest variance here is 1.6e-3). Rounding: the residuals at the truth are ~eps |q| / sigma,
+// amplified by the condition of J (~1e3): 1e-13. 1e-8 relative is 100 xtol above all of these;
+// a fit stopped early, at the iteration cap below, is off by 3% to 25%.
+TEST(Fit, NoiseFreeSaturatedFluxRecoversTheParameters) {
+  const std::vector<double> x = thetas(12);
+  std::vector<double> y, sigma;
+  for (double t : x) y.push_back(flux_law(t, truth)), sigma.push_back(1e-3);
+  const FitResult f = fit(x, y, sigma, flux_law, start);
+  ASSERT_TRUE(f.converged) << "after " << f.iterations << " iterations";
+  ASSERT_EQ(f.parameters.size(), 3u);
+  ASSERT_EQ(f.errors.size(), 3u);
+  EXPECT_EQ(f.dof, 9u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(f.parameters[k], truth[k], 1e-8 * std::abs(truth[k])) << "parameter " << k;
+  // chi2 at the truth is the rounding of the residuals: (eps |q| / sigma)^2 per point, ~1e-27.
+  EXPECT_LT(f.chi2, 1e-12);
+}
+
+// Points with Gaussian noise of known sigma (GSL's MT19937, fixed seed), 40 points, 37 degrees
+// of freedom. For a correct fit each parameter lies within 3 of its errors of the truth with
+// probability 99.73% (the fit is linear in q0 and A and nearly so in theta_c at this noise), and
+// chi2 follows the chi2 distribution with 37 degrees of freedom: it is asked to lie between its
+// 0.05% and 99.95% quantiles (gsl_cdf_chisq_Pinv: 15.0 and 72.0), which a correct fit leaves
+// with probability 1e-3. The errors must be the covariance of the parameters, (J^T W J)^{-1}
+// from the law's analytic Jacobian at the fitted parameters, scaled by sqrt(chi2/dof) when that is
+// above 1 (fit.hpp): GSL's forward-difference Jacobian has a relative error ~sqrt(eps) |p| q'' / q'
+// ~ 1e-7, so 1e-5 relative. Errors too large would make the 3-sigma check pass for any fit.
+TEST(Fit, NoisySaturatedFluxWithinItsErrorsAndChi2Plausible) {
+  const std::vector<double> x = thetas(40);
+  Rng rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 20261220);
+  std::vector<double> y, sigma;
+  for (double t : x) {
+    const double s = 0.05 * flux_law(t, truth);  // 5%, as the case floors its points' errors
+    sigma.push_back(s), y.push_back(flux_law(t, truth) + gsl_ran_gaussian(rng.get(), s));
+  }
+  const FitResult f = fit(x, y, sigma, flux_law, start);
+  ASSERT_TRUE(f.converged);
+  ASSERT_EQ(f.dof, 37u);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LE(std::abs(f.parameters[k] - truth[k]), 3.0 * f.errors[k])
+        << "parameter " << k << ": " << f.parameters[k] << " +- " << f.errors[k] << ", truth " << truth[k];
+  const double dof = static_cast<double>(f.dof);
+  EXPECT_GT(f.chi2, gsl_cdf_chisq_Pinv(0.0005, dof));
+  EXPECT_LT(f.chi2, gsl_cdf_chisq_Pinv(0.9995, dof));
+  const std::vector<double> cov = covariance_diagonal(x, sigma, f.parameters);
+  const double scale = std::sqrt(std::max(1.0, f.chi2 / dof));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(f.errors[k], scale * std::sqrt(cov[k]), 1e-5 * scale * std::sqrt(cov[k])) << "error of parameter " << k;
+}
+
+// Fewer points than parameters cannot be fitted; x, y and sigma of different lengths are refused.
+TEST(Fit, TooFewPointsOrUnequalLengthsThrow) {
+  const std::vector<double> x = {0.1, 0.2}, y = {flux_law(0.1, truth), flux_law(0.2, truth)}, sigma = {1e-3, 1e-3};
+  EXPECT_THROW(fit(x, y, sigma, flux_law, start), std::runtime_error);
+  EXPECT_THROW(fit({0.1, 0.2, 0.3}, {0.1, 0.2}, {1e-3, 1e-3, 1e-3}, flux_law, start), std::runtime_error);
+  EXPECT_THROW(fit({0.1, 0.2, 0.3}, {0.1, 0.2, 0.3}, {1e-3, 1e-3}, flux_law, start), std::runtime_error);
+}
+
+// A fit that cannot converge says so. With one iteration allowed, the trust-region step from
+// the start (q0 50%, A 34% and theta_c 38% off) cannot meet the step test (a change below 1e-10 of each
+// parameter): the driver returns GSL_EMAXITER and converged is false, while the same points with
+// the default cap converge (first test). A model whose residuals are NaN can make no progress
+// at all: not converged either.
+TEST(Fit, ReportsNotConvergedAtTheIterationCapOrWithNoProgress) {
+  const std::vector<double> x = thetas(12);
+  std::vector<double> y, sigma;
+  for (double t : x) y.push_back(flux_law(t, truth)), sigma.push_back(1e-3);
+  const FitResult capped = fit(x, y, sigma, flux_law, start, 1);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_EQ(capped.iterations, 1u);
+  EXPECT_GT(std::abs(capped.parameters[1] - truth[1]), 1e-8 * truth[1]) << "one iteration reached the truth";
+  const FitResult enough = fit(x, y, sigma, flux_law, start, 200);
+  EXPECT_TRUE(enough.converged);
+  EXPECT_GT(enough.iterations, 1u);
+
+  const auto undefined = [](double, const std::vector<double>&) { return NAN; };
+  EXPECT_FALSE(fit(x, y, sigma, undefined, start).converged);
+}
+
+// The straight-line fit behind "the momentum peak grows with theta": points on y = 2 + 3x with
+// residuals +-0.1 placed symmetrically, so that the line is exactly y = 2 + 3x and the slope's
+// error follows by hand: s^2 = 0.04 / (4 - 2), var(slope) = s^2 / sum (x - 1.5)^2 = 0.02 / 5.
+// 1e-12: a handful of roundings of numbers of order 1.
+TEST(FitLine, SlopeAndItsErrorFromTheScatter) {
+  const LineFit f = fit_line({0, 1, 2, 3}, {2.1, 4.9, 7.9, 11.1});
+  EXPECT_NEAR(f.slope, 3.0, 1e-12);
+  EXPECT_NEAR(f.intercept, 2.0, 1e-12);
+  EXPECT_NEAR(f.slope_error, std::sqrt(0.004), 1e-12);
+  EXPECT_THROW(fit_line({0, 1}, {0, 1}), std::runtime_error);
+  EXPECT_THROW(fit_line({0, 1, 2}, {0, 1}), std::runtime_error);
+}
+
+// With Gaussian noise of sigma = 0.1 on 30 points (fixed seed), the slope lies within 3 of its
+// error of the truth (99.73% for a correct fit), and its error, s / sqrt(Sxx), estimates
+// sigma / sqrt(Sxx): (n - 2) s^2 / sigma^2 follows chi2 with 28 degrees of freedom, so the ratio
+// lies between the square roots of its 0.05% and 99.95% quantiles over 28 (0.59 and 1.46) but
+// for a probability 1e-3.
+TEST(FitLine, NoisySlopeWithinItsErrorAndTheErrorEstimatesTheNoise) {
+  Rng rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
+  gsl_rng_set(rng.get(), 7);
+  constexpr double sigma = 0.1;
+  std::vector<double> x, y;
+  double mean = 0.0;
+  for (int i = 0; i < 30; ++i) x.push_back(0.1 * i), mean += 0.1 * i / 30.0;
+  for (double xi : x) y.push_back(2.0 + 3.0 * xi + gsl_ran_gaussian(rng.get(), sigma));
+  double sxx = 0.0;
+  for (double xi : x) sxx += (xi - mean) * (xi - mean);
+  const LineFit f = fit_line(x, y);
+  EXPECT_LE(std::abs(f.slope - 3.0), 3.0 * f.slope_error) << f.slope << " +- " << f.slope_error;
+  const double ratio = f.slope_error / (sigma / std::sqrt(sxx));
+  EXPECT_GT(ratio, std::sqrt(gsl_cdf_chisq_Pinv(0.0005, 28.0) / 28.0));
+  EXPECT_LT(ratio, std::sqrt(gsl_cdf_chisq_Pinv(0.9995, 28.0) / 28.0));
+}
+
+}  // namespace
+}  // namespace saltation::cases
