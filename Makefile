@@ -7,6 +7,7 @@ JOBS  ?= $(shell nproc)
 SCENE ?= scenes/bed_3d.toml
 
 # The Debian packages the project needs (checked one by one; only the missing ones are installed).
+# The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
             libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -49,11 +50,16 @@ clean:
 PRESET ?= ci
 CASES := jump_metastability_2d
 .PHONY: $(CASES) $(addsuffix -check,$(CASES)) jump_metastability_2d-trade
+# The figures are drawn from whatever the case wrote, even when it failed; the target fails with
+# the case's status if the case failed, else with gnuplot's if the plot failed.
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
-	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds || status=$$?; \
-	gnuplot -e "dir='$(BUILD)/cases/$@/$(PRESET)'" plots/$@.gp && \
-	echo "figures (PNG, SVG): $(BUILD)/cases/$@/$(PRESET)/*.png *.svg"; exit $${status:-0}
+	status=0; $(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds || status=$$?; \
+	plot=0; gnuplot -e "dir='$(BUILD)/cases/$@/$(PRESET)'" plots/$@.gp || plot=$$?; \
+	if [ $$plot -eq 0 ]; then echo "figures (PNG, SVG): $(BUILD)/cases/$@/$(PRESET)/*.png *.svg"; \
+	else echo "make $@: gnuplot failed (exit $$plot) on plots/$@.gp" >&2; fi; \
+	if [ $$status -ne 0 ]; then echo "make $@: the case failed (exit $$status)" >&2; exit $$status; fi; \
+	exit $$plot
 # The speed-accuracy trade of the 2D case (resumable; the table goes to cases/.../results/trade/).
 jump_metastability_2d-trade: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target jump_metastability_2d
