@@ -77,9 +77,11 @@ inline std::size_t index_of(const Grains& g, std::uint32_t id) {
 // Two grains of diameters d1, d2 approach head-on at relative speed `speed` along a direction
 // with components in x, y and z, their centre of mass at rest in the middle of the box. They
 // touch `lead_steps + phase` time steps after the start, so `phase` in [0, 1) sets where within
-// a step the contact begins.
+// a step the contact begins. The pair's restitution class is set by the bed height h0
+// (restitution_classes.hpp): with the default h0 = 0 both centres are above it (a mid-air pair);
+// grain 1 is the upper one (y = height/2 + 0.64 a1 at the start), grain 2 the lower.
 inline Collision head_on(const SimulationSetup& setup, double d1, double d2, double speed, double phase,
-                         int lead_steps = 3) {
+                         int lead_steps = 3, double bed_height = 0.0) {
   const double nx = 0.6, ny = 0.64, nz = 0.48;  // unit vector (0.36 + 0.4096 + 0.2304 = 1)
   const double m1 = sphere_mass(d1), m2 = sphere_mass(d2), M = m1 + m2;
   const double gap = speed * setup.time_step() * (lead_steps + phase);
@@ -90,6 +92,7 @@ inline Collision head_on(const SimulationSetup& setup, double d1, double d2, dou
   g.add(d1, cx + a1 * nx, cy + a1 * ny, cz + a1 * nz, -u1 * nx, -u1 * ny, -u1 * nz);
   g.add(d2, cx - a2 * nx, cy - a2 * ny, cz - a2 * nz, u2 * nx, u2 * ny, u2 * nz);
   Simulation sim(setup, std::move(g));
+  sim.set_bed_height(bed_height);  // the grains are apart: the forces computed at construction are zero
   const Box& box = setup.box;
   auto separation = [&](const Simulation& s, double& dx, double& dy, double& dz) {
     const Grains& gr = s.grains();
