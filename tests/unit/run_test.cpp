@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cmath>
 #include <iomanip>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -156,6 +158,70 @@ TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
     expect_same_grains(test::read_grains_file(whole / "snapshots" / name), test::read_grains_file(pieces / "snapshots" / name),
                        name);
   EXPECT_EQ(test::file_bytes(whole / "snapshots.xdmf"), test::file_bytes(pieces / "snapshots.xdmf"));
+}
+
+// The colliding scene in the wind, weighed as disks (grain_mass.hpp; the 2D default, written
+// out here so that a change of the default does not silently change the test): theta = 0.1 with
+// feedback, so that the wind profile, h0 and the bed/mid-air classes (e = 0.8 and 0.5) all carry
+// state across the checkpoints.
+std::string windy_disk_scene(const fs::path& out) {
+  std::string text = colliding_scene(out);
+  const std::string wall = "restitution_wall = 0.5\n";
+  const auto at = text.find(wall);
+  if (at == std::string::npos) throw std::logic_error("colliding_scene has no restitution_wall line");
+  text.insert(at + wall.size(), "restitution_midair = 0.5\n");
+  return text + "[material]\ngrain_mass = \"disk\"\n[wind]\nshields = 0.1\nfeedback = true\n";
+}
+
+// A 2D run in the wind with disk masses, stopped at steps 1000 and 1500 and resumed, writes the
+// bytes and grains of the run that never stopped; the grains of final.h5 weigh pi D^2 / 4
+// (reduced units, thickness D_mean), not the sphere's pi D^3 / 6 (1.5 / D times as much).
+// The masses are compared to a few ulps: the core's grain_mass() rounds the same product of
+// pi / 4 and D^2, perhaps in another order (3 roundings, 4 eps relative at most).
+TEST(Run, ResumedWindyDiskRunIsBitForBitTheUninterruptedRun) {
+  test::TempDir tmp("run-resume-disk");
+  const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
+  const RunSummary w = run(windy_disk_scene(whole));
+  ASSERT_TRUE(w.completed);
+  ASSERT_EQ(w.steps, 2215u);
+
+  const std::string text = windy_disk_scene(pieces);
+  EXPECT_EQ(run(text, RunOptions{false, 1000, nullptr}).steps, 1000u);
+  EXPECT_FALSE(fs::exists(pieces / "final.h5"));
+  EXPECT_EQ(run(text, RunOptions{true, 1500, nullptr}).steps, 1500u);
+  const RunSummary p = run(text, RunOptions{true, 0, nullptr});
+  EXPECT_TRUE(p.completed);
+  EXPECT_EQ(p.steps, 2215u);
+
+  const std::string series = test::file_bytes(whole / "series.tsv");
+  ASSERT_NE(series.find("bed_height_D"), std::string::npos) << "the wind's columns are missing: is the wind on?";
+  {  // h0 (the last column) moves during the run: the classes' boundary is part of the state
+    std::istringstream rows(series);
+    std::string row;
+    std::vector<std::string> heights;
+    while (std::getline(rows, row))
+      if (!row.empty() && row[0] != '#') heights.push_back(row.substr(row.rfind('\t') + 1));
+    ASSERT_GT(heights.size(), 100u);
+    EXPECT_GT(std::count_if(heights.begin(), heights.end(), [&](const std::string& h) { return h != heights.front(); }), 10)
+        << "h0 stayed at " << heights.front() << ": the test would not reach the classes";
+  }
+  ASSERT_GT(std::count(series.begin(), series.end(), '\n'), 100);
+  EXPECT_EQ(series, test::file_bytes(pieces / "series.tsv"));
+  const Grains a = test::read_grains_file(whole / "final.h5"), b = test::read_grains_file(pieces / "final.h5");
+  expect_same_grains(a, b, "final.h5");
+  const auto names = snapshot_files(whole);
+  ASSERT_EQ(names.size(), 6u);
+  EXPECT_EQ(snapshot_files(pieces), names);
+  for (const auto& name : names)
+    expect_same_grains(test::read_grains_file(whole / "snapshots" / name), test::read_grains_file(pieces / "snapshots" / name),
+                       name);
+
+  ASSERT_EQ(b.size(), 40u);
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double d = 2.0 * b.radius[i], disk = M_PI / 4.0 * d * d;
+    EXPECT_NEAR(b.mass[i], disk, 4.0 * std::numeric_limits<double>::epsilon() * disk) << "grain " << b.id[i] << ", d = " << d;
+    EXPECT_GT(std::abs(b.mass[i] - M_PI / 6.0 * d * d * d), 1e-3 * disk) << "grain " << b.id[i] << " weighs as a sphere";
+  }
 }
 
 // A checkpoint belongs to its scene: resuming it with a scene text that changed (here one
