@@ -46,20 +46,17 @@ run: build
 clean:
 	rm -rf $(BUILD)
 
-# Cases: make <case> [PRESET=ci|paper|thesis]; make <case>-check re-checks results without running.
+# Cases: make <case> [PRESET=ci|paper|thesis] [ARGS="--set section.key=value ..."]; make <case>-check
+# re-checks committed results without running. A case is a directory cases/<name>/ with a main.cpp
+# (cases/common/case_runner.hpp): its program draws its own figures (plots/<name>.gp) and fails when
+# a run, the regression gate or the figures fail.
 PRESET ?= ci
-CASES := jump_metastability_2d
+ARGS ?=
+CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
 .PHONY: $(CASES) $(addsuffix -check,$(CASES)) jump_metastability_2d-trade
-# The figures are drawn from whatever the case wrote, even when it failed; the target fails with
-# the case's status if the case failed, else with gnuplot's if the plot failed.
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
-	status=0; $(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds || status=$$?; \
-	plot=0; gnuplot -e "dir='$(BUILD)/cases/$@/$(PRESET)'" plots/$@.gp || plot=$$?; \
-	if [ $$plot -eq 0 ]; then echo "figures (PNG, SVG): $(BUILD)/cases/$@/$(PRESET)/*.png *.svg"; \
-	else echo "make $@: gnuplot failed (exit $$plot) on plots/$@.gp" >&2; fi; \
-	if [ $$status -ne 0 ]; then echo "make $@: the case failed (exit $$status)" >&2; exit $$status; fi; \
-	exit $$plot
+	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds $(ARGS)
 # The speed-accuracy trade of the 2D case (resumable; the table goes to cases/.../results/trade/).
 jump_metastability_2d-trade: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target jump_metastability_2d

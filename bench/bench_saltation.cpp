@@ -7,7 +7,7 @@
 // `--height` raises the domain after the bed is made: the same scene 250 D and 1000 D tall shows
 // what the empty air costs.
 //
-// The step loop is the case's (cases/common/saltation_run.cpp): the step, h0, and the test for a
+// The step is every scene's (run/scene_steps.hpp): the core's step, h0, and the test for a
 // perturbation. `--perturbation C` switches it on (probability C per surface grain per second),
 // `--lift` the shear lift. Built as bench_saltation_bare (optional_physics.hpp) it has neither,
 // and bench/off_costs_nothing.sh compares the two with both switched off.
@@ -27,6 +27,7 @@
 #include "io/scene.hpp"
 #include "random.hpp"
 #include "run/scene_run.hpp"
+#include "run/scene_steps.hpp"
 #include "simulation.hpp"
 #include "units.hpp"
 #include "wind/wind_field.hpp"
@@ -102,35 +103,28 @@ int main(int argc, char** argv) {
               << ", but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)\n";
     return 2;
   }
-  const Material& m = scene.material;
+  scene.trigger = Trigger{};  // the case's five trigger grains
+  scene.perturbation.probability = perturbation, scene.perturbation.interval_s = 1.0;
   const SimulationSetup& s = scene.setup;
 
-  Simulation sim(s, std::move(bed));
-  std::unique_ptr<WindField> wind;
+  // The scene's step (run/scene_steps.hpp: the core's step, h0, the perturbation), with the wind
+  // wrapped in a timer.
+  TimedField* field = nullptr;
+  std::unique_ptr<SceneSteps> scene_steps;
   try {
-    wind = std::make_unique<WindField>(scene.wind, m, s.box);
+    scene_steps = std::make_unique<SceneSteps>(scene, std::move(bed), true, [&](std::unique_ptr<WindField> wind) {
+      auto timed = std::make_unique<TimedField>(std::move(wind));
+      field = timed.get();
+      return std::unique_ptr<ForceField>(std::move(timed));
+    });
   } catch (const std::exception& e) {
     std::cerr << "bench_saltation: error: " << e.what() << "\n";
     return 2;
   }
-  auto timed = std::make_unique<TimedField>(std::move(wind));
-  TimedField* field = timed.get();
-  sim.add_field(std::move(timed));
-  sim.set_bed_height(field->wind().bed_height());
-  Random random(scene.seed);
-  drop_trigger_grains(sim.grains(), field->wind().bed_height(), Trigger{}, random);
-
-  const double dt_s = sim.dt() * m.time_scale();
-  const std::uint64_t perturb_every = perturbation > 0 ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(1.0 / dt_s)) : 0;
-  std::uint64_t step_count = 0;
-  auto step = [&] {  // one step of the case's loop
-    sim.step();
-    sim.set_bed_height(field->wind().bed_height());
-    ++step_count;
-    if constexpr (optional_physics_built)
-      if (perturb_every && step_count % perturb_every == 0)
-        perturb_surface(sim.grains(), field->wind().bed_height(), perturbation, random);
-  };
+  Simulation& sim = scene_steps->sim();
+  const double dt_s = scene_steps->dt_s();
+  const bool perturbed = perturbation > 0;
+  auto step = [&] { scene_steps->step(); };
   const auto develop_steps = static_cast<std::uint64_t>(develop_s / dt_s);
   for (std::uint64_t k = 0; k < develop_steps; ++k) step();
 
@@ -157,7 +151,7 @@ int main(int argc, char** argv) {
               field->wind().shields(), field->wind().shear_velocity_m_s());
   std::printf("build: %s; lift %s, perturbation %s\n",
               optional_physics_built ? "with the optional physics" : "without the optional physics (bare)",
-              scene.wind.lift ? "on" : "off", perturb_every ? "on" : "off");
+              scene.wind.lift ? "on" : "off", perturbed ? "on" : "off");
   std::printf("airborne (centre > h0 + 1 D): %.1f%% of the grains on average; highest grain %.0f D; h0 %.2f D\n",
               100.0 * airborne / static_cast<double>(samples), top, field->wind().bed_height());
   std::printf("list builds: %llu in %llu steps (skin %g D)\n",

@@ -1,10 +1,25 @@
-# One directory per thesis result; each builds one driver linked against the core and the
-# shared case helpers (reference checks, plots).
-add_library(saltation_cases common/checks.cpp)
+# One directory per thesis result (case_runner.hpp): cases/<name>/main.cpp, scene.toml,
+# presets.toml, README.md; reference/<name>/; plots/<name>.gp. The shared runner and analysis
+# helpers are the library saltation_cases.
+add_library(saltation_cases common/checks.cpp common/fit.cpp common/run_store.cpp common/case_runner.cpp)
 target_include_directories(saltation_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(saltation_cases PUBLIC saltation_core)
-target_sources(saltation_cases PRIVATE common/fit.cpp common/saltation_run.cpp common/run_store.cpp)
+target_link_libraries(saltation_cases PUBLIC saltation_core CLI11::CLI11)
+# The runner finds a case's scene, presets, references and plot script from the project's root.
+target_compile_definitions(saltation_cases PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-add_executable(jump_metastability_2d jump_metastability_2d/main.cpp)
-target_link_libraries(jump_metastability_2d PRIVATE saltation_cases CLI11::CLI11)
-set_target_properties(jump_metastability_2d PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# saltation_case(<name>): the case's program build/bin/<name> and its refcheck test <name>.ci
+# (the ci preset, gated by reference/<name>/ci.tsv; figures are left to `make <name>`).
+function(saltation_case name)
+  add_executable(${name} ${name}/main.cpp)
+  target_link_libraries(${name} PRIVATE saltation_cases)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  if(SALTATION_TESTS)
+    add_test(NAME ${name}.ci
+             COMMAND ${name} --preset ci --out ${CMAKE_BINARY_DIR}/cases/${name}/ci --bed-store ${CMAKE_BINARY_DIR}/beds
+                     --fresh --no-figures
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${name}.ci PROPERTIES LABELS refcheck TIMEOUT 1800)
+  endif()
+endfunction()
+
+saltation_case(jump_metastability_2d)

@@ -15,6 +15,8 @@ set(SALTATION_CORE_SOURCES
   io/scene.cpp
   run/progress.cpp
   run/scene_run.cpp
+  run/scene_steps.cpp
+  run/observers.cpp
   wind/wind_profile.cpp
   wind/bed_height.cpp
   wind/wind_field.cpp

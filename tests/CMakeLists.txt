@@ -39,10 +39,5 @@ target_link_libraries(fit_test PRIVATE saltation_cases)
 saltation_test(run_store_test unit unit/run_store_test.cpp)
 target_link_libraries(run_store_test PRIVATE saltation_cases)
 
-# Reference cases, short presets (label refcheck): the gate is the regression reference of the
-# preset; the thesis targets are reported in check.tsv and the output, loudly when missed.
-add_test(NAME jump_metastability_2d.ci
-         COMMAND jump_metastability_2d --preset ci --out ${CMAKE_BINARY_DIR}/cases/jump_metastability_2d/ci
-                 --reference ${CMAKE_SOURCE_DIR}/reference/jump_metastability_2d --bed-store ${CMAKE_BINARY_DIR}/beds
-                 --fresh)
-set_tests_properties(jump_metastability_2d.ci PROPERTIES LABELS refcheck TIMEOUT 1800)
+# Reference cases, short presets (label refcheck): registered with each case (cases/CMakeLists.txt,
+# saltation_case), since SALTATION_TESTS is on.

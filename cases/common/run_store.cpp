@@ -14,7 +14,7 @@
 namespace saltation::cases {
 
 namespace {
-constexpr const char* format_line = "# saltation run v1";
+constexpr const char* format_line = "# saltation run v2";
 
 [[noreturn]] void bad(const std::filesystem::path& file, int line, const std::string& what) {
   throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": " + what);
@@ -34,36 +34,40 @@ std::string executable_fingerprint() {
   return fingerprint;
 }
 
-void save_run(const std::filesystem::path& file, const std::string& key, const SaltationRunResult& r) {
+void save_run(const std::filesystem::path& file, const std::string& key, const RunRecord& r) {
   std::filesystem::create_directories(file.parent_path());
   AtomicTextFile out(file);
   std::ostream& o = out.stream();
-  o << std::setprecision(17) << format_line << "\nkey\t" << key << "\n";
-  o << "scalars\t" << r.stopped << '\t' << r.stopped_since_s << '\t' << r.bed_height_D << '\t' << r.max_overlap << '\t'
-    << r.lid_hits << '\t' << r.particle_steps << '\t' << r.wall_seconds << '\t' << r.profiles.slice_D << '\n';
-  o << "series\t" << r.t_s.size() << '\n';
-  for (std::size_t k = 0; k < r.t_s.size(); ++k) o << r.t_s[k] << '\t' << r.flux[k] << '\n';
-  const SliceProfiles& p = r.profiles;
-  o << "profiles\t" << p.y_D.size() << '\n';
-  for (std::size_t k = 0; k < p.y_D.size(); ++k)
-    o << p.y_D[k] << '\t' << p.packing_fraction[k] << '\t' << p.mean_vx[k] << '\t' << p.flux[k] << '\t'
-      << p.momentum_transfer[k] << '\t' << p.wind[k] << '\n';
+  o << std::setprecision(17) << format_line << "\n";
+  std::istringstream lines(key);
+  for (std::string line; std::getline(lines, line);) o << "key\t" << line << "\n";
+  for (const auto& [name, value] : r.scalars) o << "scalar\t" << name << '\t' << value << '\n';
+  for (const auto& [name, t] : r.tables) {
+    o << "table\t" << name << '\t' << t.rows();
+    for (const std::string& column : t.names) o << '\t' << column;
+    o << '\n';
+    for (std::size_t row = 0; row < t.rows(); ++row) {
+      for (std::size_t k = 0; k < t.columns.size(); ++k) o << (k ? "\t" : "") << t.columns[k][row];
+      o << '\n';
+    }
+  }
+  o << "end\n";
   out.commit();
 }
 
 std::string key_without_build(const std::string& key) {
   const auto at = key.find("build=");
   if (at == std::string::npos) return key;
-  const auto end = key.find(' ', at);
+  const auto end = key.find_first_of(" \n", at);
   return key.substr(0, at) + (end == std::string::npos ? "" : key.substr(end + 1));
 }
 
-std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, const std::string& key, bool any_build) {
+std::optional<RunRecord> load_run(const std::filesystem::path& file, const std::string& key, bool any_build) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   std::string line;
   int n = 0;
-  // One line, split at tabs into numbers (strtod, so that nan and inf read back as written).
+  // One line, split at tabs (numbers by strtod, so that nan and inf read back as written).
   std::vector<std::string> fields;
   auto next = [&](const char* what) {
     if (!std::getline(in, line)) bad(file, n + 1, std::string("ends before ") + what);
@@ -79,39 +83,38 @@ std::optional<SaltationRunResult> load_run(const std::filesystem::path& file, co
       bad(file, n, "field " + std::to_string(k + 1) + " is not a number: '" + line + "'");
     return v;
   };
-  auto tagged = [&](const char* tag, std::size_t values) {
-    if (fields.empty() || fields[0] != tag || fields.size() != values + 1)
-      bad(file, n, std::string("expected '") + tag + "' and " + std::to_string(values) + " values");
-  };
   next("the format line");
-  if (line != format_line) bad(file, n, "not a saltation run file (first line '" + line + "')");
-  next("the key");
-  const bool same_key = any_build ? line.rfind("key\t", 0) == 0 && key_without_build(line.substr(4)) == key_without_build(key)
-                                  : line == "key\t" + key;
+  if (line != format_line) {
+    if (line.rfind("# saltation run", 0) == 0) return std::nullopt;  // another format version: run again
+    bad(file, n, "not a saltation run file (first line '" + line + "')");
+  }
+  std::string stored_key;
+  for (next("the key"); !fields.empty() && fields[0] == "key"; next("the record"))
+    stored_key += line.substr(4) + "\n";
+  const std::string wanted = key.empty() || key.back() != '\n' ? key + "\n" : key;  // as save_run wrote it
+  const bool same_key = any_build ? key_without_build(stored_key) == key_without_build(wanted) : stored_key == wanted;
   if (!same_key) return std::nullopt;  // written by another setting: run again
-  SaltationRunResult r;
-  next("the scalars");
-  tagged("scalars", 8);
-  r.stopped = number(1) != 0.0, r.stopped_since_s = number(2), r.bed_height_D = number(3), r.max_overlap = number(4);
-  r.lid_hits = static_cast<std::uint64_t>(number(5)), r.particle_steps = static_cast<std::uint64_t>(number(6));
-  r.wall_seconds = number(7), r.profiles.slice_D = number(8);
-  next("the series");
-  tagged("series", 1);
-  const auto samples = static_cast<std::size_t>(number(1));
-  for (std::size_t k = 0; k < samples; ++k) {
-    next("the end of the series");
-    r.t_s.push_back(number(0)), r.flux.push_back(number(1));
+  RunRecord r;
+  for (;; next("'end'")) {
+    if (fields.empty()) bad(file, n, "empty line");
+    if (fields[0] == "end") return r;
+    if (fields[0] == "scalar") {
+      if (fields.size() != 3) bad(file, n, "expected 'scalar', a name and a value");
+      r.scalars[fields[1]] = number(2);
+    } else if (fields[0] == "table") {
+      if (fields.size() < 3) bad(file, n, "expected 'table', a name, a row count and the column names");
+      Table& t = r.tables[fields[1]];
+      const auto rows = static_cast<std::size_t>(number(2));
+      for (std::size_t k = 3; k < fields.size(); ++k) t.add(fields[k]);
+      for (std::size_t row = 0; row < rows; ++row) {
+        next("the end of the table");
+        if (fields.size() != t.names.size()) bad(file, n, "expected " + std::to_string(t.names.size()) + " values");
+        for (std::size_t k = 0; k < t.names.size(); ++k) t.columns[k].push_back(number(k));
+      }
+    } else {
+      bad(file, n, "unknown line '" + fields[0] + "' (scalar, table or end)");
+    }
   }
-  next("the profiles");
-  tagged("profiles", 1);
-  const auto slices = static_cast<std::size_t>(number(1));
-  SliceProfiles& p = r.profiles;
-  for (std::size_t k = 0; k < slices; ++k) {
-    next("the end of the profiles");
-    p.y_D.push_back(number(0)), p.packing_fraction.push_back(number(1)), p.mean_vx.push_back(number(2));
-    p.flux.push_back(number(3)), p.momentum_transfer.push_back(number(4)), p.wind.push_back(number(5));
-  }
-  return r;
 }
 
 }  // namespace saltation::cases

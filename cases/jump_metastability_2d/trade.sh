@@ -10,30 +10,31 @@ build=${1:-build}
 table=${2:-cases/jump_metastability_2d/results/trade/trade.tsv}
 out=$build/cases/jump_metastability_2d/trade
 case_bin=$build/bin/jump_metastability_2d
-thetas=0.07,0.10,0.20  # above this model's jump (~0.04), where every run lives
+thetas="[0.07,0.10,0.20]"  # above this model's jump, where every run lives
 tags="0.070 0.100 0.200"  # the same theta as the case's result keys write them
-common=""
+# Flux runs only: the sweep, none of the ci preset's other runs.
+common="--param sweep=$thetas series=[] bed_height_check=[] perturbed_of_theta_c=[] settling_of_theta_c=[] --no-figures"
 # name | knob | value | arguments
 settings=(
-  "base|base|-|--duration 8"
-  "tau_c_0.1|tau_c|0.1|--duration 8 --tau-c 0.1"
-  "tau_c_0.02|tau_c|0.02|--duration 8 --tau-c 0.02"
-  "tau_c_0.01|tau_c|0.01|--duration 8 --tau-c 0.01"
-  "tau_c_0.01_seed_2|tau_c|0.01 seed 2|--duration 8 --tau-c 0.01 --seed 2"
-  "n_c_25|steps_per_contact|25|--duration 8 --steps-per-contact 25"
-  "n_c_100|steps_per_contact|100|--duration 8 --steps-per-contact 100"
-  "duration_4|duration_s|4|--duration 4"
-  "duration_16|duration_s|16|--duration 16"
-  "grains_1000|grains|1000|--duration 8 --grains 1000"
-  "seed_2|seed|2|--duration 8 --seed 2"
-  "seed_3|seed|3|--duration 8 --seed 3"
+  "base|base|-|--set scene.duration_s=8"
+  "tau_c_0.1|tau_c|0.1|--set scene.duration_s=8 contact.tau_c=0.1"
+  "tau_c_0.02|tau_c|0.02|--set scene.duration_s=8 contact.tau_c=0.02"
+  "tau_c_0.01|tau_c|0.01|--set scene.duration_s=8 contact.tau_c=0.01"
+  "tau_c_0.01_seed_2|tau_c|0.01 seed 2|--set scene.duration_s=8 contact.tau_c=0.01 scene.seed=2"
+  "n_c_25|steps_per_contact|25|--set scene.duration_s=8 contact.steps_per_contact=25"
+  "n_c_100|steps_per_contact|100|--set scene.duration_s=8 contact.steps_per_contact=100"
+  "duration_4|duration_s|4|--set scene.duration_s=4"
+  "duration_16|duration_s|16|--set scene.duration_s=16"
+  "grains_1000|grains|1000|--set scene.duration_s=8 bed.grains=1000"
+  "seed_2|seed|2|--set scene.duration_s=8 scene.seed=2"
+  "seed_3|seed|3|--set scene.duration_s=8 scene.seed=3"
 )
 for s in "${settings[@]}"; do
   IFS='|' read -r name knob value args <<<"$s"
   if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
   echo "trade: running $name ($args)"
   # shellcheck disable=SC2086
-  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" --theta $thetas $common $args >"$out.$name.log" 2>&1 ||
+  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" $common $args >"$out.$name.log" 2>&1 ||
     { echo "trade: $name failed, see $out.$name.log"; exit 1; }
 done
 mkdir -p "$(dirname "$table")"

@@ -21,6 +21,7 @@ class AtomicTextFile {
   AtomicTextFile(const AtomicTextFile&) = delete;
   AtomicTextFile& operator=(const AtomicTextFile&) = delete;
   std::ofstream& stream() { return out_; }
+  const std::filesystem::path& path() const { return final_; }
   void flush() { out_.flush(); }
   void commit();
   // Leave the partial file in place (a run stopped for a later --resume).

@@ -18,6 +18,10 @@ namespace {
 struct Key {
   std::string section, name, type, default_text, doc;
   std::function<void(Scene&, const toml::node&, const std::string& where)> apply;
+  // The resolved value in TOML syntax, for the canonical text (scene.hpp); empty: this key is
+  // another spelling of a value that a key of its own dumps (layers = grains, restitution =
+  // restitution_bed), or it does not change what a run computes (where files go, progress).
+  std::function<std::string(const Scene&)> dump;
 };
 
 [[noreturn]] void fail(const std::string& where, const std::string& why) {
@@ -62,72 +66,107 @@ std::string text(const toml::node& n, const std::string& where) {
   fail(where, "must be a string");
 }
 
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  std::string t = o.str();
+  // TOML tells floats from integers by a '.' or an exponent.
+  if (t.find_first_of(".eE") == std::string::npos) t += ".0";
+  return t;
+}
+std::string integer_text(std::uint64_t v) { return std::to_string(v); }
+std::string flag(bool v) { return v ? "true" : "false"; }
+std::string quoted(const std::string& v) { return "\"" + v + "\""; }
+const auto none = [](const Scene&) { return std::string(); };
+
 using N = const toml::node&;
 using W = const std::string&;
 const double big = 1e300;
 
 const std::vector<Key>& schema() {
+  using S = const Scene&;
   static const std::vector<Key> keys = {
       {"scene", "dimension", "integer", "3", "2 (grains in the x-y plane) or 3",
-       [](Scene& s, N n, W w) { s.setup.box.dimension = static_cast<int>(integer(n, w, 2, 3)); }},
-      {"scene", "seed", "integer", "1", "seed of the run's random numbers (bed, perturbations); same seed, same output",
-       [](Scene& s, N n, W w) { s.seed = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); }},
+       [](Scene& s, N n, W w) { s.setup.box.dimension = static_cast<int>(integer(n, w, 2, 3)); },
+       [](S s) { return integer_text(s.setup.box.dimension); }},
+      {"scene", "seed", "integer", "1", "seed of the run's random numbers (bed, trigger, perturbations); same seed, same output",
+       [](Scene& s, N n, W w) { s.seed = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); },
+       [](S s) { return integer_text(s.seed); }},
       {"scene", "duration_s", "number", "1.0", "simulated time, seconds",
-       [](Scene& s, N n, W w) { s.duration_s = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.duration_s = positive(n, w); }, [](S s) { return num(s.duration_s); }},
       {"domain", "length_D", "number", "50", "L_x in D_mean, periodic",
-       [](Scene& s, N n, W w) { s.setup.box.length = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.box.length = positive(n, w); }, [](S s) { return num(s.setup.box.length); }},
       {"domain", "height_D", "number", "100", "L_y in D_mean: wall at 0, reflective lid at L_y",
-       [](Scene& s, N n, W w) { s.setup.box.height = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.box.height = positive(n, w); }, [](S s) { return num(s.setup.box.height); }},
       {"domain", "width_D", "number", "7.5 (3D), 1.3 (2D)", "L_z in D_mean: periodic in 3D; slab thickness W in 2D",
-       [](Scene& s, N n, W w) { s.setup.box.width = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.box.width = positive(n, w); }, [](S s) { return num(s.setup.box.width); }},
       {"material", "diameter_mean_m", "number", "2.0e-4", "D_mean, m",
-       [](Scene& s, N n, W w) { s.material.diameter_mean_m = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.material.diameter_mean_m = positive(n, w); },
+       [](S s) { return num(s.material.diameter_mean_m); }},
       {"material", "diameter_sigma_rel", "number", "0.15", "standard deviation of diameters / D_mean (0 to 0.3)",
-       [](Scene& s, N n, W w) { s.material.diameter_sigma_rel = number_in(n, w, 0.0, 0.3, "0 to 0.3"); }},
+       [](Scene& s, N n, W w) { s.material.diameter_sigma_rel = number_in(n, w, 0.0, 0.3, "0 to 0.3"); },
+       [](S s) { return num(s.material.diameter_sigma_rel); }},
       {"material", "grain_density", "number", "2650", "rho_s, kg/m^3",
-       [](Scene& s, N n, W w) { s.material.grain_density = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.material.grain_density = positive(n, w); },
+       [](S s) { return num(s.material.grain_density); }},
       {"material", "air_density", "number", "1.174", "rho_a, kg/m^3",
-       [](Scene& s, N n, W w) { s.material.air_density = number_in(n, w, 0.0, big, ">= 0"); }},
+       [](Scene& s, N n, W w) { s.material.air_density = number_in(n, w, 0.0, big, ">= 0"); },
+       [](S s) { return num(s.material.air_density); }},
       {"material", "air_viscosity", "number", "1.8702e-5", "mu, kg/(m s)",
-       [](Scene& s, N n, W w) { s.material.air_viscosity = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.material.air_viscosity = positive(n, w); },
+       [](S s) { return num(s.material.air_viscosity); }},
       {"material", "gravity", "number", "9.81", "g, m/s^2 (sets the time unit sqrt(D_mean/g))",
-       [](Scene& s, N n, W w) { s.material.gravity = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.material.gravity = positive(n, w); }, [](S s) { return num(s.material.gravity); }},
       {"material", "grain_mass", "string", "\"disk\" (2D), \"sphere\" (3D)",
        "how a grain of diameter D_i weighs: \"sphere\" (pi D_i^3/6) or, in 2D, \"disk\" of thickness D_mean (pi D_i^2/4 D_mean)",
        [](Scene& s, N n, W w) {
          const std::string v = text(n, w);
          if (v != "sphere" && v != "disk") fail(w, "value \"" + v + "\" is not one of \"sphere\", \"disk\"");
          s.setup.grain_mass = grain_mass_named(v);
-       }},
+       },
+       [](S s) { return quoted(name(s.setup.grain_mass)); }},
       {"material", "gravity_on", "bool", "true", "false: no gravity (tests of conservation)",
-       [](Scene& s, N n, W w) { s.gravity_on = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.gravity_on = boolean(n, w); }, [](S s) { return flag(s.gravity_on); }},
       {"material", "buoyancy", "bool", "true", "gravity reduced by (1 - rho_a/rho_s)",
-       [](Scene& s, N n, W w) { s.material.buoyancy = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.material.buoyancy = boolean(n, w); }, [](S s) { return flag(s.material.buoyancy); }},
       {"contact", "tau_c", "number", "0.05", "contact time t_c / sqrt(D_mean/g): the stiffness",
-       [](Scene& s, N n, W w) { s.setup.contact.contact_time = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.contact.contact_time = positive(n, w); },
+       [](S s) { return num(s.setup.contact.contact_time); }},
       {"contact", "steps_per_contact", "number", "50", "n_c = t_c / dt; too small is refused (stability bound)",
-       [](Scene& s, N n, W w) { s.setup.steps_per_contact = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.steps_per_contact = positive(n, w); },
+       [](S s) { return num(s.setup.steps_per_contact); }},
       {"contact", "restitution", "number", "0.7", "e of grain-grain pairs (e_bed when mid-air differs), 0 < e <= 1",
        [](Scene& s, N n, W w) {
          s.setup.contact.restitution_bed = s.setup.contact.restitution_midair = number_in(n, w, 1e-300, 1.0, "0 < e <= 1");
-       }},
+       },
+       [](S s) { return num(s.setup.contact.restitution_bed); }},
       {"contact", "restitution_midair", "number", "= restitution", "e of pairs with both centres above h0 (ch. 7)",
-       [](Scene& s, N n, W w) { s.setup.contact.restitution_midair = number_in(n, w, 1e-300, 1.0, "0 < e <= 1"); }},
+       [](Scene& s, N n, W w) { s.setup.contact.restitution_midair = number_in(n, w, 1e-300, 1.0, "0 < e <= 1"); },
+       [](S s) { return num(s.setup.contact.restitution_midair); }},
       {"contact", "midair_collisions", "bool", "true", "false: pairs above h0 pass through each other",
-       [](Scene& s, N n, W w) { s.setup.contact.midair_collisions = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.contact.midair_collisions = boolean(n, w); },
+       [](S s) { return flag(s.setup.contact.midair_collisions); }},
       {"contact", "restitution_wall", "number", "0.5", "e_w of the bottom wall (mirror image), 0 < e <= 1",
-       [](Scene& s, N n, W w) { s.setup.contact.restitution_wall = number_in(n, w, 1e-300, 1.0, "0 < e <= 1"); }},
-      {"contact", "wall_tangential_damping", "bool", "false",
-       "true: the wall's dashpot also damps the velocity along it, so a frictionless bed cannot slide",
-       [](Scene& s, N n, W w) { s.setup.contact.wall_tangential_damping = boolean(n, w); }},
-      {"contact", "tangential_dashpot", "bool", "false",
-       "true: the grain-grain dashpot acts on the full relative velocity (eq. 2.17 literally), not its normal part",
-       [](Scene& s, N n, W w) { s.setup.contact.tangential_dashpot = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.contact.restitution_wall = number_in(n, w, 1e-300, 1.0, "0 < e <= 1"); },
+       [](S s) { return num(s.setup.contact.restitution_wall); }},
+      {"contact", "wall_tangential_damping", "bool", "true",
+       "true: the wall's dashpot also damps the velocity along it, so a frictionless bed cannot slide (MODEL.md §2)",
+       [](Scene& s, N n, W w) { s.setup.contact.wall_tangential_damping = boolean(n, w); },
+       [](S s) { return flag(s.setup.contact.wall_tangential_damping); }},
+      {"contact", "tangential_dashpot", "bool", "true",
+       "true: the grain-grain dashpot acts on the full relative velocity (eq. 2.17, MODEL.md §2); false: its normal part",
+       [](Scene& s, N n, W w) { s.setup.contact.tangential_dashpot = boolean(n, w); },
+       [](S s) { return flag(s.setup.contact.tangential_dashpot); }},
       {"contact", "calibrated_restitution", "bool", "true",
        "true: each class's damping calibrated so that the integrated contact leaves with its e at any n_c; false: continuous eta",
-       [](Scene& s, N n, W w) { s.setup.contact.calibrated_restitution = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.setup.contact.calibrated_restitution = boolean(n, w); },
+       [](S s) { return flag(s.setup.contact.calibrated_restitution); }},
       {"contact", "neighbour_skin_D", "number", "0.1", "Verlet-list skin in D_mean (speed only, never results)",
-       [](Scene& s, N n, W w) { s.setup.neighbour_skin = number_in(n, w, 1e-3, 1.0, "0.001 to 1"); }},
+       [](Scene& s, N n, W w) { s.setup.neighbour_skin = number_in(n, w, 1e-3, 1.0, "0.001 to 1"); },
+       [](S s) { return num(s.setup.neighbour_skin); }},
       {"bed", "source", "string", "\"generate\"", "\"generate\" (pour and settle), \"file\" (grain file), \"grains\" ([[grain]] list)",
        [](Scene& s, N n, W w) {
          const std::string v = text(n, w);
@@ -135,29 +174,67 @@ const std::vector<Key>& schema() {
          else if (v == "file") s.bed_source = Scene::BedSource::file;
          else if (v == "grains") s.bed_source = Scene::BedSource::grains;
          else fail(w, "value \"" + v + "\" is not one of \"generate\", \"file\", \"grains\"");
+       },
+       [](S s) {
+         using B = Scene::BedSource;
+         return quoted(s.bed_source == B::generate ? "generate" : s.bed_source == B::file ? "file" : "grains");
        }},
       {"bed", "layers", "number", "", "generate: bed thickness in grain layers (N = layers x L_x L_z, or x L_x in 2D)",
        [](Scene& s, N n, W w) {
          s.bed_grains = BedRecipe::grains_for_layers(s.setup.box, number_in(n, w, 0.01, 1e4, "0.01 to 10000"));
-       }},
+       },
+       none},
       {"bed", "grains", "integer", "", "generate: number of grains (instead of layers)",
-       [](Scene& s, N n, W w) { s.bed_grains = static_cast<std::size_t>(integer(n, w, 1, 100000000)); }},
+       [](Scene& s, N n, W w) { s.bed_grains = static_cast<std::size_t>(integer(n, w, 1, 100000000)); },
+       [](S s) { return integer_text(s.bed_grains); }},
+      {"bed", "seed", "integer", "= [scene] seed", "generate: seed of the poured bed (its diameters and places)",
+       [](Scene& s, N n, W w) { s.bed_seed = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); },
+       [](S s) { return integer_text(s.bed_seed_or_scene()); }},
       {"bed", "file", "string", "", "file: grain file (diameter x y z per line, '# box:' header)",
-       [](Scene& s, N n, W w) { s.bed_file = text(n, w); }},
+       [](Scene& s, N n, W w) { s.bed_file = text(n, w); }, [](S s) { return quoted(s.bed_file.string()); }},
       {"bed", "store", "string", "\"build/beds\"", "generate: where settled beds are kept and reused",
-       [](Scene& s, N n, W w) { s.bed_store = text(n, w); }},
+       [](Scene& s, N n, W w) { s.bed_store = text(n, w); }, none},
       {"bed", "settle_kinetic_energy", "number", "1e-3", "generate: settled below this kinetic energy per grain, m g D",
-       [](Scene& s, N n, W w) { s.settle_kinetic_energy = number_in(n, w, 1e-12, 1.0, "1e-12 to 1"); }},
+       [](Scene& s, N n, W w) { s.settle_kinetic_energy = number_in(n, w, 1e-12, 1.0, "1e-12 to 1"); },
+       [](S s) { return num(s.settle_kinetic_energy); }},
       {"bed", "zero_velocities", "bool", "true", "generate/file: start the run with the bed at rest",
-       [](Scene& s, N n, W w) { s.zero_velocities = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.zero_velocities = boolean(n, w); }, [](S s) { return flag(s.zero_velocities); }},
+      {"trigger", "grains", "integer", "0 (none)",
+       "at t = 0 this many of the highest bed grains are dropped from random heights above h0 (L2717, bed_excitation.hpp)",
+       [](Scene& s, N n, W w) { s.trigger.count = static_cast<std::size_t>(integer(n, w, 0, 100000)); },
+       [](S s) { return integer_text(s.trigger.count); }},
+      {"trigger", "low_D", "number", "5", "lowest drop height above h0, D_mean",
+       [](Scene& s, N n, W w) { s.trigger.low_D = number_in(n, w, 0.0, big, ">= 0"); }, [](S s) { return num(s.trigger.low_D); }},
+      {"trigger", "high_D", "number", "20", "highest drop height above h0, D_mean",
+       [](Scene& s, N n, W w) { s.trigger.high_D = number_in(n, w, 0.0, big, ">= 0"); }, [](S s) { return num(s.trigger.high_D); }},
+      {"perturbation", "probability", "number", "0 (off)",
+       "c: every interval each surface grain is lifted by D_mean with this probability (L2262-2266; 0.2 in the thesis)",
+       [](Scene& s, N n, W w) { s.perturbation.probability = number_in(n, w, 0.0, 1.0, "0 to 1"); },
+       [](S s) { return num(s.perturbation.probability); }},
+      {"perturbation", "interval_s", "number", "1.0", "time between perturbations, seconds",
+       [](Scene& s, N n, W w) { s.perturbation.interval_s = positive(n, w); },
+       [](S s) { return num(s.perturbation.interval_s); }},
       {"wind", "shields", "number", "", "theta = u*^2/((s-1) g D_mean) (eq. 2.33); or set shear_velocity_m_s",
-       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shields = number_in(n, w, 1e-4, 10.0, "1e-4 to 10"); }},
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shields = number_in(n, w, 1e-4, 10.0, "1e-4 to 10"); },
+       [](S s) { return s.wind_on ? num(s.wind.shields) : std::string(); }},
       {"wind", "shear_velocity_m_s", "number", "", "u*, m/s (instead of shields)",
-       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shear_velocity_m_s = number_in(n, w, 1e-3, 20.0, "0.001 to 20"); }},
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shear_velocity_m_s = number_in(n, w, 1e-3, 20.0, "0.001 to 20"); },
+       [](S s) { return s.wind_on ? num(s.wind.shear_velocity_m_s) : std::string(); }},
       {"wind", "feedback", "bool", "true", "the grains' drag slows the wind (Ungar & Haff)",
-       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.feedback = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.feedback = boolean(n, w); },
+       [](S s) { return s.wind_on ? flag(s.wind.feedback) : std::string(); }},
       {"wind", "sweeps_per_step", "integer", "4", "relaxation sweeps of the wind profile per step (L2208)",
-       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.sweeps_per_step = static_cast<int>(integer(n, w, 1, 1000)); }},
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.sweeps_per_step = static_cast<int>(integer(n, w, 1, 1000)); },
+       [](S s) { return s.wind_on ? integer_text(s.wind.sweeps_per_step) : std::string(); }},
+      {"wind", "relaxation", "number", "0.01", "weight w of the new profile per sweep (eq. 2.35)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.relaxation = number_in(n, w, 1e-9, 1.0, "0 < w <= 1"); },
+       [](S s) { return s.wind_on ? num(s.wind.relaxation) : std::string(); }},
+      {"wind", "initial_sweeps", "integer", "100000", "cap on the sweeps of the initial profile (L2207)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.initial_sweeps = static_cast<int>(integer(n, w, 0, 100000000)); },
+       [](S s) { return s.wind_on ? integer_text(s.wind.initial_sweeps) : std::string(); }},
+      {"wind", "roughness_D", "number", "1/30", "y0 / D_mean (L4501)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.roughness_D = positive(n, w); },
+       [](S s) { return s.wind_on ? num(s.wind.roughness_D) : std::string(); }},
       {"wind", "bed_height_rule", "string", "\"packing\"", "\"packing\" (half the bulk packing) or \"wind_threshold\" (0.1 u*, the thesis)",
        [](Scene& s, N n, W w) {
          s.wind_on = true;
@@ -165,9 +242,17 @@ const std::vector<Key>& schema() {
          if (v == "packing") s.wind.bed_height_rule = BedHeightRule::packing;
          else if (v == "wind_threshold") s.wind.bed_height_rule = BedHeightRule::wind_threshold;
          else fail(w, "value \"" + v + "\" is not one of \"packing\", \"wind_threshold\"");
+       },
+       [](S s) {
+         if (!s.wind_on) return std::string();
+         return quoted(s.wind.bed_height_rule == BedHeightRule::packing ? "packing" : "wind_threshold");
        }},
-      {"wind", "lift", "bool", "false", "shear lift, C_l = 0.425 C_d (eq. 2.39)",
-       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.lift = boolean(n, w); }},
+      {"wind", "bed_packing_ratio", "number", "0.5", "packing rule: the fraction of the bulk packing that marks h0",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.bed_packing_ratio = number_in(n, w, 1e-9, 1.0 - 1e-9, "0 < ratio < 1"); },
+       [](S s) { return s.wind_on ? num(s.wind.bed_packing_ratio) : std::string(); }},
+      {"wind", "wind_threshold", "number", "0.1", "thesis rule: the u / u* that marks h0",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.wind_threshold = number_in(n, w, 1e-9, 1.0 - 1e-9, "0 < threshold < 1"); },
+       [](S s) { return s.wind_on ? num(s.wind.wind_threshold) : std::string(); }},
       {"wind", "interpolation", "string", "\"log\"",
        "the wind between grid nodes: \"log\" (linear in ln(y - h0 + y0), exact for the log law) or \"linear\" in y",
        [](Scene& s, N n, W w) {
@@ -176,21 +261,55 @@ const std::vector<Key>& schema() {
          if (v == "log") s.wind.log_interpolation = true;
          else if (v == "linear") s.wind.log_interpolation = false;
          else fail(w, "value \"" + v + "\" is not one of \"log\", \"linear\"");
-       }},
+       },
+       [](S s) { return s.wind_on ? quoted(s.wind.log_interpolation ? "log" : "linear") : std::string(); }},
+      {"wind", "lift", "bool", "false", "shear lift, C_l = lift_ratio C_d (eq. 2.39)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.lift = boolean(n, w); },
+       [](S s) { return s.wind_on ? flag(s.wind.lift) : std::string(); }},
+      {"wind", "lift_ratio", "number", "0.425", "C_l / C_d (L2866)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.lift_ratio = number_in(n, w, 0.0, big, ">= 0"); },
+       [](S s) { return s.wind_on ? num(s.wind.lift_ratio) : std::string(); }},
       {"wind", "drag_x_only", "bool", "false", "drag along x only (the text's reading) instead of the full vector",
-       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.drag_x_only = boolean(n, w); }},
-      {"output", "directory", "string", "(required)", "where the run writes; created if missing",
-       [](Scene& s, N n, W w) { s.output_directory = text(n, w); }},
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.drag_x_only = boolean(n, w); },
+       [](S s) { return s.wind_on ? flag(s.wind.drag_x_only) : std::string(); }},
+      {"measure", "flux_interval_s", "number", "0.01", "time between samples of the flux q~(t) (series `flux`)",
+       [](Scene& s, N n, W w) { s.measure.flux_interval_s = positive(n, w); },
+       [](S s) { return num(s.measure.flux_interval_s); }},
+      {"measure", "profiles_from_s", "number", "-1 (none)", "average slice profiles from this time on (series `profiles`)",
+       [](Scene& s, N n, W w) { s.measure.profiles_from_s = number(n, w); },
+       [](S s) { return num(s.measure.profiles_from_s); }},
+      {"measure", "profiles_interval_s", "number", "0.05", "time between profile samples, seconds",
+       [](Scene& s, N n, W w) { s.measure.profiles_interval_s = positive(n, w); },
+       [](S s) { return num(s.measure.profiles_interval_s); }},
+      {"measure", "slice_D", "number", "1.0", "thickness of the profiles' horizontal slices, D_mean (3D: 2.5 in L3706)",
+       [](Scene& s, N n, W w) { s.measure.slice_D = positive(n, w); }, [](S s) { return num(s.measure.slice_D); }},
+      {"measure", "flux_area_D2", "number", "0 (the bed area)", "the area A of q = sum m v_x / A, D_mean^2 (MODEL.md §5)",
+       [](Scene& s, N n, W w) { s.measure.flux_area_D2 = number_in(n, w, 0.0, big, ">= 0"); },
+       [](S s) { return num(s.measure.flux_area_D2); }},
+      {"measure", "stop_when_settled", "bool", "false",
+       "end the run once saltation has stopped: q~ below 1e-4 for 0.5 s (wind/flux.hpp, SaltationStop)",
+       [](Scene& s, N n, W w) { s.measure.stop_when_settled = boolean(n, w); },
+       [](S s) { return flag(s.measure.stop_when_settled); }},
+      {"output", "directory", "string", "(required for the saltation runner)", "where the run writes; created if missing",
+       [](Scene& s, N n, W w) { s.output_directory = text(n, w); }, none},
       {"output", "series_interval_s", "number", "0.01", "time between rows of series.tsv, seconds",
-       [](Scene& s, N n, W w) { s.series_interval_s = positive(n, w); }},
+       [](Scene& s, N n, W w) { s.series_interval_s = positive(n, w); }, none},
       {"output", "snapshot_interval_s", "number", "0 (none)", "time between HDF5 snapshots, seconds",
-       [](Scene& s, N n, W w) { s.snapshot_interval_s = number_in(n, w, 0.0, big, ">= 0"); }},
+       [](Scene& s, N n, W w) { s.snapshot_interval_s = number_in(n, w, 0.0, big, ">= 0"); }, none},
       {"output", "checkpoint_interval_steps", "integer", "0 (none)", "steps between checkpoints (for --resume)",
-       [](Scene& s, N n, W w) { s.checkpoint_interval_steps = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); }},
+       [](Scene& s, N n, W w) { s.checkpoint_interval_steps = static_cast<std::uint64_t>(integer(n, w, 0, INT64_MAX)); },
+       none},
       {"output", "progress", "bool", "true", "progress with ETA on stderr",
-       [](Scene& s, N n, W w) { s.progress = boolean(n, w); }},
+       [](Scene& s, N n, W w) { s.progress = boolean(n, w); }, none},
   };
   return keys;
+}
+
+// The sections in the order they are applied ([bed] layers needs the box: [domain] first).
+const std::vector<std::string>& sections() {
+  static const std::vector<std::string> s = {"scene", "domain", "material", "contact", "bed", "trigger",
+                                             "perturbation", "wind", "measure", "output"};
+  return s;
 }
 
 const std::vector<std::string> grain_keys = {"d", "x", "y", "z", "vx", "vy", "vz"};
@@ -228,7 +347,7 @@ BedRecipe Scene::bed_recipe() const {
   r.setup = setup;
   r.grains = bed_grains;
   r.diameter_sigma_rel = material.diameter_sigma_rel;
-  r.seed = seed;
+  r.seed = bed_seed_or_scene();
   r.kinetic_energy = settle_kinetic_energy;
   return r;
 }
@@ -252,12 +371,16 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     if (s.setup.box.dimension == 2) s.setup.box.width = 1.3, s.setup.grain_mass = GrainMass::disk;
   }
   // [bed] layers needs the box: apply [domain] before [bed].
-  const std::vector<std::string> order = {"scene", "domain", "material", "contact", "bed", "wind", "output"};
+  const std::vector<std::string>& order = sections();
   for (auto&& [section_name, section_node] : doc) {
     const std::string section(section_name.str());
     if (section == "grain") continue;
     if (std::find(order.begin(), order.end(), section) == order.end())
-      fail(source, "unknown section [" + section + "] (known: [scene] [domain] [material] [contact] [bed] [wind] [output] [[grain]])");
+    {
+      std::string known;
+      for (const std::string& k : order) known += " [" + k + "]";
+      fail(source, "unknown section [" + section + "] (known:" + known + " [[grain]])");
+    }
     if (!section_node.is_table()) fail(source, "'" + section + "' must be a section, written [" + section + "]");
   }
   for (const std::string& section : order) {
@@ -282,7 +405,6 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   if (doc["wind"].as_table()) s.wind_on = true;  // a [wind] section, even an empty one, asks for wind
 
   // Cross-key rules.
-  if (s.output_directory.empty()) fail(source + ": [output] directory", "is required");
   if (s.setup.box.dimension == 2 && s.setup.box.periodic_z()) fail(source, "internal: 2D box with periodic z");
   s.setup.gravity = s.gravity_on ? s.material.reduced_gravity() : 0.0;
   using B = Scene::BedSource;
@@ -306,6 +428,64 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     fail(source + ": [output] series_interval_s", msg.str());
   }
   return s;
+}
+
+std::string canonical_text(const Scene& s) {
+  std::ostringstream out;
+  for (const Key& k : schema()) {
+    const std::string value = k.dump(s);
+    if (!value.empty()) out << k.section << "." << k.name << " = " << value << "\n";
+  }
+  if (!s.wind_on) out << "wind = off\n";
+  for (const ExplicitGrain& g : s.grains)
+    out << "grain = [" << num(g.diameter) << ", " << num(g.x) << ", " << num(g.y) << ", " << num(g.z) << ", " << num(g.vx)
+        << ", " << num(g.vy) << ", " << num(g.vz) << "]\n";
+  return out.str();
+}
+
+namespace {
+std::string trimmed(const std::string& t) {
+  const auto a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
+  return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+}
+}  // namespace
+
+std::string with_settings(const std::string& scene_text, const std::string& source,
+                          const std::vector<std::string>& settings) {
+  if (settings.empty()) return scene_text;
+  toml::table doc;
+  try {
+    doc = toml::parse(scene_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ": " << e.description();
+    throw std::invalid_argument(msg.str());
+  }
+  for (const std::string& setting : settings) {
+    const auto eq = setting.find('=');
+    const std::string path = trimmed(setting.substr(0, eq));
+    const auto dot = path.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == path.size())
+      throw std::invalid_argument("--set " + setting + ": expected section.key=value, e.g. wind.shields=0.05");
+    const std::string section = path.substr(0, dot), key = path.substr(dot + 1), value = trimmed(setting.substr(eq + 1));
+    if (std::find(sections().begin(), sections().end(), section) == sections().end())
+      throw std::invalid_argument("--set " + setting + ": unknown section [" + section + "]");
+    // The value as TOML (0.05, true, "log"); a bare word that is no TOML value is taken as a
+    // string, so that --set wind.interpolation=linear needs no shell-escaped quotes.
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      parsed = toml::parse("v = \"" + value + "\"");
+    }
+    if (!doc.contains(section)) doc.insert(section, toml::table{});
+    toml::table* table = doc[section].as_table();
+    if (!table) throw std::invalid_argument("--set " + setting + ": '" + section + "' is not a section in " + source);
+    table->insert_or_assign(key, *parsed.get("v"));
+  }
+  std::ostringstream out;
+  out << doc;
+  return out.str();
 }
 
 Scene read_scene_file(const std::filesystem::path& path) {

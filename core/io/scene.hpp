@@ -4,10 +4,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "../bed.hpp"
+#include "../bed_excitation.hpp"
 #include "../simulation.hpp"
 #include "../units.hpp"
 #include "../wind/wind_field.hpp"
@@ -18,11 +20,30 @@ struct ExplicitGrain {
   double diameter = 1.0, x = 0, y = 0, z = 0, vx = 0, vy = 0, vz = 0;  // D_mean, sqrt(g D_mean)
 };
 
+// What a run measures besides the core's own tallies (core/run/observers.hpp).
+struct MeasureSetup {
+  double flux_interval_s = 0.01;      // q~(t) sampling
+  double profiles_from_s = -1.0;      // average slice profiles from this time on (< 0: none)
+  double profiles_interval_s = 0.05;
+  double slice_D = 1.0;
+  double flux_area_D2 = 0.0;          // 0: the box's bed area
+  bool stop_when_settled = false;     // end the run once saltation has stopped (settling times)
+};
+
+// The model a scene starts from: MODEL.md's Choices (revised), which every case follows. The bare
+// core structs default to the plain normal contact (the minimal model the unit tests build on).
+inline SimulationSetup model_choices() {
+  SimulationSetup s;
+  s.contact.tangential_dashpot = true;       // eq. 2.17 as written (MODEL.md §2)
+  s.contact.wall_tangential_damping = true;  // the wall at rest damps sliding (MODEL.md §2)
+  return s;
+}
+
 struct Scene {
   std::string source_name;  // file name, for messages
   std::string text;         // the scene as written: its fingerprint ties checkpoints to it
   Material material;
-  SimulationSetup setup;
+  SimulationSetup setup = model_choices();
   std::uint64_t seed = 1;
   double duration_s = 1.0;
   bool gravity_on = true;
@@ -30,11 +51,16 @@ struct Scene {
   enum class BedSource { generate, file, grains };
   BedSource bed_source = BedSource::generate;
   std::size_t bed_grains = 0;  // generate: from `grains` or `layers`
+  std::optional<std::uint64_t> bed_seed;  // generate: the poured bed's seed; default the scene's
   std::filesystem::path bed_file;
   std::filesystem::path bed_store = "build/beds";
   double settle_kinetic_energy = 1e-3;
   bool zero_velocities = true;
   std::vector<ExplicitGrain> grains;
+
+  Trigger trigger{0};          // [trigger] grains = 0: none
+  Perturbation perturbation{0.0};  // [perturbation] probability = 0: off
+  MeasureSetup measure;
 
   bool wind_on = false;  // a [wind] section switches the wind on; without it the wind costs nothing
   WindSetup wind;
@@ -46,6 +72,7 @@ struct Scene {
   bool progress = true;
 
   double time_step_s() const { return setup.time_step() * material.time_scale(); }
+  std::uint64_t bed_seed_or_scene() const { return bed_seed.value_or(seed); }
   std::string fingerprint() const;
   BedRecipe bed_recipe() const;
 };
@@ -55,6 +82,18 @@ struct Scene {
 // relative to the current directory.
 Scene parse_scene(const std::string& text, const std::string& source_name);
 Scene read_scene_file(const std::filesystem::path& path);
+
+// Every value that sets what a run computes, one `section.key = value` line per key in schema
+// order, every default filled in (17 digits): the key under which a case keeps a run. Where
+// files go and whether progress is shown are left out; two scenes with the same canonical text
+// compute the same run.
+std::string canonical_text(const Scene& scene);
+
+// The scene text with `section.key=value` settings applied over it (a command line's --set, a
+// preset's overlay, a sweep's theta): TOML values (0.05, true, "log"), or a bare word taken as a
+// string. The result is TOML text for parse_scene, which checks every key and value.
+std::string with_settings(const std::string& scene_text, const std::string& source,
+                          const std::vector<std::string>& settings);
 
 // Every key with its type, default and meaning, for `saltation --help`.
 std::string scene_reference();

@@ -11,9 +11,12 @@
 #include "../io/checkpoint.hpp"
 #include "../io/grain_file.hpp"
 #include "../io/snapshots.hpp"
+#include "../io/table_file.hpp"
 #include "../random.hpp"
 #include "../wind/flux.hpp"
+#include "observers.hpp"
 #include "progress.hpp"
+#include "scene_steps.hpp"
 #include "steps.hpp"
 
 namespace saltation {
@@ -99,15 +102,72 @@ Grains initial_grains(const Scene& scene, std::ostream& log) {
   return g;
 }
 
+namespace {
+// The runner's outputs as one observer: a row of series.tsv, a snapshot, a checkpoint, the
+// progress line, each when due.
+class Outputs : public Observer {
+ public:
+  Outputs(const Scene& scene, AtomicTextFile& series, SnapshotWriter& snapshots, const std::filesystem::path& checkpoint,
+          std::uint64_t total_steps)
+      : scene_(scene), series_(series), snapshots_(snapshots), checkpoint_(checkpoint),
+        progress_("run", static_cast<double>(total_steps), scene.progress) {}
+
+  void start(const SceneSteps& s) override {
+    series_every_ = s.steps_in(scene_.series_interval_s);
+    snapshot_every_ = scene_.snapshot_interval_s > 0 ? s.steps_in(scene_.snapshot_interval_s) : 0;
+    start_steps_ = s.sim().steps();
+    grains_ = s.sim().grains().size();
+    if (start_steps_ == 0) {
+      write_row(s);
+      if (snapshot_every_) snapshots_.write(s.sim().grains(), s.sim().box(), s.sim().time());
+    }
+  }
+  void after_step(const SceneSteps& s) override {
+    const std::uint64_t step = s.sim().steps();
+    if (step % series_every_ == 0) write_row(s);
+    if (snapshot_every_ && step % snapshot_every_ == 0) snapshots_.write(s.sim().grains(), s.sim().box(), s.sim().time());
+    if (scene_.checkpoint_interval_steps && step % scene_.checkpoint_interval_steps == 0) write_checkpoint(s);
+    if ((step & 1023) == 0) progress_.update(static_cast<double>(step), (step - start_steps_) * grains_);
+  }
+  void write_checkpoint(const SceneSteps& s) {
+    series_.flush();
+    Checkpoint c{s.sim().state(), s.random().state(),
+                 static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))), snapshots_.written(),
+                 scene_.fingerprint()};
+    saltation::write_checkpoint(checkpoint_, c);
+  }
+  Progress& progress() { return progress_; }
+  std::uint64_t start_steps() const { return start_steps_; }
+
+ private:
+  void write_row(const SceneSteps& s) {
+    const Simulation& sim = s.sim();
+    const double mean_mass = grain_mass(scene_.setup.grain_mass, 1.0);
+    const double n = static_cast<double>(sim.grains().size());
+    series_.stream() << sim.time() * scene_.material.time_scale() << '\t' << sim.steps() << '\t'
+                     << sim.grains().kinetic_energy() / (mean_mass * n) << '\t' << sim.last_step().max_overlap << '\t'
+                     << sim.last_step().contacts << '\t' << sim.lid_hits();
+    if (s.wind()) {
+      const double q = flux(sim.grains(), scene_.setup.box, scene_.material);
+      series_.stream() << '\t' << q << '\t' << dimensionless_flux(q, scene_.material) << '\t' << s.wind()->bed_height();
+    }
+    series_.stream() << '\n';
+  }
+  const Scene& scene_;
+  AtomicTextFile& series_;
+  SnapshotWriter& snapshots_;
+  std::filesystem::path checkpoint_;
+  Progress progress_;
+  std::uint64_t series_every_ = 1, snapshot_every_ = 0, start_steps_ = 0;
+  std::size_t grains_ = 0;
+};
+}  // namespace
+
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
+  if (scene.output_directory.empty()) throw std::invalid_argument(scene.source_name + ": [output] directory is required");
   const std::filesystem::path dir = scene.output_directory;
   const std::filesystem::path checkpoint_file = dir / "checkpoint.h5";
-  const double dt_s = scene.time_step_s();
-  const auto total_steps = static_cast<std::uint64_t>(std::llround(scene.duration_s / dt_s));
-  const std::uint64_t series_every = steps_in(scene.series_interval_s, dt_s);
-  const std::uint64_t snapshot_every =
-      scene.snapshot_interval_s > 0 ? steps_in(scene.snapshot_interval_s, dt_s) : 0;
 
   Checkpoint resumed;
   if (options.resume) {
@@ -121,15 +181,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
 
   // The grains of a resumed run come from the checkpoint; a bed is only built for a fresh run.
-  Simulation sim(scene.setup, options.resume ? resumed.state.grains : initial_grains(scene, log));
-  Random random(scene.seed);
-  WindField* wind = nullptr;
-  if (scene.wind_on) {
-    auto field = std::make_unique<WindField>(scene.wind, scene.material, scene.setup.box);
-    wind = field.get();
-    sim.add_field(std::move(field));
-    sim.set_bed_height(wind->bed_height());
-  }
+  SceneSteps steps(scene, options.resume ? resumed.state.grains : initial_grains(scene, log), !options.resume);
+  Simulation& sim = steps.sim();
+  const WindField* wind = steps.wind();
+  const std::uint64_t total_steps = steps.total_steps();
   std::filesystem::create_directories(dir);
   write_header(log, scene, sim.grains().size(), total_steps);
   if (wind)
@@ -141,7 +196,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const std::filesystem::path series_file = dir / "series.tsv";
   if (options.resume) {
     sim.restore(resumed.state);
-    random.restore(resumed.random_state);
+    steps.random().restore(resumed.random_state);
     std::filesystem::resize_file(partial_path(series_file), resumed.series_bytes);
     log << "  resumed at step " << sim.steps() << " from " << checkpoint_file.string() << "\n";
   }
@@ -155,53 +210,36 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   SnapshotWriter snapshots(dir, scene.material.length_scale(), scene.material.time_scale(),
                            options.resume ? resumed.snapshots_written : 0);
 
-  const double mean_mass = grain_mass(scene.setup.grain_mass, 1.0);
-  const double n = static_cast<double>(sim.grains().size());
-  auto write_row = [&] {
-    series.stream() << sim.time() * scene.material.time_scale() << '\t' << sim.steps() << '\t'
-                    << sim.grains().kinetic_energy() / (mean_mass * n) << '\t' << sim.last_step().max_overlap << '\t'
-                    << sim.last_step().contacts << '\t' << sim.lid_hits();
-    if (wind) {
-      const double q = flux(sim.grains(), scene.setup.box, scene.material);
-      series.stream() << '\t' << q << '\t' << dimensionless_flux(q, scene.material) << '\t' << wind->bed_height();
-    }
-    series.stream() << '\n';
-  };
-  auto write_checkpoint_now = [&] {
-    series.flush();
-    Checkpoint c{sim.state(), random.state(), static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_file))),
-                 snapshots.written(), scene.fingerprint()};
-    write_checkpoint(checkpoint_file, c);
-  };
-  if (!options.resume) {
-    write_row();
-    if (snapshot_every) snapshots.write(sim.grains(), sim.box(), sim.time());
-  }
+  Outputs outputs(scene, series, snapshots, checkpoint_file, total_steps);
+  std::vector<Observer*> observers = {&outputs};
+  FluxSeries settled;  // the stop test, when the scene asks for it
+  ProfileMean profiles;
+  if (wind && scene.measure.stop_when_settled) observers.push_back(&settled);
+  if (scene.measure.profiles_from_s >= 0) observers.push_back(&profiles);
 
   RunSummary summary;
   summary.grains = sim.grains().size();
-  const std::uint64_t start_steps = sim.steps();
   const std::uint64_t stop = options.stop_after_steps ? std::min(total_steps, options.stop_after_steps) : total_steps;
-  Progress progress("run", static_cast<double>(total_steps), scene.progress);
-  while (sim.steps() < stop) {
-    sim.step();
-    if (wind) sim.set_bed_height(wind->bed_height());  // h0 of this step for the next step's contacts
-    const std::uint64_t s = sim.steps();
-    if (s % series_every == 0) write_row();
-    if (snapshot_every && s % snapshot_every == 0) snapshots.write(sim.grains(), sim.box(), sim.time());
-    if (scene.checkpoint_interval_steps && s % scene.checkpoint_interval_steps == 0) write_checkpoint_now();
-    if ((s & 1023) == 0) progress.update(static_cast<double>(s), (s - start_steps) * summary.grains);
-  }
+  const bool settled_early = steps.run(stop, observers);
+  const std::uint64_t start_steps = outputs.start_steps();
   summary.steps = sim.steps();
-  summary.completed = sim.steps() >= total_steps;
-  progress.finish((sim.steps() - start_steps) * summary.grains);
-  summary.wall_seconds = progress.elapsed_s();
+  summary.completed = sim.steps() >= total_steps || settled_early;
+  outputs.progress().finish((sim.steps() - start_steps) * summary.grains);
+  summary.wall_seconds = outputs.progress().elapsed_s();
 
   if (!summary.completed) {
-    write_checkpoint_now();
+    outputs.write_checkpoint(steps);
     series.keep_partial();
     log << "  stopped at step " << sim.steps() << " of " << total_steps << "; continue with --resume\n";
     return summary;
+  }
+  if (settled_early) log << "  saltation stopped at t = " << steps.time_s() << " s ([measure] stop_when_settled)\n";
+  if (scene.measure.profiles_from_s >= 0) {
+    RunRecord record;
+    profiles.record(record);
+    write_table(dir / "profiles.tsv", record.table("profiles"),
+                "# slice profiles averaged from [measure] profiles_from_s on; h0 = " +
+                    std::to_string(record.scalar("bed_height_D")) + " D\n");
   }
   // final.h5: the last state in id order, for cases and tools to pick up.
   {

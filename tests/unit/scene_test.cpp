@@ -86,8 +86,6 @@ TEST(Scene, BadScenesAreRefusedWithAMessageNamingTheProblem) {
       {"negative tau_c", scene("tau_c = -0.05\n"), "[contact] tau_c: value -0.05 is out of range: must be > 0"},
       {"dimension 4", replaced(scene(), "dimension = 2\n", "dimension = 4\n"),
        "[scene] dimension: value 4 is out of range: 2 to 3"},
-      {"missing [output] directory", scene("tau_c = 0.05\n", grains_source, "progress = false\n"),
-       "scene.toml: [output] directory: is required"},
       {"generate without layers or grains", scene("tau_c = 0.05\n", "source = \"generate\"\n", out, ""),
        "scene.toml: [bed]: source = \"generate\" needs 'layers' or 'grains'"},
       {"grains source without grains", scene("tau_c = 0.05\n", grains_source, out, ""), "needs at least one [[grain]] table"},
@@ -104,6 +102,40 @@ TEST(Scene, BadScenesAreRefusedWithAMessageNamingTheProblem) {
     EXPECT_NE(message.find(b.message), std::string::npos) << b.what << ": got \"" << message << "\", expected it to contain \"" << b.message << "\"";
     EXPECT_EQ(message.rfind(source, 0), 0u) << b.what << ": the message does not start with the file name: " << message;
   }
+  // A case's scene has no [output] (the case decides where runs go); the scene runner needs one.
+  const Scene no_directory = parse_scene(scene("tau_c = 0.05\n", grains_source, "progress = false\n"), source);
+  try {
+    run_scene(no_directory);
+    FAIL() << "the runner accepted a scene without [output] directory";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.toml: [output] directory is required"), std::string::npos) << e.what();
+  }
+}
+
+// A scene's canonical text lists every key that sets what a run computes, with its default filled
+// in: a run's key (cases/common/run_store.hpp) cannot forget one. Settings (--set) change the
+// value they name (and the values that default to it: the bed's seed); the output keys do not
+// enter it (where a run writes does not change what it computes).
+TEST(Scene, CanonicalTextHasEveryKeyAndSettingsChangeOnlyTheirOwn) {
+  const Scene base = parse_scene(scene(), source);
+  const std::string text = canonical_text(base);
+  for (const char* key : {"scene.seed = 1\n", "contact.tau_c = 0.050000000000000003\n", "contact.tangential_dashpot = true\n",
+                          "contact.calibrated_restitution = true\n", "material.grain_mass = \"disk\"\n", "trigger.grains = 0\n",
+                          "perturbation.probability = 0.0\n", "measure.stop_when_settled = false\n", "wind = off\n"})
+    EXPECT_NE(text.find(key), std::string::npos) << key << " missing from\n" << text;
+  EXPECT_EQ(text.find("output."), std::string::npos) << text;
+  const Scene windy = parse_scene(with_settings(scene(), source, {"wind.shields=0.05", "wind.interpolation=linear"}), source);
+  EXPECT_TRUE(windy.wind_on);
+  EXPECT_EQ(windy.wind.shields, 0.05);
+  EXPECT_FALSE(windy.wind.log_interpolation);
+  const Scene reseeded = parse_scene(with_settings(scene(), source, {"scene.seed = 7"}), source);
+  std::string expected = text;
+  expected.replace(expected.find("scene.seed = 1\n"), 15, "scene.seed = 7\n");
+  expected.replace(expected.find("bed.seed = 1\n"), 13, "bed.seed = 7\n");  // its default is the scene's seed
+  EXPECT_EQ(canonical_text(reseeded), expected);
+  EXPECT_THROW(with_settings(scene(), source, {"wind"}), std::invalid_argument);
+  EXPECT_THROW(with_settings(scene(), source, {"nosuch.key=1"}), std::invalid_argument);
+  EXPECT_THROW(parse_scene(with_settings(scene(), source, {"contact.nosuch=1"}), source), std::invalid_argument);
 }
 
 // A TOML syntax error names the line it is on.

@@ -1,0 +1,305 @@
+#include "case_runner.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "checks.hpp"
+#include "io/atomic_file.hpp"
+#include "run/observers.hpp"
+#include "run/scene_run.hpp"
+#include "run/scene_steps.hpp"
+#include "run_store.hpp"
+#include "work_queue.hpp"
+
+#ifndef SALTATION_SOURCE_DIR
+#error "SALTATION_SOURCE_DIR (the project's root) must be defined by the build"
+#endif
+
+namespace saltation::cases {
+
+namespace fs = std::filesystem;
+
+double PlannedRun::tag(const std::string& name) const {
+  const auto it = tags.find(name);
+  if (it == tags.end()) throw std::out_of_range("run " + label + " has no tag '" + name + "'");
+  return it->second;
+}
+
+double CaseContext::number(const std::string& key) const {
+  const auto v = parameters[key].value<double>();
+  if (!v) throw std::invalid_argument("preset " + preset + " of " + case_name + ": '" + key + "' must be a number");
+  return *v;
+}
+
+std::vector<double> CaseContext::numbers(const std::string& key) const {
+  std::vector<double> out;
+  if (!parameters.contains(key)) return out;
+  const auto* array = parameters[key].as_array();
+  if (!array) throw std::invalid_argument("preset " + preset + " of " + case_name + ": '" + key + "' must be an array");
+  for (const auto& v : *array) {
+    const auto x = v.value<double>();
+    if (!x) throw std::invalid_argument("preset " + preset + " of " + case_name + ": '" + key + "' must hold numbers");
+    out.push_back(*x);
+  }
+  return out;
+}
+
+namespace {
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument("cannot open " + file.string());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The preset's settings and parameters from presets.toml.
+void read_preset(const fs::path& file, const std::string& preset, std::vector<std::string>& settings, toml::table& parameters) {
+  toml::table doc;
+  try {
+    doc = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument(file.string() + ":" + std::to_string(e.source().begin.line) + ": " +
+                                std::string(e.description()));
+  }
+  const auto* table = doc[preset].as_table();
+  if (!table) {
+    std::string known;
+    for (auto&& [name, node] : doc) known += " " + std::string(name.str());
+    throw std::invalid_argument("PRESET = " + preset + " is not a preset in " + file.string() + " (known:" + known + ")");
+  }
+  parameters = *table;
+  if (const auto* set = parameters["set"].as_array())
+    for (const auto& s : *set) {
+      const auto text = s.value<std::string>();
+      if (!text) throw std::invalid_argument(file.string() + ": [" + preset + "] set must hold strings \"section.key = value\"");
+      settings.push_back(*text);
+    }
+  parameters.erase("set");
+}
+
+// A --param key=value over the preset's parameters (a TOML value).
+void apply_parameter(toml::table& parameters, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) throw std::invalid_argument("--param " + assignment + ": expected key=value, e.g. sweep=[0.05,0.1]");
+  const std::string key = assignment.substr(0, eq);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + assignment.substr(eq + 1));
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument("--param " + assignment + ": the value is not TOML (" + std::string(e.description()) + ")");
+  }
+  parameters.insert_or_assign(key, *parsed.get("v"));
+}
+
+std::string run_key(const std::string& case_name, const Scene& scene) {
+  return "case " + case_name + " build=" + executable_fingerprint() + "\n" + canonical_text(scene);
+}
+
+// One run: the scene's steps with the flux and profile observers, then the core's tallies.
+RunRecord run_one(const Scene& scene, const Grains& bed) {
+  const auto start = std::chrono::steady_clock::now();
+  SceneSteps steps(scene, bed);
+  FluxSeries flux;
+  ProfileMean profiles;
+  steps.run(steps.total_steps(), {&flux, &profiles});
+  RunRecord r;
+  flux.record(r);
+  profiles.record(r);
+  record_tallies(steps.sim(), r);
+  r.scalars["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+// The bed a scene starts from, settled (or read) once per recipe in the main thread (HDF5 is not
+// called from the workers).
+class Beds {
+ public:
+  const Grains& of(const Scene& scene) {
+    const std::string key = scene.bed_source == Scene::BedSource::generate ? scene.bed_recipe().key() + scene.bed_store.string()
+                                                                            : canonical_text(scene);
+    auto it = beds_.find(key);
+    if (it == beds_.end()) {
+      std::ostringstream log;
+      it = beds_.emplace(key, initial_grains(scene, log)).first;
+      std::cerr << log.str();
+    }
+    return it->second;
+  }
+
+ private:
+  std::map<std::string, Grains> beds_;
+};
+
+void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs) {
+  AtomicTextFile out(file);
+  out.stream() << "# what each run cost: particle-steps and wall time on one thread (the run store keeps them)\n"
+               << "# label\tkind\tparticle_steps\twall_seconds\tstopped\n";
+  for (const PlannedRun& r : runs)
+    out.stream() << r.label << '\t' << r.kind << '\t' << r.record.scalar("particle_steps") << '\t'
+                 << r.record.scalar("wall_seconds") << '\t' << r.record.scalar("stopped") << '\n';
+  out.commit();
+}
+
+// <preset>.tsv.received: the reference's rows with this run's values, for a person to look at and
+// rename over the reference (never done automatically: a reference is a decision).
+void write_received(const fs::path& reference, const std::vector<Reference>& rows, const std::map<std::string, double>& values,
+                    const std::string& provenance) {
+  AtomicTextFile out(fs::path(reference.string() + ".received"));
+  out.stream() << "# Regression reference, received: " << provenance << "\n"
+               << "# Values from this run, tolerances and reasons kept from " << reference.string()
+               << " (review both, then rename over it).\n# quantity\tsource\tvalue\ttolerance\twhy\n";
+  out.stream().precision(10);
+  for (const Reference& r : rows) {
+    const auto it = values.find(r.quantity);
+    out.stream() << r.quantity << '\t' << r.source << '\t' << (it == values.end() ? NAN : it->second) << '\t'
+                 << r.tolerance << '\t' << r.why << '\n';
+  }
+  out.commit();
+}
+
+}  // namespace
+
+int run_case(const Case& c, int argc, char** argv) {
+  const fs::path root = SALTATION_SOURCE_DIR;
+  CLI::App app{c.name + ": " + c.summary};
+  std::string preset = "ci", out_dir, reference_dir = (root / "reference" / c.name).string(), bed_store = "build/beds";
+  std::string results_dir;
+  bool check_only = false, fresh = false, any_build = false, write_reference = false, no_figures = false;
+  unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::string> settings_cli, parameters_cli;
+  app.add_option("--preset", preset, "a preset of cases/" + c.name + "/presets.toml (ci, paper, thesis)");
+  app.add_option("--out", out_dir, "output directory (default build/cases/" + c.name + "/<preset>)");
+  app.add_option("--reference", reference_dir, "directory of targets.tsv and <preset>.tsv");
+  app.add_option("--bed-store", bed_store, "where settled beds are kept");
+  app.add_option("--workers", workers, "runs at a time (each on one thread)")->check(CLI::Range(1u, 1024u));
+  app.add_option("--set", settings_cli,
+                 "section.key=value over the case's scene, for every run (`saltation --help` lists the keys); "
+                 "makes the run custom: no regression gate")
+      ->take_all();
+  app.add_option("--param", parameters_cli, "key=value over the preset's own parameters (presets.toml); custom too")
+      ->take_all();
+  app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in <out>/runs/");
+  app.add_flag("--reuse-runs-of-any-build", any_build,
+               "reuse kept runs even if another build of this program computed them: for a changed analysis "
+               "when the physics is unchanged (you vouch for it)");
+  app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
+  app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
+  app.add_flag("--write-reference", write_reference,
+               "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
+  app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
+  CLI11_PARSE(app, argc, argv);
+  if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
+  const bool custom = !settings_cli.empty() || !parameters_cli.empty();
+  try {
+    CaseContext ctx;
+    ctx.case_name = c.name, ctx.preset = preset, ctx.out = out_dir;
+    const fs::path scene_file = root / "cases" / c.name / "scene.toml";
+    std::vector<std::string> settings;
+    read_preset(root / "cases" / c.name / "presets.toml", preset, settings, ctx.parameters);
+    for (const std::string& p : parameters_cli) apply_parameter(ctx.parameters, p);
+    settings.insert(settings.end(), settings_cli.begin(), settings_cli.end());
+    const std::string scene_text = with_settings(read_text(scene_file), scene_file.string(), settings);
+    ctx.scene = parse_scene(scene_text, scene_file.string() + " [" + preset + "]");
+    fs::create_directories(ctx.out);
+
+    std::map<std::string, double> values;
+    if (check_only) {
+      values = read_values(fs::path(results_dir.empty() ? out_dir : results_dir) / "results.tsv");
+    } else {
+      std::cerr << c.name << ", preset " << preset << (custom ? " (custom)" : "") << "; outputs in " << ctx.out.string() << "\n";
+      Beds beds;
+      std::vector<PlannedRun> runs;
+      for (int stage = 0;; ++stage) {
+        std::vector<PlannedRun> batch = c.plan(ctx, runs, stage);
+        if (batch.empty()) break;
+        std::vector<Scene> scenes;
+        std::vector<std::string> keys;
+        std::vector<std::size_t> pending;
+        for (std::size_t k = 0; k < batch.size(); ++k) {
+          Scene s = parse_scene(with_settings(scene_text, scene_file.string(), batch[k].settings),
+                                scene_file.string() + " [" + preset + "] run " + batch[k].label);
+          s.bed_store = bed_store;
+          s.progress = false;
+          keys.push_back(run_key(c.name, s));
+          const fs::path file = ctx.out / "runs" / (batch[k].label + ".tsv");
+          const auto kept = fresh ? std::nullopt : load_run(file, keys.back(), any_build);
+          if (kept) batch[k].record = *kept;
+          else pending.push_back(k);
+          scenes.push_back(std::move(s));
+        }
+        if (pending.size() < batch.size())
+          std::cerr << "reusing " << batch.size() - pending.size() << " of " << batch.size() << " runs kept in "
+                    << (ctx.out / "runs").string() << " (--fresh to run them again)"
+                    << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
+        std::vector<const Grains*> bed(batch.size(), nullptr);
+        for (std::size_t k : pending) bed[k] = &beds.of(scenes[k]);
+        run_all(pending.size(), workers, [&](std::size_t q) {
+          const std::size_t k = pending[q];
+          batch[k].record = run_one(scenes[k], *bed[k]);
+          save_run(ctx.out / "runs" / (batch[k].label + ".tsv"), keys[k], batch[k].record);
+        }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
+        for (PlannedRun& r : batch) runs.push_back(std::move(r));
+      }
+      values = c.analyse(ctx, runs);
+      double particle_steps = 0, wall = 0, overlap = 0, lid = 0;
+      for (const PlannedRun& r : runs) {
+        particle_steps += r.record.scalar("particle_steps"), wall += r.record.scalar("wall_seconds");
+        overlap = std::max(overlap, r.record.scalar("max_overlap_D")), lid += r.record.scalar("lid_hits");
+      }
+      values["cost_particle_steps"] = particle_steps;
+      values["cost_run_seconds"] = wall;
+      values["max_overlap_D"] = overlap;
+      values["lid_hits"] = lid;
+      write_values(ctx.out / "results.tsv", values,
+                   "# " + c.name + " results, preset " + preset + (custom ? " (custom)" : "") + " (key, value)\n");
+      write_costs(ctx.out / "runs.tsv", runs);
+    }
+
+    // Thesis targets: reported, loudly when missed. Regression reference: the gate.
+    const auto targets = compare(read_references(fs::path(reference_dir) / "targets.tsv"), values);
+    write_check_table(ctx.out / "check.tsv", targets);
+    print_check_table(std::cout, c.name + " [" + preset + "] against the thesis (check.tsv)", targets);
+    const fs::path regression = fs::path(reference_dir) / (preset + ".tsv");
+    int status = 0;
+    if (custom) {
+      std::cout << "custom run (--set or --param): the regression reference of preset " << preset << " does not apply\n";
+    } else if (!fs::exists(regression)) {
+      std::cout << "FAIL: no regression reference " << regression.string() << " for preset " << preset
+                << " (write one with --write-reference and review it)\n";
+      status = 1;
+    } else {
+      const auto rows = read_references(regression);
+      const auto checks = compare(rows, values);
+      write_check_table(ctx.out / "regression_check.tsv", checks);
+      print_check_table(std::cout, c.name + " [" + preset + "] against its regression reference", checks);
+      for (const Check& check : checks) status |= !check.pass();
+      if (write_reference)
+        write_received(regression, rows, values, "preset " + preset + ", program " + executable_fingerprint());
+    }
+    const fs::path plot = root / "plots" / (c.name + ".gp");
+    if (!check_only && !no_figures && fs::exists(plot)) {
+      const std::string command = "gnuplot -e \"dir='" + ctx.out.string() + "'\" " + plot.string();
+      if (std::system(command.c_str()) != 0) {
+        std::cerr << c.name << ": error: the figures failed (" << command << ")\n";
+        return 2;
+      }
+      std::cout << "figures (PNG, SVG): " << ctx.out.string() << "/*.png *.svg\n";
+    }
+    std::cout << "outputs in " << ctx.out.string() << "\n";
+    return status;
+  } catch (const std::exception& e) {
+    std::cerr << c.name << ": error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace saltation::cases

@@ -1,0 +1,75 @@
+// What several saltation cases do with their runs: name a theta, bracket the jump between runs
+// that died and runs that lived, the saturated flux of a run, a run's q~(t) as a file.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "case_runner.hpp"
+#include "io/atomic_file.hpp"
+#include "wind/flux.hpp"
+
+namespace saltation::cases {
+
+// A number as a setting's value, to 17 digits: it reads back as the same double.
+inline std::string exact(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+// theta as written in labels and result keys: three decimals, four when it needs them.
+inline std::string theta_tag(double theta) {
+  const bool fine = std::abs(theta * 1000.0 - std::round(theta * 1000.0)) > 1e-9;
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(fine ? 4 : 3) << theta;
+  return s.str();
+}
+
+// The jump as a flux sweep brackets it: the lowest theta where saltation was sustained and the
+// highest where it died (0 when none died). Its centre is the model's theta_c, model-free.
+struct JumpBracket {
+  double lowest_sustained = INFINITY, highest_dead = 0.0;
+  double centre() const { return 0.5 * (lowest_sustained + highest_dead); }
+};
+
+inline JumpBracket bracket_jump(const std::vector<PlannedRun>& runs, const std::string& kind = "sweep") {
+  JumpBracket b;
+  for (const PlannedRun& r : runs) {
+    if (r.kind != kind) continue;
+    if (r.stopped()) b.highest_dead = std::max(b.highest_dead, r.tag("theta"));
+    else b.lowest_sustained = std::min(b.lowest_sustained, r.tag("theta"));
+  }
+  return b;
+}
+
+// The saturated flux of a run (wind/flux.hpp: block means after the transient); zero for a run
+// whose saltation stopped: it has no stationary state to average.
+inline SaturatedFlux run_saturated_flux(const PlannedRun& r, double transient_s) {
+  if (r.stopped()) return SaturatedFlux{};
+  const Table& f = r.record.table("flux");
+  return saturated_flux(f["t_s"], f["q"], transient_s);
+}
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// A run's q~(t) as a two-column file.
+inline void write_flux_series(const std::filesystem::path& file, const PlannedRun& r) {
+  AtomicTextFile out(file);
+  out.stream() << "# q~(t), theta = " << r.tag("theta") << " (" << r.kind << ", seed " << r.tag("seed")
+               << ")\n# t_s\tq_dimensionless\n";
+  const Table& f = r.record.table("flux");
+  for (std::size_t k = 0; k < f.rows(); ++k) out.stream() << f["t_s"][k] << '\t' << f["q"][k] << '\n';
+  out.commit();
+}
+
+}  // namespace saltation::cases

@@ -1,0 +1,89 @@
+#include "observers.hpp"
+
+namespace saltation {
+
+void FluxSeries::start(const SceneSteps& s) {
+  const Scene& scene = s.scene();
+  every_ = s.steps_in(scene.measure.flux_interval_s);
+  area_ = scene.measure.flux_area_D2 > 0 ? scene.measure.flux_area_D2 : scene.setup.box.bed_area();
+  stop_when_settled_ = scene.measure.stop_when_settled;
+  sample(s);
+}
+
+void FluxSeries::after_step(const SceneSteps& s) {
+  if (s.sim().steps() % every_ == 0) sample(s);
+}
+
+void FluxSeries::sample(const SceneSteps& s) {
+  const double t = s.time_s(), q = dimensionless_flux(flux(s.sim().grains(), area_, s.scene().material), s.scene().material);
+  t_s_.push_back(t), q_.push_back(q);
+  stop_.feed(t, q);
+}
+
+void FluxSeries::record(RunRecord& r) const {
+  Table& t = r.tables["flux"];
+  t = Table{};
+  t.add("t_s") = t_s_;
+  t.add("q") = q_;
+  r.scalars["stopped"] = stop_.stopped();
+  r.scalars["stopped_since_s"] = stop_.stopped_since();
+}
+
+namespace {
+void accumulate(SliceProfiles& sum, const SliceProfiles& p) {
+  if (sum.y_D.empty()) {
+    sum = p;
+    return;
+  }
+  const std::size_t n = std::min(sum.y_D.size(), p.y_D.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    sum.packing_fraction[k] += p.packing_fraction[k], sum.mean_vx[k] += p.mean_vx[k];
+    sum.flux[k] += p.flux[k], sum.momentum_transfer[k] += p.momentum_transfer[k], sum.wind[k] += p.wind[k];
+  }
+}
+}  // namespace
+
+void ProfileMean::start(const SceneSteps& s) {
+  const MeasureSetup& m = s.scene().measure;
+  every_ = s.steps_in(m.profiles_interval_s);
+  from_ = m.profiles_from_s >= 0 ? s.steps_in(m.profiles_from_s) : UINT64_MAX;
+  last_bed_height_ = s.bed_height();
+}
+
+void ProfileMean::after_step(const SceneSteps& s) {
+  last_bed_height_ = s.bed_height();
+  const std::uint64_t step = s.sim().steps();
+  if (step < from_ || step % every_ != 0) return;
+  const Scene& scene = s.scene();
+  accumulate(sum_, slice_profiles(s.sim().grains(), scene.setup.box, scene.material, scene.measure.slice_D, s.wind()));
+  bed_height_sum_ += s.bed_height();
+  ++samples_;
+}
+
+void ProfileMean::record(RunRecord& r) const {
+  Table& t = r.tables["profiles"];
+  t = Table{};
+  const double f = samples_ ? 1.0 / static_cast<double>(samples_) : 0.0;
+  auto mean = [&](const std::vector<double>& v) {
+    std::vector<double> out(v);
+    for (double& x : out) x *= f;
+    return out;
+  };
+  if (samples_) {
+    t.add("y_D") = sum_.y_D;
+    t.add("packing_fraction") = mean(sum_.packing_fraction);
+    t.add("mean_vx_m_s") = mean(sum_.mean_vx);
+    t.add("flux_kg_m2_s") = mean(sum_.flux);
+    t.add("momentum_transfer_N_m3") = mean(sum_.momentum_transfer);
+    t.add("wind_m_s") = mean(sum_.wind);
+  }
+  r.scalars["bed_height_D"] = samples_ ? bed_height_sum_ / static_cast<double>(samples_) : last_bed_height_;
+}
+
+void record_tallies(const Simulation& sim, RunRecord& r) {
+  r.scalars["max_overlap_D"] = sim.max_overlap_seen();
+  r.scalars["lid_hits"] = static_cast<double>(sim.lid_hits());
+  r.scalars["particle_steps"] = static_cast<double>(sim.steps() * sim.grains().size());
+}
+
+}  // namespace saltation

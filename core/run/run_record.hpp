@@ -1,0 +1,49 @@
+// What one run measured, by name: scalars (stopped, bed_height_D, particle_steps, ...) and
+// tables of named columns (the flux series, the slice profiles, ...). Observers write into it
+// (observers.hpp) and a case's run store keeps it (cases/common/run_store.hpp), so that a new
+// measurement is a new name, not a new format.
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace saltation {
+
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  // columns[k] holds the values of names[k]
+
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+  // A new column (valid until the next add).
+  std::vector<double>& add(const std::string& name) {
+    names.push_back(name);
+    columns.emplace_back();
+    return columns.back();
+  }
+  const std::vector<double>& operator[](const std::string& name) const {
+    for (std::size_t k = 0; k < names.size(); ++k)
+      if (names[k] == name) return columns[k];
+    throw std::out_of_range("no column '" + name + "' in the table");
+  }
+};
+
+struct RunRecord {
+  std::map<std::string, double> scalars;
+  std::map<std::string, Table> tables;
+
+  double scalar(const std::string& name) const {
+    const auto it = scalars.find(name);
+    if (it == scalars.end()) throw std::out_of_range("the run has no scalar '" + name + "'");
+    return it->second;
+  }
+  const Table& table(const std::string& name) const {
+    const auto it = tables.find(name);
+    if (it == tables.end()) throw std::out_of_range("the run has no table '" + name + "'");
+    return it->second;
+  }
+  bool has_table(const std::string& name) const { return tables.count(name) && tables.at(name).rows() > 0; }
+};
+
+}  // namespace saltation

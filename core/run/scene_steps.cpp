@@ -1,0 +1,50 @@
+#include "scene_steps.hpp"
+
+#include <cmath>
+
+#include "../bed_excitation.hpp"
+#include "../optional_physics.hpp"
+#include "steps.hpp"
+
+namespace saltation {
+
+SceneSteps::SceneSteps(const Scene& scene, Grains grains, bool fresh, const FieldWrapper& wrap)
+    : scene_(scene), sim_(scene.setup, std::move(grains)), random_(scene.seed) {
+  if (scene.wind_on) {
+    auto field = std::make_unique<WindField>(scene.wind, scene.material, scene.setup.box);
+    wind_ = field.get();
+    sim_.add_field(wrap ? wrap(std::move(field)) : std::move(field));
+    sim_.set_bed_height(wind_->bed_height());
+  }
+  if (fresh && scene.trigger.count > 0) drop_trigger_grains(sim_.grains(), bed_height(), scene.trigger, random_);
+  if (scene.perturbation.probability > 0) perturb_every_ = steps_in(scene.perturbation.interval_s);
+}
+
+std::uint64_t SceneSteps::steps_in(double seconds) const { return saltation::steps_in(seconds, dt_s()); }
+
+std::uint64_t SceneSteps::total_steps() const {
+  return static_cast<std::uint64_t>(std::llround(scene_.duration_s / dt_s()));
+}
+
+void SceneSteps::step() {
+  sim_.step();
+  if (wind_) sim_.set_bed_height(wind_->bed_height());  // h0 of this step for the next step's contacts
+  if constexpr (optional_physics_built)
+    if (perturb_every_ && sim_.steps() % perturb_every_ == 0)
+      perturb_surface(sim_.grains(), bed_height(), scene_.perturbation.probability, random_);
+}
+
+bool SceneSteps::run(std::uint64_t total, const std::vector<Observer*>& observers) {
+  for (Observer* o : observers) o->start(*this);
+  while (sim_.steps() < total) {
+    step();
+    // An observer that is done ends the step at once: the ones after it do not see it.
+    for (Observer* o : observers) {
+      o->after_step(*this);
+      if (o->done()) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace saltation
