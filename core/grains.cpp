@@ -1,6 +1,7 @@
 #include "grains.hpp"
 
 #include <numeric>
+#include <stdexcept>
 
 #include "fnv1a.hpp"
 #include "units.hpp"
@@ -19,6 +20,7 @@ void apply_order(std::vector<T>& a, const std::vector<std::uint32_t>& order, std
 void Grains::reserve(std::size_t n) {
   for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) a->reserve(n);
   id.reserve(n);
+  for (GrainColumn& c : columns_) c.values.reserve(n);
 }
 
 void Grains::add(double diameter, double px, double py, double pz, double ux, double uy, double uz) {
@@ -30,6 +32,7 @@ void Grains::add(double diameter, double px, double py, double pz, double ux, do
   const double m = sphere_mass(diameter);
   mass.push_back(m);
   inv_mass.push_back(1.0 / m);
+  for (GrainColumn& c : columns_) c.values.push_back(c.initial);
 }
 
 void Grains::permute(const std::vector<std::uint32_t>& order) {
@@ -38,6 +41,28 @@ void Grains::permute(const std::vector<std::uint32_t>& order) {
     apply_order(*a, order, scratch);
   std::vector<std::uint32_t> id_scratch;
   apply_order(id, order, id_scratch);
+  for (GrainColumn& c : columns_) apply_order(c.values, order, scratch);
+}
+
+std::size_t Grains::add_column(std::string name, double initial) {
+  const bool word = !name.empty() && name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                            "0123456789_") == std::string::npos;
+  if (!word) throw std::invalid_argument("grain column \"" + name + "\": a name is letters, digits and '_'");
+  if (has_column(name)) throw std::invalid_argument("grain column \"" + name + "\" exists already");
+  columns_.push_back({std::move(name), initial, std::vector<double>(size(), initial)});
+  return columns_.size() - 1;
+}
+
+bool Grains::has_column(std::string_view name) const {
+  for (const GrainColumn& c : columns_)
+    if (c.name == name) return true;
+  return false;
+}
+
+std::size_t Grains::column_index(std::string_view name) const {
+  for (std::size_t k = 0; k < columns_.size(); ++k)
+    if (columns_[k].name == name) return k;
+  throw std::out_of_range("no grain column \"" + std::string(name) + "\"");
 }
 
 std::vector<std::uint32_t> Grains::order_by_id() const {

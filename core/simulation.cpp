@@ -443,6 +443,14 @@ void Simulation::restore(const State& s) {
   if (s.field_states.size() != fields_.size())
     throw std::invalid_argument("checkpoint has " + std::to_string(s.field_states.size()) +
                                 " force fields, the scene has " + std::to_string(fields_.size()));
+  // The models hold their columns by index: the state must hold the same columns in that order.
+  const auto names = [](const Grains& g) {
+    std::string list;
+    for (const GrainColumn& c : g.columns()) list += " " + c.name;
+    return list.empty() ? std::string(" (none)") : list;
+  };
+  if (names(s.grains) != names(grains_))
+    throw std::invalid_argument("checkpoint has the grain columns" + names(s.grains) + ", the scene has" + names(grains_));
   grains_ = s.grains;
   weigh(grains_, setup_.grain_mass);  // the same rule as at construction: the same bits
   list_.x_ref = s.x_ref, list_.y_ref = s.y_ref, list_.z_ref = s.z_ref;

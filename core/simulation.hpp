@@ -121,8 +121,9 @@ class Simulation {
     std::vector<std::vector<double>> field_states;
   };
   State state() const;
-  // Restores a state taken from a simulation with the same setup and fields: the pair list is
-  // rebuilt from the stored reference positions, so the run continues bit for bit.
+  // Restores a state taken from a simulation with the same setup, fields and grain columns
+  // (Grains::add_column, in the same order): the pair list is rebuilt from the stored reference
+  // positions, so the run continues bit for bit.
   void restore(const State& s);
 
  private:

@@ -1,10 +1,42 @@
 #include "checkpoint.hpp"
 
+#include <sstream>
 #include <stdexcept>
 
 #include "atomic_file.hpp"
 
 namespace saltation {
+
+namespace {
+// The models' columns (Grains::add_column) in a group `columns`, one dataset each under its own
+// name, in the order of the grains' other datasets; the group's attributes hold the columns'
+// order (their indices, which the models hold) and each one's initial value. No group without
+// columns, so that files of a run without them are the files it wrote before columns existed.
+template <class Gather>
+void write_columns(hid_t group, const Grains& g, Gather gather) {
+  if (g.columns().empty()) return;
+  auto columns = h5::create_group(group, "columns");
+  std::string names;
+  for (const GrainColumn& c : g.columns()) {
+    h5::write(columns.id(), c.name, gather(c.values));
+    h5::write_attribute(columns.id(), "initial_" + c.name, c.initial);
+    names += (names.empty() ? "" : " ") + c.name;
+  }
+  h5::write_attribute(columns.id(), "names", names);
+}
+
+void read_columns(hid_t group, Grains& g) {
+  if (!h5::exists(group, "columns")) return;
+  auto columns = h5::open_group(group, "columns");
+  std::istringstream names(h5::read_attribute_string(columns.id(), "names"));
+  for (std::string name; names >> name;) {
+    const std::size_t k = g.add_column(name, h5::read_attribute_double(columns.id(), "initial_" + name));
+    std::vector<double> values = h5::read_doubles(columns.id(), name);
+    if (values.size() != g.size()) throw std::runtime_error("grain column " + name + " of another length than the grains");
+    g.column(k) = std::move(values);
+  }
+}
+}  // namespace
 
 void write_grains(hid_t group, const Grains& g, bool memory_order, const Box* wrap_into) {
   std::vector<std::uint32_t> order(g.size());
@@ -34,6 +66,7 @@ void write_grains(hid_t group, const Grains& g, bool memory_order, const Box* wr
   if (memory_order) {
     h5::write(group, "fx", g.fx), h5::write(group, "fy", g.fy), h5::write(group, "fz", g.fz);
   }
+  write_columns(group, g, gather);
 }
 
 Grains read_grains(hid_t group) {
@@ -56,6 +89,7 @@ Grains read_grains(hid_t group) {
   }
   if (h5::exists(group, "fx")) g.fx = h5::read_doubles(group, "fx"), g.fy = h5::read_doubles(group, "fy"),
                                g.fz = h5::read_doubles(group, "fz");
+  read_columns(group, g);
   return g;
 }
 

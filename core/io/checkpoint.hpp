@@ -12,7 +12,8 @@
 
 namespace saltation {
 
-// Grains as datasets in `group`: diameter, x, y, z, vx, vy, vz, id. A checkpoint stores them in
+// Grains as datasets in `group`: diameter, mass, x, y, z, vx, vy, vz, id, and the models' columns
+// (Grains::add_column) in a group `columns`. A checkpoint stores them in
 // memory order with the forces of the last step (`memory_order`), so that a restored run is the
 // same run; beds and snapshots store them in id order, without forces, for any tool to read.
 // With `wrap_into`, x (and z in 3D) are written inside that box's periodic period [0, L): the
