@@ -13,10 +13,12 @@ namespace saltation {
 // A grain at height y < R overlaps its mirror image at -y by xi = 2 (R - y); the pair's reduced
 // mass is m/2 and its normal relative velocity 2 v_y, so the spring-dashpot force on the grain is
 //     F_y = (m/2) [k 2 (R - y) - g 2 v_y] = m [k (R - y) - g v_y],
-// the same oscillator as a grain-grain contact: duration t_c, restitution e_w.
+// the same oscillator as a grain-grain contact: duration t_c, restitution e_w. The law is called
+// with the factors of two taken out (m, R - y, v_y): the same number as with them, since scaling
+// by two is exact in binary arithmetic, for two multiplications fewer per grain.
 // Returns the vertical wall force on one grain (zero above the wall); `depth` = R - y.
 inline double bottom_wall_force(const SpringDashpot& wall, double mass, double depth, double vy) {
-  return depth > 0.0 ? mass * (wall.stiffness * depth - wall.damping * vy) : 0.0;
+  return depth > 0.0 ? wall.force(mass, depth, vy) : 0.0;
 }
 
 // The mirror image moves with the grain along the wall, so it cannot hold a bed back: a bed of

@@ -79,7 +79,7 @@ struct BedOrMidairContact {
   template <class T>
   T force(T y_i, T y_j, T reduced_mass, T overlap, T normal_velocity) const {
     const T stiffness = simd::select(bed_pair(y_i, y_j), T{} + bed.stiffness, T{} + midair.stiffness);
-    return reduced_mass * (stiffness * overlap - damping(y_i, y_j) * normal_velocity);
+    return spring_dashpot_force(reduced_mass, stiffness, damping(y_i, y_j), overlap, normal_velocity);
   }
   template <class T>
   T damping(T y_i, T y_j) const {

@@ -45,8 +45,19 @@
 
 namespace saltation {
 
-// Coefficients of one restitution class, common to every pair of that class: the force on a pair
-// is m_ij (stiffness * xi - damping * v_n). Zero coefficients switch the contact off (a pair that
+// The law (eq. 2.16 with the reduced mass): the normal force along n, positive = repulsive,
+//     F = m_ij (stiffness xi - damping v_n),
+// for a pair in contact. The one place it is written: a class's law (SpringDashpot::force), the
+// bed-or-mid-air rule with its coefficients selected lane by lane (restitution_classes.hpp) and
+// the bottom wall (walls.hpp) all call it. Templated so that it runs on one pair (double) or a
+// pack of SIMD lanes, with the coefficients of one class (double) or of each lane (a pack).
+template <class T, class Coefficient>
+T spring_dashpot_force(T reduced_mass, Coefficient stiffness, Coefficient damping, T overlap, T normal_velocity) {
+  return reduced_mass * (stiffness * overlap - damping * normal_velocity);
+}
+
+// Coefficients of one restitution class, common to every pair of that class (the force on a pair
+// is spring_dashpot_force with them). Zero coefficients switch the contact off (a pair that
 // passes through, as mid-air pairs do when mid-air collisions are off).
 struct SpringDashpot {
   double stiffness = 0.0;  // omega^2 + eta^2, per unit reduced mass
@@ -72,7 +83,7 @@ struct SpringDashpot {
   // Templated so that it runs on one pair (double) or a pack of SIMD lanes.
   template <class T>
   T force(T reduced_mass, T overlap, T normal_velocity) const {
-    return reduced_mass * (stiffness * overlap - damping * normal_velocity);
+    return spring_dashpot_force(reduced_mass, stiffness, damping, overlap, normal_velocity);
   }
 };
 
