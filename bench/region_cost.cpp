@@ -7,7 +7,7 @@
 // passed back and forth between threads 0 and 1 (ping-pong on one atomic): what every line
 // written by one core and read by the other costs. On this project's VM it was 230-245 ns at
 // some moments and 65 ns at others, as the host moved the vCPUs (bench/README.md).
-// It also times the spinning barrier that the grains' steps meet at (core/threads.hpp).
+// It also times the spinning barrier that the grains' steps meet at (core/thread_team.hpp).
 // Usage: build/bench/region_cost [threads] [repetitions]
 #include <omp.h>
 
@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "thread_team.hpp"
 #include "threads.hpp"
 
 int main(int argc, char** argv) {
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
 #pragma omp barrier
   }
   const auto t2 = clock::now();
-  saltation::SpinBarrier spinning;  // the steps' barrier (core/threads.hpp)
+  saltation::SpinBarrier spinning;  // the steps' barrier (core/thread_team.hpp)
 #pragma omp parallel num_threads(threads)
   for (int r = 0; r < reps; ++r) {
     lines[static_cast<std::size_t>(omp_get_thread_num()) * 8] += 1.0;

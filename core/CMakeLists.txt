@@ -2,6 +2,7 @@
 set(SALTATION_CORE_SOURCES
   grains.cpp
   neighbour_list.cpp
+  pair_tables.cpp
   simulation.cpp
   bed.cpp
   random.cpp

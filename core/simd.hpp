@@ -24,7 +24,7 @@ inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
 #else
 inline constexpr std::uint32_t width = 1;
 #endif
-// The image along x of a padding entry of the pair tables (neighbour_list.hpp), a grain paired
+// The image along x of a padding entry of the pair tables (pair_tables.hpp), a grain paired
 // with itself: 100 box lengths apart is out of contact for any grain (a box is at least three
 // diameters long), and far from overflowing a square.
 inline constexpr std::int8_t padding_image = 100;
@@ -116,7 +116,7 @@ inline void add_by_lane(Slot* sums, const std::uint32_t* index, const __m512d f[
 // For W = 8 pairs (i[l], j[l]) with forces f: sums[j[l]] -= F_l.
 inline void subtract_pair_forces(Slot* sums, const std::uint32_t* j, const __m512d f[4]) { add_by_lane<false>(sums, j, f); }
 
-// For the 8 first grains i[l] of a group of packs (neighbour_list.hpp) with their summed forces
+// For the 8 first grains i[l] of a group of packs (pair_tables.hpp) with their summed forces
 // f: sums[i[l]] += F_l (padding lanes repeat lane 0's grain with a zero force).
 inline void add_lane_sums(Slot* sums, const std::uint32_t* i, const __m512d f[4]) { add_by_lane<true>(sums, i, f); }
 

@@ -1,7 +1,6 @@
 #include "simulation.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -10,6 +9,7 @@
 #include "contact/pair_forces.hpp"
 #include "contact/time_step.hpp"
 #include "require.hpp"
+#include "thread_team.hpp"
 #include "threads.hpp"
 #include "walls.hpp"
 
@@ -258,147 +258,98 @@ void Simulation::compute_forces() {
   after_forces(pairs, closed.deepest, 0.0);
 }
 
-// The grains' part of `steps` steps: drift, then the pair list if needed (its search shared by
-// the team) and the clock, pairs (closing the blocks they complete), close the rest; `between`
-// runs on one thread after each step's close, with its tallies. With `fuse`, the close of each step but the last and the next
-// step's drift are one pass (close_block). On several threads it is all one parallel region
-// (on_grain_team); the barrier and single directives bind to it, and on one thread, called
-// outside any region, they are a no-op and a plain block.
+// After a drift (the opening half kick and drift of a step), on every thread of the team: the
+// pair list rebuilt if a grain has moved too far, its search shared by the team
+// (NeighbourList::search_pairs), then after_drift; `first` (the last step's tallies) runs on one
+// thread before them. Every thread folds the same tallies, so all take the same branch. Without a
+// rebuild the other threads go on at once (nowait): the next step's stages read nothing that
+// `first` and after_drift write, and write their tallies to the other set (grain_steps); the
+// team's meeting after the next pair stage waits for the single thread.
+template <class First>
+void Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first) {
+  const DriftTally drift = fold(drifted, team.team(), &ThreadTallies::pass).drift;
+  if (!NeighbourList::needs_rebuild(drift.largest_excess2)) {
+#pragma omp single nowait
+    first(), after_drift(drift);
+    return;
+  }
+  const auto parts = static_cast<std::size_t>(team.team());
+#pragma omp single
+  {
+    first();
+    sync_grains();
+    list_.sort_grains(grains_, setup_.box);  // reorders the grains: the records are packed afresh
+    list_.index_cells(grains_, setup_.box);
+    list_.prepare_parts(parts);
+  }
+  list_.search_pairs(grains_, setup_.box, team.begin(), team.end(), team.thread());
+  team.meet();
+#pragma omp single
+  {
+    list_.finish_pairs(grains_, setup_.box, parts);
+    prepare_pair_forces(grains_, list_, pair_forces_);
+    pack_records(grains_, pair_forces_.records, 0, grains_.size());
+    after_drift(drift);
+  }
+}
+
+// The grains' part of `steps` velocity-Verlet steps: half kick and drift, the pair list rebuilt
+// if needed, the pair forces, then the walls, gravity and the closing half kick, block by block
+// (close_block, in the pair stage for the blocks it completes, in the close stage for the rest);
+// `between` runs on one thread after each step's close, with its tallies. With `fuse`, the close
+// of each step but the last and the next step's half kick and drift are one pass (close_block).
+// On several threads it is all one parallel region (on_grain_team), each thread a TeamMember
+// (thread_team.hpp) on its share of the blocks; the barrier and single directives bind to the
+// region, and on one thread, called outside any region, they are a no-op and a plain block.
 template <class Between>
 void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between) {
   const std::size_t n = grains_.size();
   // Two records per thread, kept between calls (step() with force fields comes here every
   // step): a step writes one set, by its parity, while the last step's single thread may still
-  // be reading the other (below).
+  // be reading the other (rebuild_if_needed).
   std::vector<ThreadTallies>& tallies = thread_tallies_;
   const auto max_team = static_cast<std::size_t>(omp_get_max_threads());
   tallies.resize(2 * max_team);
-  const std::size_t blocks = work_blocks(n);
-  SpinBarrier step_barrier;  // shared by the team: below
+  const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
+  SpinBarrier barrier;  // shared by the team
   on_grain_team(n, [&](std::size_t, std::size_t) {
-    const int team = omp_get_num_threads();
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
-    // Where the threads meet (twice a step, after a call's first drift, after a pair search):
-    // at the spinning barrier (threads.hpp) while every thread has a core of its own, at the
-    // OpenMP one when there are more threads than cores, where a spinning thread would hold a
-    // core that the thread it waits for needs (10x slower, bench/README.md).
-    const bool spinning = team > 1 && team <= processors();
-    const auto meet = [&] {
-      if (spinning) {
-        step_barrier.wait(static_cast<unsigned>(team));
-      } else {
-#pragma omp barrier
-      }
-    };
-    // The shares: whole work blocks, kept between calls. Every `rebalance_every` steps each
-    // thread moves the edge between two neighbouring shares by one block towards the thread
-    // whose pair stages took longer, if the difference is more than a block's worth: this VM's
-    // two vCPUs run at different speeds, and on equal shares one thread waited up to a quarter
-    // of the other's pair stage at the barrier (bench/README.md). Every thread computes the same
-    // edges from the same tallies; no result depends on them (work blocks, threads.hpp).
-    constexpr std::uint64_t rebalance_every = 64;
-#pragma omp single
-    if (share_edges_.size() != static_cast<std::size_t>(team) + 1 || share_edges_.back() != blocks) {
-      share_edges_.resize(static_cast<std::size_t>(team) + 1);
-      for (std::size_t k = 0; k <= static_cast<std::size_t>(team); ++k) share_edges_[k] = blocks * k / static_cast<std::size_t>(team);
-    }
-    // One thread has nothing to balance: no copies and no clock (step() comes here every step).
-    const bool balancing = team > 1;
-    std::vector<std::size_t> edges;  // this thread's copy of share_edges_ while balancing
-    std::vector<double> spent;
-    if (balancing) edges = share_edges_, spent.assign(static_cast<std::size_t>(team), 0.0);
-    const std::vector<std::size_t>& share = balancing ? edges : share_edges_;
-    std::size_t begin = 0, end = 0;
-    const auto take_share = [&] { begin = std::min(n, share[t] * work_block), end = std::min(n, share[t + 1] * work_block); };
-    take_share();
-    const auto rebalance = [&] {
-      for (std::size_t k = 1; k < static_cast<std::size_t>(team); ++k) {
-        const double left = spent[k - 1], right = spent[k];
-        const auto left_blocks = static_cast<double>(edges[k] - edges[k - 1]), right_blocks = static_cast<double>(edges[k + 1] - edges[k]);
-        if (left > right + left / left_blocks && edges[k] - edges[k - 1] > 1) --edges[k];
-        else if (right > left + right / right_blocks && edges[k + 1] - edges[k] > 1) ++edges[k];
-      }
-      std::fill(spent.begin(), spent.end(), 0.0);
-      take_share();
-    };
-    // After a drift: `first` (the last step's tallies) on one thread, then the pair list if a
-    // grain has moved too far, its search shared by the team (NeighbourList::search_pairs), then
-    // after_drift. Every thread folds the same tallies, so all take the same branch. Without a
-    // rebuild the other threads go on at once (nowait): the next step's stages read nothing
-    // that `first` and after_drift write, and write their tallies to the other set; the
-    // barrier after the next pair stage waits for the single thread.
-    const auto past_drift = [&](const ThreadTallies* drifted, auto first) {
-      const DriftTally drift = fold(drifted, team, &ThreadTallies::pass).drift;
-      if (!NeighbourList::needs_rebuild(drift.largest_excess2)) {
-#pragma omp single nowait
-        first(), after_drift(drift);
-        return;
-      }
-#pragma omp single
-      {
-        first();
-        sync_grains();
-        list_.sort_grains(grains_, setup_.box);  // reorders the grains: the records are packed afresh
-        list_.index_cells(grains_, setup_.box);
-        list_.prepare_parts(static_cast<std::size_t>(team));
-      }
-      list_.search_pairs(grains_, setup_.box, begin, end, t);
-      meet();
-#pragma omp single
-      {
-        list_.finish_pairs(grains_, setup_.box, static_cast<std::size_t>(team));
-        prepare_pair_forces(grains_, list_, pair_forces_);
-        pack_records(grains_, pair_forces_.records, 0, grains_.size());
-        after_drift(drift);
-      }
-    };
-    set(0)[t].pass.drift = drift_stage(begin, end);
-    meet();  // once per call: every step of a run driven by step() (force fields)
-    past_drift(set(0), [] {});
+    TeamMember team(shares_, barrier, n);
+    const std::size_t t = team.thread();
+    // Half kick and drift (the first step's; a fused close does the next ones').
+    set(0)[t].pass.drift = drift_stage(team.begin(), team.end());
+    team.meet();  // once per call: every step of a run driven by step() (force fields)
+    rebuild_if_needed(team, set(0), [] {});
     for (std::uint64_t s = 0; s < steps; ++s) {
       const bool last = s + 1 == steps;
       const Closing closing{kick, fuse && !last};
       ThreadTallies* mine = set((s + 1) % 2);
       GrainPassTally closed;  // a local: it changes with every block closed
-      using clock = std::chrono::steady_clock;
-      const clock::time_point pairs_from = balancing ? clock::now() : clock::time_point{};
-      mine[t].pairs = pair_stage(begin, end, closing, closed);
-      if (balancing) mine[t].pair_seconds = std::chrono::duration<double>(clock::now() - pairs_from).count();
-      meet();
-      close_stage(begin, end, closing, closed);
+      // Pair forces; the walls, gravity and the closing half kick of each block they complete.
+      mine[t].pairs = team.timed(mine[t].pair_seconds, [&] { return pair_stage(team.begin(), team.end(), closing, closed); });
+      team.meet();
+      // The walls, gravity and the closing half kick of the blocks at the shares' edges.
+      close_stage(team.begin(), team.end(), closing, closed);
       mine[t].pass = closed;
-      meet();
-      if (balancing) {
-        for (std::size_t k = 0; k < static_cast<std::size_t>(team); ++k) spent[k] += mine[k].pair_seconds;
-        if ((s + 1) % rebalance_every == 0) rebalance();
-      }
+      team.meet();
+      team.balance(s + 1, [&](std::size_t k) { return mine[k].pair_seconds; });
       const auto after_step = [&] {
-        between(fold(mine, team, &ThreadTallies::pairs), fold(mine, team, &ThreadTallies::pass), last);
+        between(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass), last);
       };
       if (closing.drift) {
-        past_drift(mine, after_step);
+        rebuild_if_needed(team, mine, after_step);  // the next step's drift was fused with the close
       } else {
 #pragma omp single
         after_step();
       }
     }
-    if (balancing && t == 0) share_edges_ = edges;
+    team.leave();
   });
 }
 
-void Simulation::share_blocks(const std::vector<std::size_t>& edges) {
-  const auto blocks = static_cast<double>(work_blocks(grains_.size()));
-  require(edges.size() >= 2, "share_blocks: the number of edges", static_cast<double>(edges.size()), "2 or more");
-  require(edges.front() == 0, "share_blocks: edges[0]", static_cast<double>(edges.front()), "0");
-  require(static_cast<double>(edges.back()) == blocks, "share_blocks: the last edge", static_cast<double>(edges.back()),
-          "the work block count, " + std::to_string(work_blocks(grains_.size())));
-  for (std::size_t k = 1; k < edges.size(); ++k)
-    require(edges[k] > edges[k - 1], "share_blocks: edges[" + std::to_string(k) + "]", static_cast<double>(edges[k]),
-            "above edges[" + std::to_string(k - 1) + "] = " + std::to_string(edges[k - 1]) + " (a share of at least one block)");
-  share_edges_ = edges;
-}
+void Simulation::share_blocks(const std::vector<std::size_t>& edges) { shares_.set(edges, work_blocks(grains_.size())); }
 
+// Half kick and drift, the pair list rebuilt if needed, pair forces, walls and gravity
+// (grain_steps), then the force fields and the closing half kick (after_forces).
 void Simulation::step() {
   if (fields_.empty()) return run(1);
   // The fields come after the grains' part and open their own parallel regions; the closing half

@@ -15,6 +15,7 @@
 #include "grain_mass.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
+#include "thread_team.hpp"
 
 namespace saltation {
 
@@ -88,12 +89,12 @@ class Simulation {
   void run(std::uint64_t steps);
   void add_field(std::unique_ptr<ForceField> field);
 
-  // How the threads of run() and step() share the work blocks (threads.hpp): thread t takes
+  // How the threads of run() and step() share the work blocks (thread_team.hpp): thread t takes
   // blocks [edges[t], edges[t + 1]), edges[0] = 0, edges.back() = the block count, each share at
   // least one block. By default equal shares, which the run then moves a block at a time towards
   // the faster thread; results do not depend on them (tests/unit/run_test.cpp sets skewed ones).
   void share_blocks(const std::vector<std::size_t>& edges);
-  const std::vector<std::size_t>& block_shares() const { return share_edges_; }
+  const std::vector<std::size_t>& block_shares() const { return shares_.edges(); }
 
   // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule).
   void set_bed_height(double h0) { bed_height_ = h0; }
@@ -144,6 +145,8 @@ class Simulation {
   void close_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   GrainPassTally close_block(std::size_t block, const Closing& closing);
   void after_forces(const ContactTally& pairs, double wall_depth, double then_kick);
+  template <class First>
+  void rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first);
   template <class Between>
   void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);
 
@@ -154,8 +157,7 @@ class Simulation {
   SpringDashpot bed_law_, midair_law_, wall_law_;
   PairForces pair_forces_;
   std::vector<ThreadTallies> thread_tallies_;  // for grain_steps
-  // grain_steps' shares of the work blocks: thread t takes blocks [share_edges_[t], [t + 1]).
-  std::vector<std::size_t> share_edges_;
+  BlockShares shares_;  // grain_steps' shares of the work blocks
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;

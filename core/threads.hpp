@@ -11,10 +11,8 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <type_traits>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -87,42 +85,6 @@ inline int processors() {
   static const int count = omp_get_num_procs();
   return count;
 }
-
-// A barrier for the threads of one parallel region: one object, declared outside the region and
-// shared by its team, each thread calling wait(team). libgomp's `#pragma omp barrier` costs
-// 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/README.md); the
-// grains' steps meet at two a step. The last thread to arrive opens the next generation, the
-// others spin on it, then yield the core after ~20 us (longer than the usual wait, shorter than
-// a time slice). Spinning pays only when every thread has a core of its own: with more threads
-// than cores, use the OpenMP barrier (Simulation::grain_steps). It orders memory as an OpenMP
-// barrier does: what a thread wrote before wait() is visible to every thread of the team after
-// it. With one thread it returns at once.
-class SpinBarrier {
- public:
-  void wait(unsigned team) {
-    if (team <= 1) return;
-    const unsigned generation = generation_.load(std::memory_order_acquire);
-    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team) {
-      arrived_.store(0, std::memory_order_relaxed);  // before the release below, so seen by all
-      generation_.store(generation + 1, std::memory_order_release);
-      return;
-    }
-    for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
-      if (spins >= spins_before_yield) {
-        std::this_thread::yield();
-      } else {
-#if defined(__x86_64__)
-        __builtin_ia32_pause();  // the x86 `pause` hint, without the intrinsics' header
-#endif
-      }
-    }
-  }
-
- private:
-  static constexpr unsigned spins_before_yield = 1u << 10;  // ~20 us of pauses
-  alignas(64) std::atomic<unsigned> arrived_{0};              // the two on separate cache lines
-  alignas(64) std::atomic<unsigned> generation_{0};
-};
 
 // The grains, in memory order, fall into work blocks of this many grains (the last one shorter).
 // Threads share the grains in whole blocks, in every loop over the grains alike, so that a thread

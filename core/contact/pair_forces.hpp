@@ -7,7 +7,7 @@
 //  1. a pair inside a block subtracts F_k from its second grain's running sum; a pair reaching
 //     out of the block stores F_k (slot k); either adds F_k to its first grain's sum in a SIMD
 //     lane, which joins that grain's running sum at the end of its group of packs. The block's
-//     pairs go in a fixed order (neighbour_list.hpp), inner then outer;
+//     pairs go in a fixed order (pair_tables.hpp), inner then outer;
 //  2. once every pair it is in is done, every grain subtracts the stored forces of the outer pairs
 //     it is second in, by ascending pair index (subtract_incoming_pair_forces), block by block,
 //     as soon as a block is complete (pair_forces_of_blocks).
@@ -83,7 +83,7 @@ inline void pair_force(const ClassRule& rule, T dx, T dy, T dz, T dvx, T dvy, T 
 }
 
 // Entries [begin, end) of the tables, all inner (`inner`) or all outer pairs of one block, group
-// by group (neighbour_list.hpp): a group's first grains are the same in each of its packs, so
+// by group (pair_tables.hpp): a group's first grains are the same in each of its packs, so
 // their forces are summed in registers, lane by lane, and added to their sums once at the end.
 // The second grains' sums take each pair as it comes (inner pairs) or its slot does (outer).
 template <bool tangential, bool inner, class ClassRule>
@@ -178,7 +178,7 @@ inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, Pair
 
 // The pairs of the work blocks of grains [grain_begin, grain_end), a thread's share (for_grains),
 // block by block, each block's running sums started from zero. A block whose partner blocks
-// (neighbour_list.hpp) all lie in the share is closed, close_block(b), as soon as the last of
+// (pair_tables.hpp) all lie in the share is closed, close_block(b), as soon as the last of
 // them has had its pairs: its sums are complete (its grains subtract their incoming forces in
 // close_block), no pair still to come reads its grains, and its grains are still in this core's
 // cache. Closed in a later sweep, every grain's state, pair sum and incoming forces were read a

@@ -1,0 +1,190 @@
+// The team of threads that runs a run's steps in one parallel region (Simulation::grain_steps):
+// where its members meet, and how they share the work blocks (threads.hpp) between them.
+//
+// Each thread takes a contiguous share of whole blocks, kept from one region to the next
+// (BlockShares) and moved a block at a time towards the faster thread: this project's VM's two
+// vCPUs run at different speeds, and on equal shares one thread waited up to a quarter of the
+// other's pair stage at a barrier (bench/README.md). The blocks, not the shares, fix every sum,
+// so no result depends on them (Run.ResultsDoNotDependOnTheThreadsShares).
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "require.hpp"
+#include "threads.hpp"
+
+namespace saltation {
+
+// A barrier for the threads of one parallel region: one object, declared outside the region and
+// shared by its team, each thread calling wait(team). libgomp's `#pragma omp barrier` costs
+// 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/README.md); the
+// grains' steps meet at two a step. The last thread to arrive opens the next generation, the
+// others spin on it, then yield the core after ~20 us (longer than the usual wait, shorter than
+// a time slice). Spinning pays only when every thread has a core of its own: with more threads
+// than cores, use the OpenMP barrier (TeamMember::meet). It orders memory as an OpenMP
+// barrier does: what a thread wrote before wait() is visible to every thread of the team after
+// it. With one thread it returns at once.
+class SpinBarrier {
+ public:
+  void wait(unsigned team) {
+    if (team <= 1) return;
+    const unsigned generation = generation_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team) {
+      arrived_.store(0, std::memory_order_relaxed);  // before the release below, so seen by all
+      generation_.store(generation + 1, std::memory_order_release);
+      return;
+    }
+    for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
+      if (spins >= spins_before_yield) {
+        std::this_thread::yield();
+      } else {
+#if defined(__x86_64__)
+        __builtin_ia32_pause();  // the x86 `pause` hint, without the intrinsics' header
+#endif
+      }
+    }
+  }
+
+ private:
+  static constexpr unsigned spins_before_yield = 1u << 10;  // ~20 us of pauses
+  alignas(64) std::atomic<unsigned> arrived_{0};              // the two on separate cache lines
+  alignas(64) std::atomic<unsigned> generation_{0};
+};
+
+
+// The threads' shares of the work blocks, kept between parallel regions: thread t takes blocks
+// [edges[t], edges[t + 1]), edges[0] = 0, edges.back() = the block count, each share at least
+// one block.
+class BlockShares {
+ public:
+  const std::vector<std::size_t>& edges() const { return edges_; }
+  // Shares set from outside (tests skew them); throws std::invalid_argument for edges that do
+  // not cut `blocks` blocks into shares of at least one.
+  void set(const std::vector<std::size_t>& edges, std::size_t blocks) {
+    require(edges.size() >= 2, "share_blocks: the number of edges", static_cast<double>(edges.size()), "2 or more");
+    require(edges.front() == 0, "share_blocks: edges[0]", static_cast<double>(edges.front()), "0");
+    require(edges.back() == blocks, "share_blocks: the last edge", static_cast<double>(edges.back()),
+            "the work block count, " + std::to_string(blocks));
+    for (std::size_t k = 1; k < edges.size(); ++k)
+      require(edges[k] > edges[k - 1], "share_blocks: edges[" + std::to_string(k) + "]", static_cast<double>(edges[k]),
+              "above edges[" + std::to_string(k - 1) + "] = " + std::to_string(edges[k - 1]) + " (a share of at least one block)");
+    edges_ = edges;
+  }
+  // Equal shares, unless the shares already fit a team of this size and this many blocks.
+  void fit(std::size_t team, std::size_t blocks) {
+    if (edges_.size() == team + 1 && edges_.back() == blocks) return;
+    edges_.resize(team + 1);
+    for (std::size_t k = 0; k <= team; ++k) edges_[k] = blocks * k / team;
+  }
+  // The shares a team leaves behind for the next region (TeamMember::leave).
+  void keep(const std::vector<std::size_t>& edges) { edges_ = edges; }
+
+ private:
+  std::vector<std::size_t> edges_;
+};
+
+// One thread of the team, inside the region: its share of the grains, the barrier where the team
+// meets, and its part in moving the shares. Every thread computes the same edges from the same
+// timings, so all agree on the shares without talking.
+class TeamMember {
+ public:
+  // Called by every thread of the region (or outside one, as a team of one thread).
+  TeamMember(BlockShares& shares, SpinBarrier& barrier, std::size_t grains)
+      : shares_(shares), barrier_(barrier), grains_(grains), team_(omp_get_num_threads()),
+        thread_(static_cast<std::size_t>(omp_get_thread_num())) {
+#pragma omp single
+    shares_.fit(static_cast<std::size_t>(team_), work_blocks(grains_));
+    // One thread has nothing to balance: no copies and no clock (step() comes here every step).
+    balancing_ = team_ > 1;
+    spinning_ = team_ > 1 && team_ <= processors();
+    if (balancing_) edges_ = shares_.edges(), spent_.assign(static_cast<std::size_t>(team_), 0.0);
+    take_share();
+  }
+
+  int team() const { return team_; }
+  std::size_t thread() const { return thread_; }
+  // This thread's grains [begin, end): whole work blocks of its share.
+  std::size_t begin() const { return begin_; }
+  std::size_t end() const { return end_; }
+
+  // Where the threads meet: at the spinning barrier while every thread has a core of its own, at
+  // the OpenMP one when there are more threads than cores, where a spinning thread would hold a
+  // core that the thread it waits for needs (10x slower, bench/README.md).
+  void meet() {
+    if (spinning_) {
+      barrier_.wait(static_cast<unsigned>(team_));
+    } else {
+#pragma omp barrier
+    }
+  }
+
+  // work(), with its wall time in `seconds` when the shares are balanced (the pair stage: the
+  // part of a step that the shares divide).
+  template <class Work>
+  auto timed(double& seconds, Work work) {
+    using clock = std::chrono::steady_clock;
+    const clock::time_point from = balancing_ ? clock::now() : clock::time_point{};
+    auto result = work();
+    if (balancing_) seconds = std::chrono::duration<double>(clock::now() - from).count();
+    return result;
+  }
+
+  // After the team has met at the end of step `steps_done`: every thread's timed seconds
+  // (seconds_of(k) for thread k) added up, and every `rebalance_every` steps each edge between
+  // two neighbouring shares moved by one block towards the thread whose stages took longer, if
+  // the difference is more than a block's worth.
+  template <class SecondsOf>
+  void balance(std::uint64_t steps_done, SecondsOf seconds_of) {
+    if (!balancing_) return;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(team_); ++k) spent_[k] += seconds_of(k);
+    if (steps_done % rebalance_every == 0) rebalance();
+  }
+
+  // At the end of the region: the shares kept for the next one (by one thread; the others' copies
+  // are the same).
+  void leave() {
+    if (balancing_ && thread_ == 0) shares_.keep(edges_);
+  }
+
+ private:
+  static constexpr std::uint64_t rebalance_every = 64;
+
+  const std::vector<std::size_t>& share() const { return balancing_ ? edges_ : shares_.edges(); }
+  void take_share() {
+    const std::vector<std::size_t>& edges = share();
+    begin_ = std::min(grains_, edges[thread_] * work_block), end_ = std::min(grains_, edges[thread_ + 1] * work_block);
+  }
+  void rebalance() {
+    std::vector<std::size_t>& edges = edges_;
+    for (std::size_t k = 1; k < static_cast<std::size_t>(team_); ++k) {
+      const double left = spent_[k - 1], right = spent_[k];
+      const auto left_blocks = static_cast<double>(edges[k] - edges[k - 1]), right_blocks = static_cast<double>(edges[k + 1] - edges[k]);
+      if (left > right + left / left_blocks && edges[k] - edges[k - 1] > 1) --edges[k];
+      else if (right > left + right / right_blocks && edges[k + 1] - edges[k] > 1) ++edges[k];
+    }
+    std::fill(spent_.begin(), spent_.end(), 0.0);
+    take_share();
+  }
+
+  BlockShares& shares_;
+  SpinBarrier& barrier_;
+  std::size_t grains_;
+  int team_;
+  std::size_t thread_;
+  bool balancing_ = false;
+  bool spinning_ = false;
+  std::vector<std::size_t> edges_;  // this thread's copy of the shares while balancing
+  std::vector<double> spent_;       // each thread's timed seconds since the last rebalance
+  std::size_t begin_ = 0, end_ = 0;
+};
+
+}  // namespace saltation
