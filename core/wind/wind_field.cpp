@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
-#include <type_traits>
 
 #include "../optional_physics.hpp"
 #include "../threads.hpp"
 #include "bed_height.hpp"
+#include "drag_stages.hpp"
 #include "slice_sums.hpp"
 
 namespace saltation {
@@ -63,56 +63,54 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
   partials_.assign(slice_slots(filled_.size()), 0.0);
 }
 
-// Drag (and lift) on grains [begin, end) from the current profile; sink(i, k, fx, fy, fz) receives
-// it, with k the profile cell of the grain's centre (the binning takes it from there). The arrays
-// are this function's locals, so that the loop vectorises with plain loads (simulation.cpp says
-// why), and the profile's lookups avoid std::min/max on members (wind_profile.hpp says why).
-template <bool Lift, bool Log, bool Spanwise, class Sink>
-void WindField::drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const {
-  const WindProfile& p = profile_;
-  const DragLaw law = drag_;
-  const double transverse = setup_.drag_x_only ? 0.0 : 1.0, ratio = setup_.lift_ratio;
+// Drag (and lift) on grains [begin, end), stage by stage (drag_stages.hpp): the air's velocity at
+// the grain (`flow`, today the mean wind of the current profile), the drag law on the grain's slip
+// through it (`law`), the lift (`lift`). sink(i, k, fx, fy, fz) receives the force, with k the
+// profile cell of the grain's centre (the binning takes it from there). The arrays are this
+// function's locals, so that the loop vectorises with plain loads (simulation.cpp says why), and
+// the profile's lookups avoid std::min/max on members (wind_profile.hpp says why).
+template <bool Spanwise, class Flow, class Drag, class Lift, class Sink>
+void WindField::drag_block(const Grains& g, const Flow flow, const Drag law, const Lift lift, Sink sink,
+                           std::size_t begin, std::size_t end) const {
+  const double transverse = setup_.drag_x_only ? 0.0 : 1.0;
   const double *y = g.y.data(), *vx = g.vx.data(), *vy = g.vy.data(), *vz = g.vz.data(), *radius = g.radius.data();
 #pragma omp simd
   for (std::size_t i = begin; i < end; ++i) {
-    const std::size_t cell = p.cell(y[i]);
-    const double sx = vx[i] - p.at<Log>(y[i], cell), sy = vy[i];  // v_r = v - u x^
+    const std::size_t cell = flow.cell(y[i]);
+    const Slip v_r = flow.slip(i, y[i], cell, vx[i], vy[i], vz[i]);
     // In 2D v_z is 0: the spanwise terms add exact zeros, and are left out (sink gets no f_z).
-    const double speed2 = Spanwise ? sx * sx + sy * sy + vz[i] * vz[i] : sx * sx + sy * sy;
+    const double speed2 = Spanwise ? v_r.x * v_r.x + v_r.y * v_r.y + v_r.z * v_r.z : v_r.x * v_r.x + v_r.y * v_r.y;
     const double diameter = 2.0 * radius[i];
     const double k = law.factor(diameter, speed2);  // F_d = -k v_r (eq. 2.36)
-    double fy = -transverse * k * sy;
-    if constexpr (Lift) fy += DragLaw::lift(ratio, diameter, k, sx, speed2, p.shear_at<Log>(y[i]));
-    if constexpr (Spanwise) sink(i, cell, -k * sx, fy, -transverse * k * vz[i]);
-    else sink(i, cell, -k * sx, fy);
+    const double fy = lift.vertical(-transverse * k * v_r.y, flow, y[i], diameter, k, v_r.x, speed2);
+    if constexpr (Spanwise) sink(i, cell, -k * v_r.x, fy, -transverse * k * v_r.z);
+    else sink(i, cell, -k * v_r.x, fy);
   }
 }
 
 // Every grain, each thread taking a block aligned to the SIMD width, so that a grain's force is
 // computed the same way whatever the thread count (threads.hpp; small scenes stay on one thread).
-template <bool Lift, bool Log, bool Spanwise, class Sink>
-void WindField::for_each_drag(const Grains& g, Sink sink) const {
-  for_grains(g.size(), [&](std::size_t begin, std::size_t end) { drag_block<Lift, Log, Spanwise>(g, sink, begin, end); });
+template <bool Spanwise, class Flow, class Drag, class Lift, class Sink>
+void WindField::for_each_drag(const Grains& g, const Flow flow, const Drag law, const Lift lift, Sink sink) const {
+  for_grains(g.size(), [&](std::size_t begin, std::size_t end) { drag_block<Spanwise>(g, flow, law, lift, sink, begin, end); });
 }
 
+// The stages of this step's drag pass, chosen once: the air at the grain (the mean wind,
+// interpolated in ln y or in y), Cheng's drag law, the lift or none; and the dimension.
 template <class Sink>
 void WindField::dispatch_drag(const Grains& g, Sink sink) const {
-  const bool lift = setup_.lift, log = setup_.log_interpolation, spanwise = dimension_ == 3;
-  const auto with = [&](auto lift_on, auto log_on) {
-    if (spanwise) for_each_drag<lift_on(), log_on(), true>(g, sink);
-    else for_each_drag<lift_on(), log_on(), false>(g, sink);
+  const auto with = [&](auto flow, auto lift) {
+    if (dimension_ == 3) for_each_drag<true>(g, flow, drag_, lift, sink);
+    else for_each_drag<false>(g, flow, drag_, lift, sink);
   };
-  using on = std::true_type;
-  using off = std::false_type;
-  if constexpr (optional_physics_built) {
-    if (lift) {
-      if (log) with(on{}, on{});
-      else with(on{}, off{});
-      return;
+  const auto with_flow = [&](auto flow) {
+    if constexpr (optional_physics_built) {
+      if (setup_.lift) return with(flow, ShearLift{setup_.lift_ratio});
     }
-  }
-  if (log) with(off{}, on{});
-  else with(off{}, off{});
+    with(flow, NoLift{});
+  };
+  if (setup_.log_interpolation) with_flow(MeanWind<true>{profile_});
+  else with_flow(MeanWind<false>{profile_});
 }
 
 // Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the grain

@@ -86,10 +86,11 @@ class WindField : public ForceField {
   double drag_x(const Grains& g, std::size_t i) const;
 
  private:
-  template <bool Lift, bool Log, bool Spanwise, class Sink>
-  void drag_block(const Grains& g, Sink sink, std::size_t begin, std::size_t end) const;
-  template <bool Lift, bool Log, bool Spanwise, class Sink>
-  void for_each_drag(const Grains& g, Sink sink) const;
+  // The drag pass, its stages (drag_stages.hpp) as template parameters.
+  template <bool Spanwise, class Flow, class Drag, class Lift, class Sink>
+  void drag_block(const Grains& g, Flow flow, Drag law, Lift lift, Sink sink, std::size_t begin, std::size_t end) const;
+  template <bool Spanwise, class Flow, class Drag, class Lift, class Sink>
+  void for_each_drag(const Grains& g, Flow flow, Drag law, Lift lift, Sink sink) const;
   template <class Sink>
   void dispatch_drag(const Grains& g, Sink sink) const;
   // cells_known: the drag pass has left each grain's profile cell in cell_ (one conversion of y
