@@ -21,6 +21,13 @@ class ForceField {
   // a resumed run continues bit for bit. Fields without memory keep nothing.
   virtual std::vector<double> state() const { return {}; }
   virtual void restore(const std::vector<double>& /*state*/) {}
+  // Per-grain state (a tracer's fluctuating velocity, a hop's take-off time) is not in state()
+  // but in grain columns (Grains::add_column), which move with their grains and which
+  // checkpoints keep: a field adds its columns here (Grains::ensure_column), once, when it joins
+  // a simulation (Simulation::add_field), and keeps their indices. A resumed run's grains come
+  // from the checkpoint with the columns already there, and it adds its fields before it
+  // restores, so the field finds its columns and the restore finds the same ones.
+  virtual void add_columns(Grains& /*g*/) {}
 };
 
 }  // namespace saltation

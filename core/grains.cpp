@@ -53,6 +53,10 @@ std::size_t Grains::add_column(std::string name, double initial) {
   return columns_.size() - 1;
 }
 
+std::size_t Grains::ensure_column(std::string name, double initial) {
+  return has_column(name) ? column_index(name) : add_column(std::move(name), initial);
+}
+
 bool Grains::has_column(std::string_view name) const {
   for (const GrainColumn& c : columns_)
     if (c.name == name) return true;

@@ -46,6 +46,9 @@ struct Grains {
   // A new column, `initial` for every grain; returns its index, which stays valid (columns are
   // never removed). Throws std::invalid_argument for a name taken or not of letters, digits, '_'.
   std::size_t add_column(std::string name, double initial = 0.0);
+  // The column of that name, added as add_column does if the grains do not hold it yet: for a
+  // force field's add_columns (force_field.hpp), since a resumed run's grains come with it.
+  std::size_t ensure_column(std::string name, double initial = 0.0);
   std::vector<double>& column(std::size_t k) { return columns_[k].values; }
   const std::vector<double>& column(std::size_t k) const { return columns_[k].values; }
   // The index of the column of that name; throws std::out_of_range naming it when there is none.

@@ -63,6 +63,7 @@ Simulation::Simulation(SimulationSetup setup, Grains grains)
 }
 
 void Simulation::add_field(std::unique_ptr<ForceField> field) {
+  field->add_columns(grains_);
   fields_.push_back(std::move(field));
   compute_forces();  // the next half kick must include it
 }

@@ -9,10 +9,12 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "force_field.hpp"
 #include "io/checkpoint.hpp"
 #include "io/hdf5.hpp"
 #include "simulation.hpp"
@@ -75,6 +77,8 @@ TEST(GrainColumns, AddedColumnsHoldEveryGrainAndNewGrainsTakeTheInitialValue) {
   g.add(1.0, 4, 1, 0);
   EXPECT_EQ(g.column(chi), (std::vector<double>{0.25, 7.0, 0.25}));
   const std::size_t peak = g.add_column("hop_peak_height");
+  EXPECT_EQ(g.ensure_column("hop_peak_height", 9.0), peak) << "a column held is found, not added";
+  EXPECT_EQ(g.column(peak), (std::vector<double>(3, 0.0)));
   EXPECT_EQ(g.column(peak), (std::vector<double>(3, 0.0)));
   EXPECT_EQ(g.column_index("chi_x"), chi);
   EXPECT_EQ(g.column_index("hop_peak_height"), peak);
@@ -153,6 +157,52 @@ TEST(GrainColumns, ACheckpointRoundTripRestoresTheColumnsBitForBit) {
   }
   Simulation without(d.setup, d.start);
   EXPECT_THROW(without.restore(a.state()), std::invalid_argument) << "a model's columns are missing from the scene";
+}
+
+// A field with memory per grain, as a turbulence tracer will be: it pushes each grain along x by
+// a force that follows the grain's own column, which it advances every step. Its column joins
+// the grains with the field (ForceField::add_columns).
+class DriftingPush : public ForceField {
+ public:
+  std::string name() const override { return "drifting push"; }
+  void add_columns(Grains& g) override {
+    const bool fresh = !g.has_column("push");  // a resumed run's grains hold it already
+    push_ = g.ensure_column("push");
+    if (fresh)
+      for (std::size_t i = 0; i < g.size(); ++i) g.column(push_)[i] = 0.01 * std::sin(static_cast<double>(g.id[i]));
+  }
+  void add_forces(Grains& g, const Box&, double) override {
+    std::vector<double>& push = g.column(push_);
+    for (std::size_t i = 0; i < g.size(); ++i) g.fx[i] += g.mass[i] * push[i], push[i] = 0.999 * push[i] + 1e-4 * g.vy[i];
+  }
+
+ private:
+  std::size_t push_ = 0;
+};
+
+// A run with such a field, stopped and resumed through a checkpoint file into a simulation built
+// as the scene runner builds one (from the checkpoint's grains, the field added, then the state
+// restored), is the run that never stopped, column included.
+TEST(GrainColumns, AFieldsColumnsResumeWithItsRun) {
+  test::TempDir tmp("grain-columns-field");
+  const Gas d = gas(6);
+  Simulation whole(d.setup, d.start);
+  whole.add_field(std::make_unique<DriftingPush>());
+  ASSERT_TRUE(whole.grains().has_column("push"));
+  whole.run(200);
+  {
+    Checkpoint c;
+    c.state = whole.state();
+    write_checkpoint(tmp / "checkpoint.h5", c);
+  }
+  const Checkpoint back = read_checkpoint(tmp / "checkpoint.h5");
+  Simulation resumed(d.setup, back.state.grains);
+  resumed.add_field(std::make_unique<DriftingPush>());
+  resumed.restore(back.state);
+  whole.run(200), resumed.run(200);
+  test::expect_same_grains(whole.grains(), resumed.grains(), "resumed", true);
+  const std::size_t push = whole.grains().column_index("push");
+  EXPECT_TRUE(same_bits(whole.grains().column(push), resumed.grains().column(push)));
 }
 
 // Beds and snapshots list the grains in id order, and their columns in the same order.
