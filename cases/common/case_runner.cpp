@@ -276,6 +276,12 @@ int run_case(const Case& c, int argc, char** argv) {
       std::cout << "FAIL: no regression reference " << regression.string() << " for preset " << preset
                 << " (write one with --write-reference and review it)\n";
       status = 1;
+      if (write_reference) {  // every value, with no tolerance yet: a person sets them
+        std::vector<Reference> rows;
+        for (const auto& [quantity, value] : values)
+          if (quantity.rfind("cost_", 0) != 0) rows.push_back({quantity, preset + " run", value, 0.0, "tolerance to be set"});
+        write_received(regression, rows, values, "preset " + preset + ", program " + executable_fingerprint());
+      }
     } else {
       const auto rows = read_references(regression);
       const auto checks = compare(rows, values);

@@ -1,0 +1,71 @@
+// The case runner's gate (cases/common/case_runner.hpp), on the committed results of the 2D case
+// re-checked without running (--check-only, seconds): a missing regression reference fails the
+// case (exit 1, a test that cannot pass by accident), a present one that the results meet passes
+// (exit 0), a reference the results miss fails (exit 1), and a bad option is an error naming it
+// (exit 2). The thesis targets never decide the exit status: they are reported in check.tsv.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "support/temp_dir.hpp"
+
+#ifndef CASE_BINARY
+#error "CASE_BINARY (the path of a case program) must be defined by the build"
+#endif
+#ifndef SOURCE_DIR
+#error "SOURCE_DIR (the project's root) must be defined by the build"
+#endif
+
+namespace saltation {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& arguments, const fs::path& log) {
+  const std::string command = std::string(CASE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string text(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(CaseRunner, TheRegressionGateFailsWithoutAReferenceAndPassesOrFailsOnOne) {
+  test::TempDir dir("case-runner");
+  const fs::path root = SOURCE_DIR, reference = root / "reference" / "jump_metastability_2d";
+  const fs::path results = root / "cases" / "jump_metastability_2d" / "results" / "ci";
+  const std::string check = "--preset ci --check-only --results " + results.string() + " --out " + (dir.path() / "out").string();
+
+  // Only the thesis targets, no ci.tsv.
+  fs::create_directories(dir.path() / "no_reference");
+  fs::copy_file(reference / "targets.tsv", dir.path() / "no_reference" / "targets.tsv");
+  EXPECT_EQ(run(check + " --reference " + (dir.path() / "no_reference").string(), dir.path() / "a.log"), 1);
+  EXPECT_NE(text(dir.path() / "a.log").find("no regression reference"), std::string::npos) << text(dir.path() / "a.log");
+
+  EXPECT_EQ(run(check + " --reference " + reference.string(), dir.path() / "b.log"), 0) << text(dir.path() / "b.log");
+
+  // The same reference with q~(0.10) moved by ten of its tolerances.
+  fs::create_directories(dir.path() / "moved");
+  fs::copy_file(reference / "targets.tsv", dir.path() / "moved" / "targets.tsv");
+  std::ifstream in(reference / "ci.tsv");
+  std::ofstream out(dir.path() / "moved" / "ci.tsv");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("q_theta_0.100\t", 0) == 0) line = "q_theta_0.100\tci run\t1.0\t0.01\tmoved by the test";
+    out << line << "\n";
+  }
+  out.close();
+  EXPECT_EQ(run(check + " --reference " + (dir.path() / "moved").string(), dir.path() / "c.log"), 1) << text(dir.path() / "c.log");
+
+  EXPECT_EQ(run("--preset nosuch --check-only", dir.path() / "d.log"), 2);
+  EXPECT_NE(text(dir.path() / "d.log").find("PRESET = nosuch is not a preset"), std::string::npos) << text(dir.path() / "d.log");
+}
+
+}  // namespace
+}  // namespace saltation
