@@ -19,7 +19,7 @@ if(SALTATION_NATIVE)
   add_compile_options(-march=native)
   # GCC's vectoriser then reads the lanes of an indexed load (the wind profile at each grain's
   # height) one by one instead of with a gather instruction: on this project's Zen 5 VM the
-  # gathers made the wind's drag pass 1.33x slower (bench/README.md). The pair kernel's own
+  # gathers made the wind's drag pass 1.33x slower (bench/JOURNAL.md). The pair kernel's own
   # gathers are intrinsics, which this does not touch.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-mtune-ctrl=^use_gather)

@@ -3,7 +3,7 @@
 # physics, lift and perturbation switched off at run time) against bench_saltation_bare (the
 # core built without them, optional_physics.hpp), on the same saltating scene, the same number
 # of steps, pinned to one vCPU and interleaved A B A B..., because this VM's vCPUs drift in speed
-# (bench/README.md). The two must end in the same state (same checksum). The last line is the
+# (bench/JOURNAL.md). The two must end in the same state (same checksum). The last line is the
 # median over the rounds of each round's speed ratio: the vCPU can change speed by 40% from one
 # run to the next (2026-12-15: 2.1e7 then 3.0e7 particle-steps/s), and a ratio of two adjacent
 # runs is hit by such a jump only in the round where it happens, while a ratio of medians is

@@ -1,12 +1,12 @@
 // What one OpenMP parallel region and one barrier cost on this machine, in microseconds: the
 // overhead that decides whether a loop is worth splitting among threads (core/threads.hpp,
 // parallel_threshold) and whether a step should be one region with barriers instead of one region
-// per loop (bench/README.md, "Not there yet"). Each thread touches its own cache line, so nothing
+// per loop (bench/JOURNAL.md, "Not there yet"). Each thread touches its own cache line, so nothing
 // but the fork, join or barrier is timed. Run it under OMP_WAIT_POLICY=active or passive to see
 // what spinning and sleeping threads cost. With two threads or more it also times a cache line
 // passed back and forth between threads 0 and 1 (ping-pong on one atomic): what every line
 // written by one core and read by the other costs. On this project's VM it was 230-245 ns at
-// some moments and 65 ns at others, as the host moved the vCPUs (bench/README.md).
+// some moments and 65 ns at others, as the host moved the vCPUs (bench/JOURNAL.md).
 // It also times the spinning barrier that the grains' steps meet at (core/thread_team.hpp).
 // Usage: build/bench/region_cost [threads] [repetitions]
 #include <omp.h>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the speed benchmarks on the beds that the peer engine (LAMMPS) also ran, on one and two
 # threads, each configuration `rounds` times interleaved with the others (this VM's vCPUs drift in
-# speed by up to 1.7x from one minute to the next, bench/README.md), and prints one line per
+# speed by up to 1.7x from one minute to the next, bench/JOURNAL.md), and prints one line per
 # configuration: the median and the range of its particle-steps/s.
 # Usage: bench/run_all.sh [build-dir] [rounds] [seconds per run]
 set -euo pipefail
@@ -21,7 +21,7 @@ line_cost before
 labels=() commands=()
 add() { labels+=("$1"); shift; commands+=("$*"); }
 # One-thread runs are pinned to vCPU 0, so that a round compares them on one vCPU (the two
-# drift apart, bench/README.md), and the 4,500 and 18,000-grain beds run back to back.
+# drift apart, bench/JOURNAL.md), and the 4,500 and 18,000-grain beds run back to back.
 pin=()
 command -v taskset >/dev/null && pin=(taskset -c 0)
 for t in 1 2; do
@@ -33,7 +33,7 @@ for t in 1 2; do
 done
 # The machine's own ceiling for two threads: two one-thread runs of the LAMMPS bed at the same
 # time, one on each vCPU, their rates added. On this VM it is well below twice one run alone
-# (bench/README.md): no two-thread code can beat it, so it is the yardstick for the line above.
+# (bench/JOURNAL.md): no two-thread code can beat it, so it is the yardstick for the line above.
 (($(nproc) >= 2)) && add "3D bed 4,500, two 1-thread runs at once (sum)" ceiling
 add "2D saltation, theta 0.1, 250 D, 1 thread" "${pin[@]}" "$salt" --seconds "$seconds"
 add "2D saltation, theta 0.1, 1000 D, 1 thread" "${pin[@]}" "$salt" --seconds "$seconds" --height 1000

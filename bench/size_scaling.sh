@@ -2,7 +2,7 @@
 # "The cost per particle-step should not grow by more than 10% from 4,500 to 18,000 grains"
 # (issue #4): bench_bed on the LAMMPS bed and on the same bed tiled 4 x along x, one thread,
 # pinned to one vCPU, back to back, the order alternating from round to round (as in
-# off_costs_nothing.sh: this VM's vCPUs drift in speed, bench/README.md). Each round gives one
+# off_costs_nothing.sh: this VM's vCPUs drift in speed, bench/JOURNAL.md). Each round gives one
 # ratio of the two costs per particle-step; the last line is their median.
 # Usage: bench/size_scaling.sh [build-dir] [rounds] [seconds per run] [cpu]
 set -euo pipefail

@@ -7,7 +7,7 @@
 // since a_i + a_j <= max(G_i, G_j) <= its gap at the build. For a grain with listed partners G_i
 // is taken as the skin (the classic skin/2 rule); a grain with none (one in flight, far from the
 // others) gets its true G_i, found by brute force. In a saltating bed those grains, tens of
-// diameters up at tens of sqrt(g D), had set off 97% of the rebuilds (bench/README.md).
+// diameters up at tens of sqrt(g D), had set off 97% of the rebuilds (bench/JOURNAL.md).
 // `needs_rebuild` tracks the rule with one pass over the displacements.
 //
 // The search is exact: it finds the same pairs as brute force over all periodic images
@@ -79,7 +79,7 @@ class NeighbourList : public PairTables {
     // however long the bed, and the threads' blocks of grains (contiguous in memory) are slabs
     // across x, whose faces (the bed's height times its width) are the smallest cut through a
     // long bed. Across a face every step's positions and pair forces pass from one core's
-    // cache to the other's, at ~230 ns a cache line on this project's VM (bench/README.md).
+    // cache to the other's, at ~230 ns a cache line on this project's VM (bench/JOURNAL.md).
     int index(int ix, int iy, int iz) const { return (ix * ny + iy) * nz + iz; }
     int index(const Cell& c) const { return index(c.ix, c.iy, c.iz); }
   };

@@ -4,7 +4,7 @@
 // field that is off is not in the scene at all (force_field.hpp).
 //
 // To show that "off" costs nothing, the core can be built without them
-// (-DSALTATION_OPTIONAL_PHYSICS=0: bench_saltation_bare, bench/README.md): that build has no lift
+// (-DSALTATION_OPTIONAL_PHYSICS=0: bench_saltation_bare, bench/JOURNAL.md): that build has no lift
 // variants of the drag loop and no perturbation test, and asking it for either is an error.
 #pragma once
 

@@ -25,7 +25,7 @@ struct PairTables {
   // contact, so its force is exactly zero. group_packs[base / width] = P. Every pack's first
   // grains are then fixed for a whole group, and the kernel sums their forces in registers,
   // with no test for the end of a run: a branch whose pattern no predictor learns on a large bed
-  // (bench/README.md).
+  // (bench/JOURNAL.md).
   std::vector<std::uint32_t> first, second;
   std::vector<std::int8_t> image_x, image_z;
   std::vector<std::uint32_t> block_pairs, group_packs;

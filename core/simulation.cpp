@@ -96,7 +96,7 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
 // close, which always follows one (or pack_records), reads them there. The fused pass then
 // touches neither the grains' x, y, z, vx, vy, vz nor their radius and 1/m arrays: 72 bytes a
 // grain less to pass through the cache each step (+5% on 4,500 grains, +11% on 18,000:
-// bench/README.md). It leaves those arrays behind; a close alone, the last pass of every run()
+// bench/JOURNAL.md). It leaves those arrays behind; a close alone, the last pass of every run()
 // and step(), writes them, and so does Simulation::sync_grains before a rebuild.
 template <bool close, bool drift>
 GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin, std::size_t end) {

@@ -4,7 +4,7 @@
 // Each thread takes a contiguous share of whole blocks, kept from one region to the next
 // (BlockShares) and moved a block at a time towards the faster thread: this project's VM's two
 // vCPUs run at different speeds, and on equal shares one thread waited up to a quarter of the
-// other's pair stage at a barrier (bench/README.md). The blocks, not the shares, fix every sum,
+// other's pair stage at a barrier (bench/JOURNAL.md). The blocks, not the shares, fix every sum,
 // so no result depends on them (Run.ResultsDoNotDependOnTheThreadsShares).
 #pragma once
 
@@ -26,7 +26,7 @@ namespace saltation {
 
 // A barrier for the threads of one parallel region: one object, declared outside the region and
 // shared by its team, each thread calling wait(team). libgomp's `#pragma omp barrier` costs
-// 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/README.md); the
+// 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/JOURNAL.md); the
 // grains' steps meet at two a step. The last thread to arrive opens the next generation, the
 // others spin on it, then yield the core after ~20 us (longer than the usual wait, shorter than
 // a time slice). Spinning pays only when every thread has a core of its own: with more threads
@@ -118,7 +118,7 @@ class TeamMember {
 
   // Where the threads meet: at the spinning barrier while every thread has a core of its own, at
   // the OpenMP one when there are more threads than cores, where a spinning thread would hold a
-  // core that the thread it waits for needs (10x slower, bench/README.md).
+  // core that the thread it waits for needs (10x slower, bench/JOURNAL.md).
   void meet() {
     if (spinning_) {
       barrier_.wait(static_cast<unsigned>(team_));

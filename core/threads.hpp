@@ -32,7 +32,7 @@ inline std::pair<std::size_t, std::size_t> thread_share(std::size_t n, std::size
 // Below this many items a loop runs on one thread whatever the thread count: on this project's VM
 // a parallel region of two threads costs 3.3 us of fork and join while the threads spin (libgomp's
 // default between close regions) and 25 us once they sleep (`build/bench/region_cost`), and a
-// 500-disk bed ran 4 times slower on two threads than on one (bench/README.md). Tests that check
+// 500-disk bed ran 4 times slower on two threads than on one (bench/JOURNAL.md). Tests that check
 // the thread independence set it to 0.
 inline std::size_t& parallel_threshold() {
   static std::size_t items = 4096;
@@ -89,7 +89,7 @@ inline int processors() {
 // The grains, in memory order, fall into work blocks of this many grains (the last one shorter).
 // Threads share the grains in whole blocks, in every loop over the grains alike, so that a thread
 // finds its grains in its own cache from one loop to the next: a cache line that moves between the
-// two vCPUs of this project's VM costs ~230 ns (bench/README.md). The pair kernel sums the forces
+// two vCPUs of this project's VM costs ~230 ns (bench/JOURNAL.md). The pair kernel sums the forces
 // within a block in a fixed order (contact/pair_forces.hpp), so the blocks, not the threads, fix
 // the rounding: the size is a constant, not a function of the thread count. 256 grains are two to
 // three x-columns of cells of the standard bed, so most pairs lie within one block; it is a

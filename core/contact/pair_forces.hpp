@@ -107,7 +107,7 @@ ContactTally pair_force_run(const NeighbourList& list, const Box& box, const Cla
     // Each pack's forces reach its second grains' sums (or its slots) one pack late, after the
     // next pack's arithmetic: by then they are computed, and the writes do not wait in the core
     // for the long chain of the square root and the division (-7% on the kernel alone,
-    // bench/README.md). Nothing in the arithmetic reads the sums, so the order of the writes,
+    // bench/JOURNAL.md). Nothing in the arithmetic reads the sums, so the order of the writes,
     // and every bit, is the same.
     Pack late_x{}, late_y{}, late_z{};
     std::size_t late_k = 0;
@@ -182,7 +182,7 @@ inline void prepare_pair_forces(const Grains& g, const NeighbourList& list, Pair
 // them has had its pairs: its sums are complete (its grains subtract their incoming forces in
 // close_block), no pair still to come reads its grains, and its grains are still in this core's
 // cache. Closed in a later sweep, every grain's state, pair sum and incoming forces were read a
-// second time each step (4% of the step on 18,000 grains, bench/README.md). The other blocks
+// second time each step (4% of the step on 18,000 grains, bench/JOURNAL.md). The other blocks
 // wait for every thread's pairs (close_remaining_blocks).
 template <bool tangential, class ClassRule, class CloseBlock>
 ContactTally pair_forces_of_blocks(const NeighbourList& list, const Box& box, const ClassRule& rule,

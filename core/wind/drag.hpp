@@ -54,7 +54,7 @@ inline double cube_root(double q) {
   const auto bits = static_cast<std::uint64_t>(static_cast<double>(std::bit_cast<std::uint64_t>(q)) * (1.0 / 3.0));
   double y = std::bit_cast<double>(0x553ef0ff289dd796ull - bits);
   // Each step as a shallow tree, (q y)(y y) and y/3 side by side: three roundings deep instead
-  // of five, and the drag pass waits on this chain (bench/README.md).
+  // of five, and the drag pass waits on this chain (bench/JOURNAL.md).
   for (int k = 0; k < 4; ++k) y = (y * (1.0 / 3.0)) * std::fma(-(q * y), y * y, 4.0);
   return q * y * y;
 }

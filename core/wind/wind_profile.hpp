@@ -150,7 +150,7 @@ class WindProfile {
   // Where the interpolation starts in cell k, base_x_[k]. Linear in y, that is the cell's floor
   // k, or h0 in the cell holding the bed surface, and in the cells below it (slope 0) any value
   // does: max(k, h0) in all of them, computed rather than gathered (one gather of three fewer a
-  // grain in the drag pass, which the gathers dominate: bench/README.md).
+  // grain in the drag pass, which the gathers dominate: bench/JOURNAL.md).
   template <bool Log>
   double cell_base(std::size_t k) const {
     if constexpr (Log) return base_x_[k];
