@@ -312,6 +312,17 @@ const std::vector<std::string>& sections() {
   return s;
 }
 
+// The TOML document, or an error naming the source and the line.
+toml::table parse_toml(const std::string& text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source << ":" << e.source().begin.line << ": " << e.description();
+    throw std::invalid_argument(msg.str());
+  }
+}
+
 const std::vector<std::string> grain_keys = {"d", "x", "y", "z", "vx", "vy", "vz"};
 
 void read_grain_list(Scene& s, const toml::node& node, const std::string& source) {
@@ -353,14 +364,7 @@ BedRecipe Scene::bed_recipe() const {
 }
 
 Scene parse_scene(const std::string& scene_text, const std::string& source) {
-  toml::table doc;
-  try {
-    doc = toml::parse(scene_text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << source << ":" << e.source().begin.line << ": " << e.description();
-    throw std::invalid_argument(msg.str());
-  }
+  toml::table doc = parse_toml(scene_text, source);
   Scene s;
   s.source_name = source;
   s.text = scene_text;
@@ -453,14 +457,7 @@ std::string trimmed(const std::string& t) {
 std::string with_settings(const std::string& scene_text, const std::string& source,
                           const std::vector<std::string>& settings) {
   if (settings.empty()) return scene_text;
-  toml::table doc;
-  try {
-    doc = toml::parse(scene_text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << source << ":" << e.source().begin.line << ": " << e.description();
-    throw std::invalid_argument(msg.str());
-  }
+  toml::table doc = parse_toml(scene_text, source);
   for (const std::string& setting : settings) {
     const auto eq = setting.find('=');
     const std::string path = trimmed(setting.substr(0, eq));

@@ -26,6 +26,19 @@
 namespace saltation {
 namespace {
 
+// The largest |v - v_plain| and |x - x_plain| over the grains and components (the same memory
+// order: the list was not rebuilt).
+std::pair<double, double> largest_differences(const Grains& g, const Grains& plain) {
+  double worst_v = 0.0, worst_x = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    worst_v = std::max({worst_v, std::abs(g.vx[i] - plain.vx[i]), std::abs(g.vy[i] - plain.vy[i]),
+                        std::abs(g.vz[i] - plain.vz[i])});
+    worst_x = std::max({worst_x, std::abs(g.x[i] - plain.x[i]), std::abs(g.y[i] - plain.y[i]),
+                        std::abs(g.z[i] - plain.z[i])});
+  }
+  return {worst_v, worst_x};
+}
+
 // A jittered lattice with spacing a little under a diameter, so that most neighbours touch,
 // across the periodic edges too, with random velocities so that the dashpots matter.
 Grains pressed_lattice(const Box& box, int layers, double spacing, std::uint64_t seed) {
@@ -170,14 +183,7 @@ TEST_P(PairKernel, StepsEqualPlainVelocityVerletWithBruteForceForces) {
     ASSERT_EQ(sim.neighbours().builds(), 1u);
     sim.run(steps);
     ASSERT_EQ(sim.neighbours().builds(), 1u) << "the list was rebuilt, and the grains reordered";
-    const Grains& g = sim.grains();
-    double worst_v = 0.0, worst_x = 0.0;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      worst_v = std::max({worst_v, std::abs(g.vx[i] - plain.vx[i]), std::abs(g.vy[i] - plain.vy[i]),
-                          std::abs(g.vz[i] - plain.vz[i])});
-      worst_x = std::max({worst_x, std::abs(g.x[i] - plain.x[i]), std::abs(g.y[i] - plain.y[i]),
-                          std::abs(g.z[i] - plain.z[i])});
-    }
+    const auto [worst_v, worst_x] = largest_differences(sim.grains(), plain);
     EXPECT_LT(worst_v, 1e-12 * largest_kick) << threads << " thread(s)";
     // Positions: dt times that, and a rounding of x itself, a few ulps of the box length.
     EXPECT_LT(worst_x, 1e-12 * setup.box.length) << threads << " thread(s)";
@@ -349,14 +355,7 @@ TEST_P(PairKernelWithBed, StepsEqualPlainVelocityVerletWithBruteForceForces) {
     sim.set_bed_height(h0);
     sim.run(steps);
     ASSERT_EQ(sim.neighbours().builds(), 1u) << "the list was rebuilt, and the grains reordered";
-    const Grains& g = sim.grains();
-    double worst_v = 0.0, worst_x = 0.0;
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      worst_v = std::max({worst_v, std::abs(g.vx[i] - plain.vx[i]), std::abs(g.vy[i] - plain.vy[i]),
-                          std::abs(g.vz[i] - plain.vz[i])});
-      worst_x = std::max({worst_x, std::abs(g.x[i] - plain.x[i]), std::abs(g.y[i] - plain.y[i]),
-                          std::abs(g.z[i] - plain.z[i])});
-    }
+    const auto [worst_v, worst_x] = largest_differences(sim.grains(), plain);
     EXPECT_LT(worst_v, 1e-12 * largest_kick) << threads << " thread(s)";
     EXPECT_LT(worst_x, 1e-12 * setup.box.length) << threads << " thread(s)";
   }
