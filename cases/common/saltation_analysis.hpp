@@ -72,4 +72,25 @@ inline void write_flux_series(const std::filesystem::path& file, const PlannedRu
   out.commit();
 }
 
+// Heights above h0 (cm) where consecutive wind profiles cross: the Bagnold focus. Near the bed the
+// stronger wind is slowed more by its denser saltation layer, higher up it is faster: two profiles
+// cross once; take the first sign change of the difference above h0 + 1 D.
+inline std::vector<double> crossing_heights(const std::vector<const PlannedRun*>& runs, double diameter_m) {
+  std::vector<double> heights;
+  for (std::size_t a = 0; a + 1 < runs.size(); ++a) {
+    const Table &p = runs[a]->record.table("profiles"), &q = runs[a + 1]->record.table("profiles");
+    const double h0 = 0.5 * (runs[a]->record.scalar("bed_height_D") + runs[a + 1]->record.scalar("bed_height_D"));
+    const auto &y = p["y_D"], &u = p["wind_m_s"], &v = q["wind_m_s"];
+    for (std::size_t k = 1; k < std::min(p.rows(), q.rows()); ++k) {
+      if (y[k - 1] < h0 + 1.0) continue;
+      const double d0 = u[k - 1] - v[k - 1], d1 = u[k] - v[k];
+      if (d0 * d1 < 0.0) {
+        heights.push_back((y[k - 1] + (y[k] - y[k - 1]) * d0 / (d0 - d1) - h0) * diameter_m * 100.0);
+        break;
+      }
+    }
+  }
+  return heights;
+}
+
 }  // namespace saltation::cases
