@@ -30,6 +30,8 @@ saltation_test(extremes_test stability stability/extremes_test.cpp)
 
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)
+# The drag pass's logarithm (core/simd_log.hpp) against the logarithm in extended precision.
+saltation_test(simd_log_test unit unit/simd_log_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
 
 # The case helpers: the reference checker can fail; the fits recover known parameters.

@@ -43,7 +43,8 @@
 //   Within about a diameter of h0 this underestimates the log law, by an amount that depends on
 //   where h0 falls between nodes (by 38% half-way across a full first cell, 17% half-way across
 //   the second when h0 lies 0.1 D below a node); `log_interpolation` makes u linear in l(y)
-//   instead, exact for the log law, at the cost of one logarithm per grain.
+//   instead, exact for the log law, at the cost of one logarithm per grain (core/simd_log.hpp,
+//   within 1 ulp of std::log and in SIMD lanes, which std::log does not allow).
 //
 // ## Units
 // Reduced: heights in D_mean, speeds in sqrt(g D_mean), stresses in rho_s g D_mean.
@@ -54,6 +55,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "../simd_log.hpp"
 
 namespace saltation {
 
@@ -142,9 +145,12 @@ class WindProfile {
   // u_tau at a grain stress tau, for u* > 0 (relax returns before it in still air); tau = 0 gives
   // u* exactly. No branch, so that the stressed nodes take it in SIMD lanes.
   double local_shear(double tau) const { return u_star_ * std::sqrt(std::max(0.0, 1.0 - tau * inv_stress_)); }
+  // y, or l(y) with log interpolation: per grain in the drag pass, so by simd_log, which
+  // vectorises (std::log does not), within 1 ulp of std::log; the nodes' l_j (update_ell) stay
+  // std::log's. Its argument is >= 1 (to a rounding) and finite, inside simd_log's domain.
   template <bool Log>
-  double abscissa(double y) const {  // y, or l(y) with log interpolation
-    if constexpr (Log) return std::log((std::max(y - h0_, 0.0) + y0_) * inv_y0_);
+  double abscissa(double y) const {
+    if constexpr (Log) return simd_log((std::max(y - h0_, 0.0) + y0_) * inv_y0_);
     return y;
   }
   // Where the interpolation starts in cell k, base_x_[k]. Linear in y, that is the cell's floor
