@@ -7,7 +7,7 @@ RUN: a results directory (its saturated_flux.tsv) or a saturated_flux.tsv itself
 Our own numbers, not the thesis': the saturated flux of every sweep theta that lived in every run,
 except the lowest that lived in each (the jump is metastable: one step above it a run may live or
 die with round-off), and the highest dead sweep theta (the median over the runs) with one sweep
-step of tolerance.
+step of tolerance, or, with three runs or more, the largest distance of a run from the median.
 
 With three runs or more (different seeds), the value is their mean and the tolerance 3 sigma of
 one new run against that mean: 3 x s x sqrt(1 + 1/N), s the runs' standard deviation, and at
@@ -59,7 +59,12 @@ def main():
     kept = [k for k, t in enumerate(thetas) if t > lowest_alive and all(r[k][3] for r in runs)]
     above = [t for t in thetas if t > lowest_alive]
     step = (min(above) - lowest_alive) if above else lowest_alive
-    highest_dead = statistics.median(max([t for t, _, _, s in r if not s], default=0.0) for r in runs)
+    dead = [max([t for t, _, _, s in r if not s], default=0.0) for r in runs]
+    highest_dead = statistics.median(dead)
+    # One sweep step, or, with three runs or more, as far as a measured run lies from the median:
+    # near the jump a run may die one θ above another run's survivor (the ci preset's seeds put
+    # it anywhere from 0.02 to 0.04), and a run of the reference's own must pass its gate.
+    dead_tolerance = max(step, max(abs(d - highest_dead) for d in dead)) if measured else step
 
     print(f"# Regression reference of jump_metastability_2d, preset {preset}: our own numbers, not the thesis'.")
     print(f"# Provenance: {provenance}")
@@ -73,7 +78,8 @@ def main():
     print("# summation order alone (another bed settling, kernel rounding) gives another chaotic realisation")
     print("# of the same statistics and stays inside; a change of the physics moves q by more. The lowest")
     print("# sustained sweep theta is left out: one step above the jump a run lives or dies with round-off")
-    print("# (metastable), and the highest dead theta gets one sweep step of tolerance for the same reason.")
+    print("# (metastable), and the highest dead theta gets one sweep step of tolerance for the same reason, or, with")
+    print("# three runs or more, as far as the farthest run lies from their median.")
     print("# quantity\tsource\tvalue\ttolerance\twhy")
     for k in kept:
         t = thetas[k]
@@ -93,8 +99,10 @@ def main():
             what = "one run"
         print(f"q_theta_{theta_tag(t)}\t{preset} run\t{q:.10g}\t{tol:.3g}\tsaturated q~ (A = L_x W) at theta = "
               f"{theta_tag(t)}, {what}; {rule} (see header)")
-    print(f"theta_highest_dead\t{preset} run\t{highest_dead:.6g}\t{step:.3g}\tthe highest sweep theta where saltation "
-          f"stopped (median of the runs); one sweep step of tolerance: the jump is metastable")
+    spread = f"its runs from {min(dead):.6g} to {max(dead):.6g}" if measured else "one run"
+    print(f"theta_highest_dead\t{preset} run\t{highest_dead:.6g}\t{dead_tolerance:.3g}\tthe highest sweep theta where saltation "
+          f"stopped (median of the runs, {spread}); one sweep step of tolerance or the runs' largest distance from the "
+          f"median: the jump is metastable")
 
 
 if __name__ == "__main__":
