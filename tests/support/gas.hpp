@@ -62,6 +62,34 @@ inline Grains random_gas(const Box& box, const GasSpec& spec) {
 // Kinetic energy + elastic energy of every overlap (1/2 m_ij k xi^2 for a pair, 1/2 m k_w (R - y)^2
 // for the wall, whose force is m k_w (R - y)) + gravitational energy m g y. Brute force over all
 // pairs, independent of the neighbour list. Valid for a uniform contact law (one stiffness).
+// A dense 3D gas of 400 grains low in a tall periodic box: many contacts, pair-list rebuilds.
+struct DenseGas {
+  SimulationSetup setup;
+  Grains start;
+};
+inline DenseGas dense_gas(std::uint64_t seed) {
+  DenseGas d;
+  d.setup.box.dimension = 3;
+  d.setup.box.length = d.setup.box.width = 10.0;
+  d.setup.box.height = 40.0;
+  d.setup.contact.restitution_bed = d.setup.contact.restitution_midair = 0.7;
+  test::GasSpec spec;
+  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
+  d.start = test::random_gas(d.setup.box, spec);
+  return d;
+}
+
+// The same gas, 1,400 grains in a box three times as long: six work blocks, enough to share
+// unevenly or among three threads.
+inline DenseGas six_block_gas(std::uint64_t seed) {
+  DenseGas d = dense_gas(seed);
+  test::GasSpec spec;
+  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
+  d.setup.box.length = 30.0;
+  d.start = test::random_gas(d.setup.box, spec);
+  return d;
+}
+
 inline double mechanical_energy(const Grains& g, const SimulationSetup& setup) {
   const Box& box = setup.box;
   const double k = setup.bed_law().stiffness, k_wall = setup.wall_law().stiffness;

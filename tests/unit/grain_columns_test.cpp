@@ -39,22 +39,9 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-// A dense 3D gas of 400 grains, fast enough for many pair-list builds, each re-sorting the
-// grains by cell.
-struct Gas {
-  SimulationSetup setup;
-  Grains start;
-};
-Gas gas(std::uint64_t seed) {
-  Gas d;
-  d.setup.box.dimension = 3;
-  d.setup.box.length = d.setup.box.width = 10.0;
-  d.setup.box.height = 40.0;
-  test::GasSpec spec;
-  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
-  d.start = test::random_gas(d.setup.box, spec);
-  return d;
-}
+// A dense 3D gas of 400 grains (support/gas.hpp), fast enough for many pair-list builds, each
+// re-sorting the grains by cell.
+test::DenseGas gas(std::uint64_t seed) { return test::dense_gas(seed); }
 
 // Grain `id`'s values in every column of `g` are f(id): checks that none was left behind.
 void expect_columns_of_their_grains(const Grains& g, std::size_t tracer, std::size_t hop, const std::string& what) {
@@ -100,7 +87,7 @@ TEST(GrainColumns, AColumnFollowsItsGrainThroughThePairSearchesResorting) {
   const test::SplitAmongThreads split;
   for (int threads = 1; threads <= 2; ++threads) {
     omp_set_num_threads(threads);
-    Gas d = gas(3);
+    test::DenseGas d = gas(3);
     const std::size_t tracer = d.start.add_column("tracer");
     for (std::size_t i = 0; i < d.start.size(); ++i) d.start.column(tracer)[i] = tracer_of(d.start.id[i]);
     Simulation sim(d.setup, d.start);
@@ -124,7 +111,7 @@ TEST(GrainColumns, AColumnFollowsItsGrainThroughThePairSearchesResorting) {
 // to the same state. State and restore alone do the same; a state with other columns is refused.
 TEST(GrainColumns, ACheckpointRoundTripRestoresTheColumnsBitForBit) {
   test::TempDir tmp("grain-columns");
-  const Gas d = gas(4);
+  const test::DenseGas d = gas(4);
   const auto with_columns = [&](Grains g) {
     const std::size_t tracer = g.add_column("tracer", -2.5), hop = g.add_column("hop");
     for (std::size_t i = 0; i < g.size(); ++i) g.column(tracer)[i] = tracer_of(g.id[i]), g.column(hop)[i] = hop_of(g.id[i]);
@@ -185,7 +172,7 @@ class DriftingPush : public ForceField {
 // restored), is the run that never stopped, column included.
 TEST(GrainColumns, AFieldsColumnsResumeWithItsRun) {
   test::TempDir tmp("grain-columns-field");
-  const Gas d = gas(6);
+  const test::DenseGas d = gas(6);
   Simulation whole(d.setup, d.start);
   whole.add_field(std::make_unique<DriftingPush>());
   ASSERT_TRUE(whole.grains().has_column("push"));
@@ -208,7 +195,7 @@ TEST(GrainColumns, AFieldsColumnsResumeWithItsRun) {
 // Beds and snapshots list the grains in id order, and their columns in the same order.
 TEST(GrainColumns, OtherFilesHoldTheColumnsInIdOrder) {
   test::TempDir tmp("grain-columns-id-order");
-  const Gas d = gas(5);
+  const test::DenseGas d = gas(5);
   Grains start = d.start;
   const std::size_t tracer = start.add_column("tracer"), hop = start.add_column("hop");
   for (std::size_t i = 0; i < start.size(); ++i) start.column(tracer)[i] = tracer_of(start.id[i]), start.column(hop)[i] = hop_of(start.id[i]);

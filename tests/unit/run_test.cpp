@@ -29,6 +29,10 @@
 namespace saltation {
 namespace {
 
+using test::DenseGas;
+using test::dense_gas;
+using test::six_block_gas;
+
 namespace fs = std::filesystem;
 
 using test::expect_same_grains;
@@ -252,34 +256,6 @@ TEST(Run, ResumeRefusesAChangedSceneOrAMissingCheckpoint) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no checkpoint"), std::string::npos) << e.what();
   }
-}
-
-// A dense 3D gas of 400 grains low in a tall periodic box: many contacts, pair-list rebuilds.
-struct DenseGas {
-  SimulationSetup setup;
-  Grains start;
-};
-DenseGas dense_gas(std::uint64_t seed) {
-  DenseGas d;
-  d.setup.box.dimension = 3;
-  d.setup.box.length = d.setup.box.width = 10.0;
-  d.setup.box.height = 40.0;
-  d.setup.contact.restitution_bed = d.setup.contact.restitution_midair = 0.7;
-  test::GasSpec spec;
-  spec.grains = 400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
-  d.start = test::random_gas(d.setup.box, spec);
-  return d;
-}
-
-// The same gas, 1,400 grains in a box three times as long: six work blocks, enough to share
-// unevenly or among three threads.
-DenseGas six_block_gas(std::uint64_t seed) {
-  DenseGas d = dense_gas(seed);
-  test::GasSpec spec;
-  spec.grains = 1400, spec.y_low = 1.0, spec.y_high = 11.0, spec.speed = 1.0, spec.seed = seed;
-  d.setup.box.length = 30.0;
-  d.start = test::random_gas(d.setup.box, spec);
-  return d;
 }
 
 // For a test about the split among threads: loops are split even below parallel_threshold()
