@@ -128,6 +128,9 @@ TEST(Scene, CanonicalTextHasEveryKeyAndSettingsChangeOnlyTheirOwn) {
   EXPECT_TRUE(windy.wind_on);
   EXPECT_EQ(windy.wind.shields, 0.05);
   EXPECT_FALSE(windy.wind.log_interpolation);
+  // A value keeps every digit through the settings' TOML text (a run's theta is written to 17).
+  const Scene exact = parse_scene(with_settings(scene(), source, {"wind.shields=0.12345678901234567"}), source);
+  EXPECT_EQ(exact.wind.shields, 0.12345678901234567);
   const Scene reseeded = parse_scene(with_settings(scene(), source, {"scene.seed = 7"}), source);
   std::string expected = text;
   expected.replace(expected.find("scene.seed = 1\n"), 15, "scene.seed = 7\n");
