@@ -13,8 +13,11 @@ SceneSteps::SceneSteps(const Scene& scene, Grains grains, bool fresh, const Fiel
   if (scene.wind_on) {
     auto field = std::make_unique<WindField>(scene.wind, scene.material, scene.setup.box);
     wind_ = field.get();
-    sim_.add_field(wrap ? wrap(std::move(field)) : std::move(field));
+    // The initial profile, and with it h0, before the field joins: adding it computes the forces
+    // of t = 0, whose pair laws (bed or mid-air) need h0.
+    wind_->initialise(sim_.grains());
     sim_.set_bed_height(wind_->bed_height());
+    sim_.add_field(wrap ? wrap(std::move(field)) : std::move(field));
   }
   if (fresh && scene.trigger.count > 0) drop_trigger_grains(sim_.grains(), bed_height(), scene.trigger, random_);
   if (scene.perturbation.probability > 0) perturb_every_ = steps_in(scene.perturbation.interval_s);
