@@ -63,6 +63,13 @@ TEST(CaseRunner, TheRegressionGateFailsWithoutAReferenceAndPassesOrFailsOnOne) {
   out.close();
   EXPECT_EQ(run(check + " --reference " + (dir.path() / "moved").string(), dir.path() / "c.log"), 1) << text(dir.path() / "c.log");
 
+  // --write-reference drafts <preset>.tsv.received beside the reference, with this run's values,
+  // and leaves the reference itself alone (a person renames it).
+  EXPECT_EQ(run(check + " --reference " + (dir.path() / "moved").string() + " --write-reference", dir.path() / "e.log"), 1);
+  const std::string received = text(dir.path() / "moved" / "ci.tsv.received");
+  EXPECT_NE(received.find("q_theta_0.100\tci run\t0.0"), std::string::npos) << "our value, not the reference's 1.0:\n" << received;
+  EXPECT_NE(text(dir.path() / "moved" / "ci.tsv").find("q_theta_0.100\tci run\t1.0"), std::string::npos);
+
   EXPECT_EQ(run("--preset nosuch --check-only", dir.path() / "d.log"), 2);
   EXPECT_NE(text(dir.path() / "d.log").find("PRESET = nosuch is not a preset"), std::string::npos) << text(dir.path() / "d.log");
 }
