@@ -217,6 +217,7 @@ int run_case(const Case& c, int argc, char** argv) {
     } else {
       std::cerr << c.name << ", preset " << preset << (custom ? " (custom)" : "") << "; outputs in " << ctx.out.string() << "\n";
       Beds beds;
+      const auto kept_file = [&](const PlannedRun& r) { return ctx.out / "runs" / (r.label + ".tsv"); };
       std::vector<PlannedRun> runs;
       for (int stage = 0;; ++stage) {
         std::vector<PlannedRun> batch = c.plan(ctx, runs, stage);
@@ -230,8 +231,7 @@ int run_case(const Case& c, int argc, char** argv) {
           s.bed_store = bed_store;
           s.progress = false;
           keys.push_back(run_key(c.name, s));
-          const fs::path file = ctx.out / "runs" / (batch[k].label + ".tsv");
-          const auto kept = fresh ? std::nullopt : load_run(file, keys.back(), any_build);
+          const auto kept = fresh ? std::nullopt : load_run(kept_file(batch[k]), keys.back(), any_build);
           if (kept) batch[k].record = *kept;
           else pending.push_back(k);
           scenes.push_back(std::move(s));
@@ -245,7 +245,7 @@ int run_case(const Case& c, int argc, char** argv) {
         run_all(pending.size(), workers, [&](std::size_t q) {
           const std::size_t k = pending[q];
           batch[k].record = run_one(scenes[k], *bed[k]);
-          save_run(ctx.out / "runs" / (batch[k].label + ".tsv"), keys[k], batch[k].record);
+          save_run(kept_file(batch[k]), keys[k], batch[k].record);
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
       }

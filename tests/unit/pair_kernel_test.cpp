@@ -39,6 +39,50 @@ std::pair<double, double> largest_differences(const Grains& g, const Grains& pla
   return {worst_v, worst_x};
 }
 
+// Plain velocity Verlet of `plain` for `steps` steps with the forces that `forces(first)` leaves
+// in fx, fy, fz (first: the forces of the start, before any step). Returns the largest velocity
+// change of a half kick, the scale of the comparison's tolerance.
+template <class Forces>
+double plain_verlet(Grains& plain, double dt, int steps, const std::vector<double>& fx, const std::vector<double>& fy,
+                    const std::vector<double>& fz, Forces forces) {
+  forces(true);
+  double largest_kick = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const double k = 0.5 * dt * plain.inv_mass[i];
+      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
+      plain.x[i] += dt * plain.vx[i], plain.y[i] += dt * plain.vy[i], plain.z[i] += dt * plain.vz[i];
+    }
+    forces(false);
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      const double k = 0.5 * dt * plain.inv_mass[i];
+      largest_kick = std::max({largest_kick, std::abs(k * fx[i]), std::abs(k * fy[i]), std::abs(k * fz[i])});
+      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
+    }
+  }
+  return largest_kick;
+}
+
+// `steps` fused steps of the core (run(), no fields) from `start` with bed height h0, on one and
+// two threads, against the plain integration: the two differ only in the order of each force's
+// ~12 terms, a few ulps of the largest force per step, so 1e-12 of the largest velocity change
+// bounds v; positions add dt times that and a rounding of x itself, a few ulps of the box.
+void expect_core_equals_plain(const SimulationSetup& setup, const Grains& start, double h0, int steps,
+                              const Grains& plain, double largest_kick) {
+  const test::SplitAmongThreads split;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation sim(setup, start);
+    sim.set_bed_height(h0);
+    ASSERT_EQ(sim.neighbours().builds(), 1u);
+    sim.run(static_cast<std::uint64_t>(steps));
+    ASSERT_EQ(sim.neighbours().builds(), 1u) << "the list was rebuilt, and the grains reordered";
+    const auto [worst_v, worst_x] = largest_differences(sim.grains(), plain);
+    EXPECT_LT(worst_v, 1e-12 * largest_kick) << threads << " thread(s)";
+    EXPECT_LT(worst_x, 1e-12 * setup.box.length) << threads << " thread(s)";
+  }
+}
+
 // A jittered lattice with spacing a little under a diameter, so that most neighbours touch,
 // across the periodic edges too, with random velocities so that the dashpots matter.
 Grains pressed_lattice(const Box& box, int layers, double spacing, std::uint64_t seed) {
@@ -158,36 +202,9 @@ TEST_P(PairKernel, StepsEqualPlainVelocityVerletWithBruteForceForces) {
       else brute_force<false>(plain, setup.box, BedOrMidairContact{bed, midair, 0.0}, fx, fy, fz, contacts);
     }
   };
-  const double dt = setup.time_step();
-  forces();
-  double largest_kick = 0.0;
-  for (int s = 0; s < steps; ++s) {
-    for (std::size_t i = 0; i < plain.size(); ++i) {
-      const double k = 0.5 * dt * plain.inv_mass[i];
-      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
-      plain.x[i] += dt * plain.vx[i], plain.y[i] += dt * plain.vy[i], plain.z[i] += dt * plain.vz[i];
-    }
-    forces();
-    for (std::size_t i = 0; i < plain.size(); ++i) {
-      const double k = 0.5 * dt * plain.inv_mass[i];
-      largest_kick = std::max({largest_kick, std::abs(k * fx[i]), std::abs(k * fy[i]), std::abs(k * fz[i])});
-      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
-    }
-  }
+  const double largest_kick = plain_verlet(plain, setup.time_step(), steps, fx, fy, fz, [&](bool) { forces(); });
   ASSERT_GT(largest_kick, 1e-3) << "the forces must change the velocities for the test to mean anything";
-
-  const test::SplitAmongThreads split;
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    Simulation sim(setup, start);
-    ASSERT_EQ(sim.neighbours().builds(), 1u);
-    sim.run(steps);
-    ASSERT_EQ(sim.neighbours().builds(), 1u) << "the list was rebuilt, and the grains reordered";
-    const auto [worst_v, worst_x] = largest_differences(sim.grains(), plain);
-    EXPECT_LT(worst_v, 1e-12 * largest_kick) << threads << " thread(s)";
-    // Positions: dt times that, and a rounding of x itself, a few ulps of the box length.
-    EXPECT_LT(worst_x, 1e-12 * setup.box.length) << threads << " thread(s)";
-  }
+  expect_core_equals_plain(setup, start, 0.0, steps, plain, largest_kick);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, PairKernel,
@@ -330,35 +347,10 @@ TEST_P(PairKernelWithBed, StepsEqualPlainVelocityVerletWithBruteForceForces) {
     if (c.tangential) brute_force<true>(plain, setup.box, rule, fx, fy, fz, contacts);
     else brute_force<false>(plain, setup.box, rule, fx, fy, fz, contacts);
   };
-  const double dt = setup.time_step();
-  forces(0.0);
-  double largest_kick = 0.0;
-  for (int s = 0; s < steps; ++s) {
-    for (std::size_t i = 0; i < plain.size(); ++i) {
-      const double k = 0.5 * dt * plain.inv_mass[i];
-      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
-      plain.x[i] += dt * plain.vx[i], plain.y[i] += dt * plain.vy[i], plain.z[i] += dt * plain.vz[i];
-    }
-    forces(h0);
-    for (std::size_t i = 0; i < plain.size(); ++i) {
-      const double k = 0.5 * dt * plain.inv_mass[i];
-      largest_kick = std::max({largest_kick, std::abs(k * fx[i]), std::abs(k * fy[i]), std::abs(k * fz[i])});
-      plain.vx[i] += k * fx[i], plain.vy[i] += k * fy[i], plain.vz[i] += k * fz[i];
-    }
-  }
+  const double largest_kick =
+      plain_verlet(plain, setup.time_step(), steps, fx, fy, fz, [&](bool first) { forces(first ? 0.0 : h0); });
   ASSERT_GT(largest_kick, 1e-3);
-
-  const test::SplitAmongThreads split;
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    Simulation sim(setup, start);
-    sim.set_bed_height(h0);
-    sim.run(steps);
-    ASSERT_EQ(sim.neighbours().builds(), 1u) << "the list was rebuilt, and the grains reordered";
-    const auto [worst_v, worst_x] = largest_differences(sim.grains(), plain);
-    EXPECT_LT(worst_v, 1e-12 * largest_kick) << threads << " thread(s)";
-    EXPECT_LT(worst_x, 1e-12 * setup.box.length) << threads << " thread(s)";
-  }
+  expect_core_equals_plain(setup, start, h0, steps, plain, largest_kick);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, PairKernelWithBed,

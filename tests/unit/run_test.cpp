@@ -130,14 +130,14 @@ TEST(Run, OutputsHoldEveryGrainInsideThePeriodicBox) {
 
 // Stopped at step 1000 (between two checkpoints), resumed, stopped again at 1500, resumed to the
 // end: series.tsv, the final grains and the snapshots are those of the run that never stopped.
-TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
-  test::TempDir tmp("run-resume");
-  const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
-  const RunSummary w = run(colliding_scene(whole));
+// The scene `scene_of(dir)` run whole into `whole`, and into `pieces` stopped at step 1000
+// (between two checkpoints), resumed and stopped at 1500, resumed to the end (2215 steps).
+template <class SceneOf>
+void run_whole_and_in_pieces(SceneOf scene_of, const fs::path& whole, const fs::path& pieces) {
+  const RunSummary w = run(scene_of(whole));
   ASSERT_TRUE(w.completed);
   ASSERT_EQ(w.steps, 2215u);
-
-  const std::string text = colliding_scene(pieces);
+  const std::string text = scene_of(pieces);
   RunSummary p = run(text, RunOptions{false, 1000, nullptr});
   EXPECT_FALSE(p.completed);
   EXPECT_EQ(p.steps, 1000u);
@@ -150,6 +150,12 @@ TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
   p = run(text, RunOptions{true, 0, nullptr});
   EXPECT_TRUE(p.completed);
   EXPECT_EQ(p.steps, 2215u);
+}
+
+TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
+  test::TempDir tmp("run-resume");
+  const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
+  run_whole_and_in_pieces(colliding_scene, whole, pieces);
 
   const std::string series = test::file_bytes(whole / "series.tsv");
   ASSERT_GT(std::count(series.begin(), series.end(), '\n'), 100);
@@ -185,17 +191,7 @@ std::string windy_disk_scene(const fs::path& out) {
 TEST(Run, ResumedWindyDiskRunIsBitForBitTheUninterruptedRun) {
   test::TempDir tmp("run-resume-disk");
   const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
-  const RunSummary w = run(windy_disk_scene(whole));
-  ASSERT_TRUE(w.completed);
-  ASSERT_EQ(w.steps, 2215u);
-
-  const std::string text = windy_disk_scene(pieces);
-  EXPECT_EQ(run(text, RunOptions{false, 1000, nullptr}).steps, 1000u);
-  EXPECT_FALSE(fs::exists(pieces / "final.h5"));
-  EXPECT_EQ(run(text, RunOptions{true, 1500, nullptr}).steps, 1500u);
-  const RunSummary p = run(text, RunOptions{true, 0, nullptr});
-  EXPECT_TRUE(p.completed);
-  EXPECT_EQ(p.steps, 2215u);
+  run_whole_and_in_pieces(windy_disk_scene, whole, pieces);
 
   const std::string series = test::file_bytes(whole / "series.tsv");
   ASSERT_NE(series.find("bed_height_D"), std::string::npos) << "the wind's columns are missing: is the wind on?";
