@@ -56,7 +56,7 @@ CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
 .PHONY: $(CASES) $(addsuffix -check,$(CASES)) jump_metastability_2d-trade
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
-	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds $(ARGS)
+	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
 # The speed-accuracy trade of the 2D case (resumable; the table goes to cases/.../results/trade/).
 jump_metastability_2d-trade: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target jump_metastability_2d

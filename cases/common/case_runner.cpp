@@ -39,16 +39,16 @@ double CaseContext::number(const std::string& key) const {
 }
 
 std::vector<double> CaseContext::numbers(const std::string& key) const {
-  std::vector<double> out;
-  if (!parameters.contains(key)) return out;
+  std::vector<double> values;
+  if (!parameters.contains(key)) return values;
   const auto* array = parameters[key].as_array();
   if (!array) throw std::invalid_argument("preset " + preset + " of " + case_name + ": '" + key + "' must be an array");
   for (const auto& v : *array) {
     const auto x = v.value<double>();
     if (!x) throw std::invalid_argument("preset " + preset + " of " + case_name + ": '" + key + "' must hold numbers");
-    out.push_back(*x);
+    values.push_back(*x);
   }
-  return out;
+  return values;
 }
 
 namespace {
@@ -100,9 +100,8 @@ void apply_parameter(toml::table& parameters, const std::string& assignment) {
   parameters.insert_or_assign(key, *parsed.get("v"));
 }
 
-std::string run_key(const std::string& case_name, const Scene& scene) {
-  return "case " + case_name + " build=" + executable_fingerprint() + "\n" + canonical_text(scene);
-}
+// Not the case's name: a run is what its scene computes, whichever case asks for it.
+std::string run_key(const Scene& scene) { return "build=" + physics_fingerprint() + "\n" + canonical_text(scene); }
 
 // One run: the scene's steps with the flux and profile observers, then the core's tallies.
 RunRecord run_one(const Scene& scene, const Grains& bed) {
@@ -139,13 +138,15 @@ class Beds {
   std::map<std::string, Grains> beds_;
 };
 
-void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs) {
+void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs, const std::vector<fs::path>& kept_as) {
   AtomicTextFile out(file);
-  out.stream() << "# what each run cost: particle-steps and wall time on one thread (the run store keeps them)\n"
-               << "# label\tkind\tparticle_steps\twall_seconds\tstopped\n";
-  for (const PlannedRun& r : runs)
+  out.stream() << "# what each run cost: particle-steps and wall time on one thread; kept_as: its file in the run store\n"
+               << "# label\tkind\tparticle_steps\twall_seconds\tstopped\tkept_as\n";
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const PlannedRun& r = runs[k];
     out.stream() << r.label << '\t' << r.kind << '\t' << r.record.scalar("particle_steps") << '\t'
-                 << r.record.scalar("wall_seconds") << '\t' << r.record.scalar("stopped") << '\n';
+                 << r.record.scalar("wall_seconds") << '\t' << r.record.scalar("stopped") << '\t' << kept_as[k].filename().string() << '\n';
+  }
   out.commit();
 }
 
@@ -172,6 +173,7 @@ int run_case(const Case& c, int argc, char** argv) {
   const fs::path root = SALTATION_SOURCE_DIR;
   CLI::App app{c.name + ": " + c.summary};
   std::string preset = "ci", out_dir, reference_dir = (root / "reference" / c.name).string(), bed_store = "build/beds";
+  std::string run_store = "build/runs";
   std::string results_dir;
   bool check_only = false, fresh = false, any_build = false, write_reference = false, no_figures = false;
   unsigned workers = std::max(1u, std::thread::hardware_concurrency());
@@ -180,6 +182,7 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory (default build/cases/" + c.name + "/<preset>)");
   app.add_option("--reference", reference_dir, "directory of targets.tsv and <preset>.tsv");
   app.add_option("--bed-store", bed_store, "where settled beds are kept");
+  app.add_option("--run-store", run_store, "where runs are kept, shared by every case and preset (resume, reuse)");
   app.add_option("--workers", workers, "runs at a time (each on one thread)")->check(CLI::Range(1u, 1024u));
   app.add_option("--set", settings_cli,
                  "section.key=value over the case's scene, for every run (`saltation --help` lists the keys); "
@@ -187,7 +190,7 @@ int run_case(const Case& c, int argc, char** argv) {
       ->take_all();
   app.add_option("--param", parameters_cli, "key=value over the preset's own parameters (presets.toml); custom too")
       ->take_all();
-  app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in <out>/runs/");
+  app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in the run store");
   app.add_flag("--reuse-runs-of-any-build", any_build,
                "reuse kept runs even if another build of this program computed them: for a changed analysis "
                "when the physics is unchanged (you vouch for it)");
@@ -217,8 +220,8 @@ int run_case(const Case& c, int argc, char** argv) {
     } else {
       std::cerr << c.name << ", preset " << preset << (custom ? " (custom)" : "") << "; outputs in " << ctx.out.string() << "\n";
       Beds beds;
-      const auto kept_file = [&](const PlannedRun& r) { return ctx.out / "runs" / (r.label + ".tsv"); };
       std::vector<PlannedRun> runs;
+      std::vector<fs::path> kept_as;
       for (int stage = 0;; ++stage) {
         std::vector<PlannedRun> batch = c.plan(ctx, runs, stage);
         if (batch.empty()) break;
@@ -230,22 +233,23 @@ int run_case(const Case& c, int argc, char** argv) {
                                 scene_file.string() + " [" + preset + "] run " + batch[k].label);
           s.bed_store = bed_store;
           s.progress = false;
-          keys.push_back(run_key(c.name, s));
-          const auto kept = fresh ? std::nullopt : load_run(kept_file(batch[k]), keys.back(), any_build);
+          keys.push_back(run_key(s));
+          kept_as.push_back(kept_run_file(run_store, keys.back()));
+          const auto kept = fresh ? std::nullopt : load_run(kept_as.back(), keys.back(), any_build);
           if (kept) batch[k].record = *kept;
           else pending.push_back(k);
           scenes.push_back(std::move(s));
         }
         if (pending.size() < batch.size())
           std::cerr << "reusing " << batch.size() - pending.size() << " of " << batch.size() << " runs kept in "
-                    << (ctx.out / "runs").string() << " (--fresh to run them again)"
+                    << run_store << " (--fresh to run them again)"
                     << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
         std::vector<const Grains*> bed(batch.size(), nullptr);
         for (std::size_t k : pending) bed[k] = &beds.of(scenes[k]);
         run_all(pending.size(), workers, [&](std::size_t q) {
           const std::size_t k = pending[q];
           batch[k].record = run_one(scenes[k], *bed[k]);
-          save_run(kept_file(batch[k]), keys[k], batch[k].record);
+          save_run(kept_as[kept_as.size() - batch.size() + k], keys[k], batch[k].record);
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
       }
@@ -261,7 +265,7 @@ int run_case(const Case& c, int argc, char** argv) {
       values["lid_hits"] = lid;
       write_values(ctx.out / "results.tsv", values,
                    "# " + c.name + " results, preset " + preset + (custom ? " (custom)" : "") + " (key, value)\n");
-      write_costs(ctx.out / "runs.tsv", runs);
+      write_costs(ctx.out / "runs.tsv", runs, kept_as);
     }
 
     // Thesis targets: reported, loudly when missed. Regression reference: the gate.
@@ -280,7 +284,7 @@ int run_case(const Case& c, int argc, char** argv) {
         std::vector<Reference> rows;
         for (const auto& [quantity, value] : values)
           if (quantity.rfind("cost_", 0) != 0) rows.push_back({quantity, preset + " run", value, 0.0, "tolerance to be set"});
-        write_received(regression, rows, values, "preset " + preset + ", program " + executable_fingerprint());
+        write_received(regression, rows, values, "preset " + preset + ", physics " + physics_fingerprint());
       }
     } else {
       const auto rows = read_references(regression);
@@ -289,7 +293,7 @@ int run_case(const Case& c, int argc, char** argv) {
       print_check_table(std::cout, c.name + " [" + preset + "] against its regression reference", checks);
       for (const Check& check : checks) status |= !check.pass();
       if (write_reference)
-        write_received(regression, rows, values, "preset " + preset + ", program " + executable_fingerprint());
+        write_received(regression, rows, values, "preset " + preset + ", physics " + physics_fingerprint());
     }
     const fs::path plot = root / "plots" / (c.name + ".gp");
     if (!check_only && !no_figures && fs::exists(plot)) {

@@ -21,17 +21,13 @@ constexpr const char* format_line = "# saltation run v2";
 }
 }  // namespace
 
-std::string executable_fingerprint() {
-  static const std::string fingerprint = [] {
-    std::ifstream exe("/proc/self/exe", std::ios::binary);
-    Fnv1a h;
-    char buffer[1 << 16];
-    while (exe.read(buffer, sizeof buffer) || exe.gcount() > 0) h.add(buffer, static_cast<std::size_t>(exe.gcount()));
-    std::ostringstream s;
-    s << std::hex << std::setw(16) << std::setfill('0') << h.value();
-    return s.str();
-  }();
-  return fingerprint;
+std::filesystem::path kept_run_file(const std::filesystem::path& store, const std::string& key) {
+  const std::string scene = key_without_build(key);
+  Fnv1a h;
+  h.add(scene.data(), scene.size());
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << h.value() << ".tsv";
+  return store / s.str();
 }
 
 void save_run(const std::filesystem::path& file, const std::string& key, const RunRecord& r) {

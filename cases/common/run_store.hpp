@@ -1,6 +1,9 @@
-// A case's runs, kept one file each, so that a long preset resumes: a run whose file exists with
-// the same key is read back instead of run again. The key is the canonical text of the run's
-// whole resolved scene (io/scene.hpp, canonical_text) and the program's fingerprint; the file
+// Runs kept one file each, so that a long preset resumes and cases share their runs: a run whose
+// file exists with the same key is read back instead of run again. The key is the canonical text
+// of the run's whole resolved scene (io/scene.hpp, canonical_text) and the build's physics
+// fingerprint; the store is one directory for every case and preset (build/runs), a run's file
+// named by the hash of its scene (kept_run_file), so a run that two cases or two presets ask
+// for is computed once. The file
 // holds the run's RunRecord (run/run_record.hpp: named scalars and tables) to 17 digits, so a
 // resumed case analyses exactly the numbers a fresh one would, and a new measurement is a new
 // name in the same format.
@@ -14,9 +17,15 @@
 
 namespace saltation::cases {
 
-// A fingerprint of the running program (FNV-1a of its executable): part of every key, so that a
-// run kept by another build of the code, which may compute differently, is never reused.
-std::string executable_fingerprint();
+// A fingerprint of what decides a run's numbers: the core's and the case runner's sources, the
+// compiler, its flags and the processor (cmake/physics_fingerprint.cmake; generated at build
+// time). Part of every key, so that a run kept by a build that may compute differently is never
+// reused; the same in every case program of one build, so that the cases share runs.
+std::string physics_fingerprint();
+
+// The file of a run in the store: the hash of its key without the build token, so that a run of
+// another build is found (and replaced, or reused with any_build).
+std::filesystem::path kept_run_file(const std::filesystem::path& store, const std::string& key);
 
 // Writes the record (to a partial file, then renamed: an interrupted write leaves nothing).
 // The key may span several lines.

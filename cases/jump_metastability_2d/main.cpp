@@ -192,11 +192,11 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   std::vector<double> peak_theta, peak_value;
   for (const PlannedRun* r : profiled) {
     const Table& t = r->record.table("profiles");
-    const auto &y = t["y_D"], &m = t["momentum_transfer_N_m3"];
+    const auto &height = t["y_D"], &m = t["momentum_transfer_N_m3"];
     double peak_y = NAN, peak = -INFINITY;
     for (std::size_t k = 0; k < t.rows(); ++k) {
-      const double above = y[k] - r->record.scalar("bed_height_D");
-      prof.stream() << r->tag("theta") << '\t' << y[k] << '\t' << above << '\t' << t["wind_m_s"][k] << '\t' << m[k] << '\t'
+      const double above = height[k] - r->record.scalar("bed_height_D");
+      prof.stream() << r->tag("theta") << '\t' << height[k] << '\t' << above << '\t' << t["wind_m_s"][k] << '\t' << m[k] << '\t'
                     << t["packing_fraction"][k] << '\t' << t["flux_kg_m2_s"][k] << '\t' << t["mean_vx_m_s"][k] << '\n';
       if (above <= 0.0 || above > 10.0 || k == 0 || k + 1 >= t.rows()) continue;
       const double smooth = (m[k - 1] + m[k] + m[k + 1]) / 3.0;

@@ -34,7 +34,7 @@ for s in "${settings[@]}"; do
   if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
   echo "trade: running $name ($args)"
   # shellcheck disable=SC2086
-  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" $common $args >"$out.$name.log" 2>&1 ||
+  "$case_bin" --preset ci --out "$out/$name" --bed-store "$build/beds" --run-store "$build/runs" $common $args >"$out.$name.log" 2>&1 ||
     { echo "trade: $name failed, see $out.$name.log"; exit 1; }
 done
 mkdir -p "$(dirname "$table")"

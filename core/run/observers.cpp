@@ -37,7 +37,7 @@ void accumulate(SliceProfiles& sum, const SliceProfiles& p) {
   }
   const std::size_t n = std::min(sum.y_D.size(), p.y_D.size());
   for (std::size_t k = 0; k < n; ++k) {
-    sum.packing_fraction[k] += p.packing_fraction[k], sum.mean_vx[k] += p.mean_vx[k];
+    sum.packing_fraction[k] += p.packing_fraction[k], sum.concentration[k] += p.concentration[k];
     sum.flux[k] += p.flux[k], sum.momentum_transfer[k] += p.momentum_transfer[k], sum.wind[k] += p.wind[k];
   }
 }
@@ -72,7 +72,14 @@ void ProfileMean::record(RunRecord& r) const {
   if (samples_) {
     t.add("y_D") = sum_.y_D;
     t.add("packing_fraction") = mean(sum_.packing_fraction);
-    t.add("mean_vx_m_s") = mean(sum_.mean_vx);
+    t.add("concentration_kg_m3") = mean(sum_.concentration);
+    // The time-averaged flux over the time-averaged concentration: the mean v_x of the mass that
+    // passed through the slice, so that flux = c <v_x> holds for the averages too (a mean of the
+    // samples' means would count a sample with an empty slice as v_x = 0).
+    std::vector<double> vx(sum_.flux.size(), 0.0);
+    for (std::size_t k = 0; k < vx.size(); ++k)
+      if (sum_.concentration[k] > 0.0) vx[k] = sum_.flux[k] / sum_.concentration[k];  // kg/(m^2 s) / (kg/m^3)
+    t.add("mean_vx_m_s") = vx;
     t.add("flux_kg_m2_s") = mean(sum_.flux);
     t.add("momentum_transfer_N_m3") = mean(sum_.momentum_transfer);
     t.add("wind_m_s") = mean(sum_.wind);

@@ -72,7 +72,7 @@ SliceProfiles slice_profiles(const Grains& g, const Box& box, const Material& m,
   SliceProfiles p;
   p.slice_D = slice_D;
   p.y_D.resize(slices);
-  p.packing_fraction.assign(slices, 0.0), p.mean_vx.assign(slices, 0.0), p.flux.assign(slices, 0.0);
+  p.packing_fraction.assign(slices, 0.0), p.concentration.assign(slices, 0.0), p.mean_vx.assign(slices, 0.0), p.flux.assign(slices, 0.0);
   p.momentum_transfer.assign(slices, 0.0), p.wind.assign(slices, 0.0);
   std::vector<double> mass(slices, 0.0);
   const bool spheres = box.dimension == 3;
@@ -91,6 +91,7 @@ SliceProfiles slice_profiles(const Grains& g, const Box& box, const Material& m,
   for (std::size_t k = 0; k < slices; ++k) {
     p.y_D[k] = (static_cast<double>(k) + 0.5) * slice_D;
     p.packing_fraction[k] /= slab;
+    p.concentration[k] = mass[k] * per_volume * m.grain_density;  // kg/m^3
     p.mean_vx[k] = mass[k] > 0.0 ? p.flux[k] / mass[k] * v : 0.0;
     p.flux[k] *= per_volume * m.grain_density * v;                        // kg/(m^2 s)
     p.momentum_transfer[k] *= per_volume * m.grain_density * m.gravity;  // N/m^3

@@ -44,7 +44,9 @@ SaturatedFlux saturated_flux(const std::vector<double>& t, const std::vector<dou
 // Profiles in horizontal slices [y_k, y_k + slice) from the wall up (MODEL.md §5; 3D: 2.5 D,
 // L3706). Per slice, with the grains whose centres lie in it:
 // - packing_fraction: sphere volumes over slab volume (3D), great-circle areas over slab area (2D);
-// - mean_vx: mass-weighted mean v_x (m/s), so that flux = mass concentration x mean_vx exactly;
+// - concentration: grain mass over the slice's volume A slice, kg/m^3 (2D: the feedback's slab,
+//   A = L_x W), the c of figs. 4.13 and 4.15a, comparable between 2D and 3D;
+// - mean_vx: mass-weighted mean v_x (m/s), so that flux = concentration x mean_vx exactly;
 // - flux: sum m v_x / (A slice), kg/(m^2 s): the flux density, whose integral over y is q;
 // - momentum_transfer: the wind's drag x-force on the slice's grains per bed area and height,
 //   sum F^x / (A slice), N/m^3: the momentum per volume and time the grains take from the air,
@@ -55,7 +57,7 @@ SaturatedFlux saturated_flux(const std::vector<double>& t, const std::vector<dou
 struct SliceProfiles {
   double slice_D = 1.0;
   std::vector<double> y_D;  // slice centres, D_mean
-  std::vector<double> packing_fraction, mean_vx, flux, momentum_transfer, wind;
+  std::vector<double> packing_fraction, concentration, mean_vx, flux, momentum_transfer, wind;
 };
 SliceProfiles slice_profiles(const Grains& g, const Box& box, const Material& m, double slice_D,
                              const WindField* wind = nullptr);

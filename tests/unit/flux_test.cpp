@@ -77,7 +77,7 @@ TEST(WindFlux, SaturatedFluxOfACorrelatedSeries) {
 
 // Slice profiles: a lattice of unit grains fills pi/4 of each 2D slice (great circles over the
 // slab area), exactly up to the sums' round-off; grains moving at v in one slice give mean_vx = v
-// there; the flux profile integrates to q and the momentum transfer to the total drag over A
+// there, and flux = concentration x mean_vx in each slice; the flux profile integrates to q and the momentum transfer to the total drag over A
 // (the sums of a few hundred terms in another order: 1e-13).
 TEST(WindFlux, SliceProfilesIntegrateToTheTotals) {
   const Material m;
@@ -94,6 +94,12 @@ TEST(WindFlux, SliceProfilesIntegrateToTheTotals) {
   const SliceProfiles p = slice_profiles(g, box, m, 1.0, &wind);
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(p.packing_fraction[k], M_PI / 4.0, 1e-13) << "slice " << k;
   EXPECT_NEAR(p.mean_vx[10] / (5.0 * m.velocity_scale()), 1.0, 1e-13);
+  // The concentration is the slice's grain mass over A x slice, and flux = c <v_x> in every slice.
+  double mass_10 = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) mass_10 += g.y[i] >= 10.0 && g.y[i] < 11.0 ? g.mass[i] : 0.0;
+  const double slice_m3 = box.bed_area() * m.diameter_mean_m * m.diameter_mean_m * m.diameter_mean_m;
+  EXPECT_NEAR(p.concentration[10] / (mass_10 * m.mass_scale() / slice_m3), 1.0, 1e-13);
+  for (std::size_t k = 0; k < p.y_D.size(); ++k) EXPECT_NEAR(p.flux[k], p.concentration[k] * p.mean_vx[k], 1e-12 * std::abs(p.flux[k]));
   double q = 0.0, transfer = 0.0, drag = 0.0;
   for (std::size_t k = 0; k < p.y_D.size(); ++k)
     q += p.flux[k] * p.slice_D * m.diameter_mean_m, transfer += p.momentum_transfer[k] * p.slice_D * m.diameter_mean_m;

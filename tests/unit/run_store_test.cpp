@@ -93,5 +93,18 @@ TEST(RunStore, DamagedFileNamesTheLine) {
   }
 }
 
+// The store names a run's file by its scene alone: another build of the same scene finds (and
+// replaces) the same file, another scene another file; and the physics fingerprint is one per
+// build, the same in every program linked against it.
+TEST(RunStore, ARunsFileIsNamedByItsSceneNotItsBuild) {
+  const std::filesystem::path store = "store";
+  const auto a = kept_run_file(store, "build=00aa\ntheta = 0.1\n"), b = kept_run_file(store, "build=00bb\ntheta = 0.1\n");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, kept_run_file(store, "build=00aa\ntheta = 0.2\n"));
+  EXPECT_EQ(a.parent_path(), store);
+  EXPECT_EQ(physics_fingerprint().size(), 16u);
+  EXPECT_EQ(physics_fingerprint().find_first_not_of("0123456789abcdef"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace saltation::cases
