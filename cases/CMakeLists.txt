@@ -20,19 +20,30 @@ target_link_libraries(saltation_cases PUBLIC saltation_core CLI11::CLI11)
 # The runner finds a case's scene, presets, references and plot script from the project's root.
 target_compile_definitions(saltation_cases PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-# saltation_case(<name>): the case's program build/bin/<name> and its refcheck test <name>.ci
-# (the ci preset, gated by reference/<name>/ci.tsv; figures are left to `make <name>`).
+# saltation_case(<name> [AFTER case...]): the case's program build/bin/<name> and its refcheck test
+# <name>.ci (the ci preset, gated by reference/<name>/ci.tsv; figures are left to `make <name>`).
+# The test runs every run afresh, except for a case that compares others (AFTER): it runs after
+# their tests and reuses the runs they have just computed (the run store), as a user's would.
 function(saltation_case name)
+  cmake_parse_arguments(CASE "" "" "AFTER" ${ARGN})
   add_executable(${name} ${name}/main.cpp)
   target_link_libraries(${name} PRIVATE saltation_cases)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   if(SALTATION_TESTS)
+    set(fresh --fresh)
+    set(after)
+    if(CASE_AFTER)
+      set(fresh)
+      list(TRANSFORM CASE_AFTER APPEND .ci OUTPUT_VARIABLE after)
+    endif()
     add_test(NAME ${name}.ci
              COMMAND ${name} --preset ci --out ${CMAKE_BINARY_DIR}/cases/${name}/ci --bed-store ${CMAKE_BINARY_DIR}/beds
-                     --run-store ${CMAKE_BINARY_DIR}/runs --fresh --no-figures
+                     --run-store ${CMAKE_BINARY_DIR}/runs ${fresh} --no-figures
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-    set_tests_properties(${name}.ci PROPERTIES LABELS refcheck TIMEOUT 1800)
+    set_tests_properties(${name}.ci PROPERTIES LABELS refcheck TIMEOUT 1800 DEPENDS "${after}")
   endif()
 endfunction()
 
 saltation_case(jump_metastability_2d)
+saltation_case(owen_fit_3d)
+saltation_case(rescaling_2d_3d AFTER owen_fit_3d jump_metastability_2d)

@@ -6,12 +6,16 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <atomic>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "checks.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "run/observers.hpp"
 #include "run/scene_run.hpp"
 #include "run/scene_steps.hpp"
@@ -51,6 +55,12 @@ std::vector<double> CaseContext::numbers(const std::string& key) const {
   return values;
 }
 
+const CaseContext& CaseContext::of(const std::string& other_case) const {
+  if (other_case == case_name) return *this;
+  if (!other_cases) throw std::logic_error("CaseContext::of(" + other_case + "): not set up by the runner");
+  return other_cases(other_case);
+}
+
 namespace {
 
 std::string read_text(const fs::path& file) {
@@ -86,6 +96,13 @@ void read_preset(const fs::path& file, const std::string& preset, std::vector<st
   parameters.erase("set");
 }
 
+// A case's context under a preset: its table of presets.toml with the --param's, and the scene
+// its runs start from (its own scene.toml, or `scene_from`'s with that case's preset settings)
+// with its preset's and the command line's settings.
+CaseContext load_context(const fs::path& root, const std::string& name, const std::string& scene_from,
+                         const std::string& preset, const std::vector<std::string>& settings_cli,
+                         const std::vector<std::string>& parameters_cli);
+
 // A --param key=value over the preset's parameters (a TOML value).
 void apply_parameter(toml::table& parameters, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -100,21 +117,90 @@ void apply_parameter(toml::table& parameters, const std::string& assignment) {
   parameters.insert_or_assign(key, *parsed.get("v"));
 }
 
+CaseContext load_context(const fs::path& root, const std::string& name, const std::string& scene_from,
+                         const std::string& preset, const std::vector<std::string>& settings_cli,
+                         const std::vector<std::string>& parameters_cli) {
+  CaseContext ctx;
+  ctx.case_name = name, ctx.preset = preset;
+  std::vector<std::string> settings;
+  read_preset(root / "cases" / name / "presets.toml", preset, settings, ctx.parameters);
+  for (const std::string& p : parameters_cli) apply_parameter(ctx.parameters, p);
+  const std::string home = scene_from.empty() ? name : scene_from;
+  const fs::path scene_file = root / "cases" / home / "scene.toml";
+  std::string text = read_text(scene_file);
+  if (!scene_from.empty()) {
+    std::vector<std::string> home_settings;
+    toml::table unused;
+    read_preset(root / "cases" / home / "presets.toml", preset, home_settings, unused);
+    text = with_settings(text, scene_file.string(), home_settings);
+  }
+  settings.insert(settings.end(), settings_cli.begin(), settings_cli.end());
+  ctx.scene_text = with_settings(text, scene_file.string(), settings);
+  ctx.scene = parse_scene(ctx.scene_text, scene_file.string() + " [" + preset + "]");
+  return ctx;
+}
+
 // Not the case's name: a run is what its scene computes, whichever case asks for it.
 std::string run_key(const Scene& scene) { return "build=" + physics_fingerprint() + "\n" + canonical_text(scene); }
 
-// One run: the scene's steps with the flux and profile observers, then the core's tallies.
-RunRecord run_one(const Scene& scene, const Grains& bed) {
-  const auto start = std::chrono::steady_clock::now();
-  SceneSteps steps(scene, bed);
+// How a run is kept going across interruptions: a checkpoint (run_store.hpp's kept_run_file, with
+// .checkpoint.h5) every `every_s` of wall time, and, for tests, a stop after `stop_after_steps`
+// steps of this invocation (0: none). HDF5 is not thread-safe here: the workers take turns.
+struct CheckpointPolicy {
+  double every_s = 300.0;
+  std::uint64_t stop_after_steps = 0;
+};
+std::mutex hdf5_turn;
+
+// One run: the scene's steps with the flux and profile observers, then the core's tallies. It
+// continues from its checkpoint when one of this run (the same key) exists; nothing when it
+// stopped at stop_after_steps.
+std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs::path& checkpoint, const std::string& key,
+                                 const CheckpointPolicy& policy) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  std::optional<Checkpoint> resumed;
+  {
+    std::lock_guard<std::mutex> hold(hdf5_turn);
+    if (fs::exists(checkpoint)) {
+      resumed = read_checkpoint(checkpoint);
+      if (resumed->scene_fingerprint != key || resumed->observer_states.size() != 3) resumed.reset();  // another run's
+    }
+  }
+  SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
   FluxSeries flux;
   ProfileMean profiles;
-  steps.run(steps.total_steps(), {&flux, &profiles});
+  double wall_before = 0.0;
+  if (resumed) {
+    steps.sim().restore(resumed->state);
+    steps.random().restore(resumed->random_state);
+    flux.restore(resumed->observer_states[0]), profiles.restore(resumed->observer_states[1]);
+    wall_before = resumed->observer_states[2].at(0);
+  }
+  const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
+  auto last_checkpoint = clock::now();
+  const auto save = [&] {
+    const double wall = wall_before + std::chrono::duration<double>(clock::now() - start).count();
+    Checkpoint c{steps.sim().state(), steps.random().state(), 0, 0, key, {flux.state(), profiles.state(), {wall}}};
+    std::lock_guard<std::mutex> hold(hdf5_turn);
+    write_checkpoint(checkpoint, c);
+  };
+  while (steps.sim().steps() < total) {
+    std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
+    if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
+    if (steps.run(next, {&flux, &profiles})) break;
+    if (policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps && steps.sim().steps() < total) {
+      save();
+      return std::nullopt;
+    }
+    if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
+      save(), last_checkpoint = clock::now();
+  }
   RunRecord r;
   flux.record(r);
   profiles.record(r);
   record_tallies(steps.sim(), r);
-  r.scalars["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.scalars["wall_seconds"] = wall_before + std::chrono::duration<double>(clock::now() - start).count();
   return r;
 }
 
@@ -190,6 +276,13 @@ int run_case(const Case& c, int argc, char** argv) {
       ->take_all();
   app.add_option("--param", parameters_cli, "key=value over the preset's own parameters (presets.toml); custom too")
       ->take_all();
+  CheckpointPolicy policy;
+  double checkpoint_minutes = policy.every_s / 60.0;
+  app.add_option("--checkpoint-minutes", checkpoint_minutes, "each run writes a checkpoint this often (wall time), and an "
+                 "interrupted run continues from it when the case is started again")
+      ->check(CLI::Range(0.01, 1e6));
+  app.add_option("--stop-after-steps", policy.stop_after_steps,
+                 "stop each run with a checkpoint after this many steps of this invocation, exit 3 (for tests of resuming)");
   app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in the run store");
   app.add_flag("--reuse-runs-of-any-build", any_build,
                "reuse kept runs even if another build of this program computed them: for a changed analysis "
@@ -200,18 +293,18 @@ int run_case(const Case& c, int argc, char** argv) {
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
   CLI11_PARSE(app, argc, argv);
+  policy.every_s = 60.0 * checkpoint_minutes;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
   const bool custom = !settings_cli.empty() || !parameters_cli.empty();
   try {
-    CaseContext ctx;
-    ctx.case_name = c.name, ctx.preset = preset, ctx.out = out_dir;
-    const fs::path scene_file = root / "cases" / c.name / "scene.toml";
-    std::vector<std::string> settings;
-    read_preset(root / "cases" / c.name / "presets.toml", preset, settings, ctx.parameters);
-    for (const std::string& p : parameters_cli) apply_parameter(ctx.parameters, p);
-    settings.insert(settings.end(), settings_cli.begin(), settings_cli.end());
-    const std::string scene_text = with_settings(read_text(scene_file), scene_file.string(), settings);
-    ctx.scene = parse_scene(scene_text, scene_file.string() + " [" + preset + "]");
+    CaseContext ctx = load_context(root, c.name, c.scene_from, preset, settings_cli, parameters_cli);
+    ctx.out = out_dir;
+    std::map<std::string, CaseContext> others;
+    ctx.other_cases = [&](const std::string& name) -> const CaseContext& {
+      auto it = others.find(name);
+      if (it == others.end()) it = others.emplace(name, load_context(root, name, "", preset, settings_cli, {})).first;
+      return it->second;
+    };
     fs::create_directories(ctx.out);
 
     std::map<std::string, double> values;
@@ -229,8 +322,9 @@ int run_case(const Case& c, int argc, char** argv) {
         std::vector<std::string> keys;
         std::vector<std::size_t> pending;
         for (std::size_t k = 0; k < batch.size(); ++k) {
-          Scene s = parse_scene(with_settings(scene_text, scene_file.string(), batch[k].settings),
-                                scene_file.string() + " [" + preset + "] run " + batch[k].label);
+          const CaseContext& base = batch[k].scene_from.empty() ? ctx : ctx.of(batch[k].scene_from);
+          const std::string source = "cases/" + base.case_name + "/scene.toml [" + preset + "] run " + batch[k].label;
+          Scene s = parse_scene(with_settings(base.scene_text, source, batch[k].settings), source);
           s.bed_store = bed_store;
           s.progress = false;
           keys.push_back(run_key(s));
@@ -246,11 +340,26 @@ int run_case(const Case& c, int argc, char** argv) {
                     << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
         std::vector<const Grains*> bed(batch.size(), nullptr);
         for (std::size_t k : pending) bed[k] = &beds.of(scenes[k]);
+        std::atomic<std::size_t> interrupted{0};
         run_all(pending.size(), workers, [&](std::size_t q) {
           const std::size_t k = pending[q];
-          batch[k].record = run_one(scenes[k], *bed[k]);
-          save_run(kept_as[kept_as.size() - batch.size() + k], keys[k], batch[k].record);
+          const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
+          const fs::path checkpoint = fs::path(kept).replace_extension(".checkpoint.h5");
+          if (fresh) fs::remove(checkpoint);
+          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy);
+          if (!record) {
+            ++interrupted;
+            return;
+          }
+          batch[k].record = *record;
+          save_run(kept, keys[k], batch[k].record);
+          fs::remove(checkpoint);
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
+        if (interrupted) {
+          std::cout << "interrupted: " << interrupted << " run(s) stopped with a checkpoint in " << run_store
+                    << "; run the same command again to continue them\n";
+          return 3;
+        }
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
       }
       values = c.analyse(ctx, runs);

@@ -33,6 +33,8 @@ struct PlannedRun {
   std::string kind;                    // what the analysis does with it (sweep, settling, ...)
   std::map<std::string, double> tags;  // theta, seed, ... as the analysis reads them
   std::vector<std::string> settings;   // section.key=value over the preset's scene
+  std::string scene_from;              // another case whose scene and preset this run starts from
+                                       // (so that its runs are shared); empty: this case's
   RunRecord record;                    // what it measured, filled by the runner
 
   double tag(const std::string& name) const;
@@ -47,9 +49,16 @@ class CaseContext {
   toml::table parameters;  // the preset's table of presets.toml, without `set`
   Scene scene;             // the case's scene with the preset's and the command line's settings
 
+  std::string scene_text;  // the scene as text, settings applied (what the runs start from)
+
   double number(const std::string& key) const;
   std::vector<double> numbers(const std::string& key) const;  // an array, or [] when absent
   const Material& material() const { return scene.material; }
+  // Another case under the same preset and command-line settings (not its --param): its scene and
+  // its plan's parameters, for runs that share its settings (PlannedRun::scene_from).
+  const CaseContext& of(const std::string& other_case) const;
+
+  std::function<const CaseContext&(const std::string&)> other_cases;  // set by the runner
 };
 
 struct Case {
@@ -62,10 +71,14 @@ struct Case {
   // The values of results.tsv from every run (the runner adds the costs); tables and series go
   // to files in ctx.out.
   std::function<std::map<std::string, double>(const CaseContext&, const std::vector<PlannedRun>& runs)> analyse;
+  // A case that compares others (rescaling_2d_3d) may have no scene.toml of its own: it then
+  // starts from this case's scene and preset settings. Empty: cases/<name>/scene.toml.
+  std::string scene_from = {};
 };
 
 // The case's program: parses the command line (--help lists it) and returns the exit status:
-// 0 when every run ran and the regression gate passed, 1 when the gate failed, 2 on an error.
+// 0 when every run ran and the regression gate passed, 1 when the gate failed, 2 on an error,
+// 3 when runs were interrupted with a checkpoint (--stop-after-steps) and the case did not finish.
 int run_case(const Case& c, int argc, char** argv);
 
 }  // namespace saltation::cases

@@ -31,6 +31,24 @@ inline std::string theta_tag(double theta) {
   return s.str();
 }
 
+// A run at a Shields number: its label is <kind>_theta<theta>_seed<seed>, its tags theta and seed.
+inline PlannedRun theta_run(const std::string& kind, double theta, long seed, std::vector<std::string> settings = {}) {
+  settings.insert(settings.begin(), {"wind.shields = " + exact(theta), "scene.seed = " + std::to_string(seed)});
+  const std::string label = kind + "_theta" + theta_tag(theta) + "_seed" + std::to_string(seed);
+  return {label, kind, {{"theta", theta}, {"seed", double(seed)}}, settings, {}, {}};
+}
+
+// A run of a saturated-flux sweep, as every saltation case plans it (so that cases share them):
+// slice profiles averaged after the transient; a run that may die (near or below the jump) ends
+// once saltation has stopped.
+inline PlannedRun sweep_run(double theta, long seed, double transient_s, bool may_die, const std::string& scene_from = "") {
+  PlannedRun r = theta_run("sweep", theta, seed,
+                           {std::string("measure.stop_when_settled = ") + (may_die ? "true" : "false"),
+                            "measure.profiles_from_s = " + exact(transient_s)});
+  r.scene_from = scene_from;
+  return r;
+}
+
 // The jump as a flux sweep brackets it: the lowest theta where saltation was sustained and the
 // highest where it died (0 when none died). Its centre is the model's theta_c, model-free.
 struct JumpBracket {
@@ -54,6 +72,41 @@ inline SaturatedFlux run_saturated_flux(const PlannedRun& r, double transient_s)
   if (r.stopped()) return SaturatedFlux{};
   const Table& f = r.record.table("flux");
   return saturated_flux(f["t_s"], f["q"], transient_s);
+}
+
+// The saltation layer of a run, from its time-averaged slice profiles (profiles_from_s on): what
+// lies above the mean bed height h0. load: airborne mass per bed area (kg/m^2), the integral of the
+// concentration; flux: its integral of the flux density (kg/(m s)); mean_vx = flux / load, the
+// mass-weighted v_x of the airborne grains (m/s); flux_height: the flux-weighted mean height above
+// h0 and top_height: the height above h0 below which 99% of the layer's flux passes (D_mean), the
+// "maximum height reached by the particles" of fig. 4.13 without the noise of the single highest
+// grain. NaN when the run has no profiles or no flux above h0.
+struct SaltationLayer {
+  double load = NAN, flux = NAN, mean_vx = NAN, flux_height = NAN, top_height = NAN;
+};
+
+inline SaltationLayer saltation_layer(const PlannedRun& r, double diameter_m) {
+  SaltationLayer l;
+  if (!r.record.has_table("profiles") || r.record.table("profiles").rows() < 2) return l;
+  const Table& t = r.record.table("profiles");
+  const auto &y = t["y_D"], &c = t["concentration_kg_m3"], &f = t["flux_kg_m2_s"];
+  const double h0 = r.record.scalar("bed_height_D"), dy = y[1] - y[0], dy_m = dy * diameter_m;
+  double load = 0, flux = 0, moment = 0;
+  for (std::size_t k = 0; k < t.rows(); ++k)
+    if (y[k] > h0) load += c[k] * dy_m, flux += f[k] * dy_m, moment += f[k] * dy_m * (y[k] - h0);
+  if (!(flux > 0.0)) return l;
+  l.load = load, l.flux = flux, l.mean_vx = flux / load, l.flux_height = moment / flux;
+  double below = 0;
+  for (std::size_t k = 0; k < t.rows(); ++k) {
+    if (y[k] <= h0) continue;
+    const double next = below + f[k] * dy_m;
+    if (next >= 0.99 * flux) {  // linear within the slice [y - dy/2, y + dy/2)
+      l.top_height = y[k] - 0.5 * dy - h0 + dy * (0.99 * flux - below) / (next - below);
+      break;
+    }
+    below = next;
+  }
+  return l;
 }
 
 inline double median(std::vector<double> v) {

@@ -27,11 +27,6 @@ namespace {
 
 constexpr double flux_floor = 1e-4;  // SaltationStop's: "no saltation" below it
 
-PlannedRun run(const std::string& kind, double theta, double seed, std::vector<std::string> settings = {}) {
-  settings.insert(settings.begin(), {"wind.shields = " + exact(theta), "scene.seed = " + std::to_string(long(seed))});
-  const std::string label = kind + "_theta" + theta_tag(theta) + "_seed" + std::to_string(long(seed));
-  return {label, kind, {{"theta", theta}, {"seed", seed}}, settings, {}};
-}
 
 // A theta at `fraction` of theta_c, rounded to 1e-4 so that it has a short name.
 double below_jump(double fraction, double theta_c) { return std::round(1e4 * fraction * theta_c) * 1e-4; }
@@ -41,16 +36,14 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
   auto seconds = [&](const char* key) { return "scene.duration_s = " + exact(c.number(key)); };
   if (stage == 0) {
     for (double th : c.numbers("sweep"))  // dying runs end early; the profiles start after the transient
-      runs.push_back(run("sweep", th, double(c.scene.seed),
-                         {th < 0.06 ? "measure.stop_when_settled = true" : "measure.stop_when_settled = false",
-                          "measure.profiles_from_s = " + exact(c.number("transient_s"))}));
+      runs.push_back(sweep_run(th, c.scene.seed, c.number("transient_s"), th < c.number("may_die_below")));
     for (double th : c.numbers("grain_check")) {
-      runs.push_back(run("grains", th, 1, {"bed.grains = " + std::to_string(2 * c.scene.bed_grains)}));
+      runs.push_back(theta_run("grains", th, 1, {"bed.grains = " + std::to_string(2 * c.scene.bed_grains)}));
       runs.back().label += "_x2";
     }
     const bool packing = c.scene.wind.bed_height_rule == BedHeightRule::packing;
     for (double th : c.numbers("bed_height_check"))
-      runs.push_back(run("h0_other", th, 1, {std::string("wind.bed_height_rule = ") + (packing ? "\"wind_threshold\"" : "\"packing\"")}));
+      runs.push_back(theta_run("h0_other", th, 1, {std::string("wind.bed_height_rule = ") + (packing ? "\"wind_threshold\"" : "\"packing\"")}));
   } else if (stage == 1 && !(c.numbers("perturbed_of_theta_c").empty() && c.numbers("settling_of_theta_c").empty())) {
     const JumpBracket jump = bracket_jump(done);
     std::cerr << "jump bracketed by the sweep: saltation dies at theta <= " << jump.highest_dead << ", lives at theta >= "
@@ -59,12 +52,12 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
       throw std::runtime_error("saltation died at every theta of the sweep: no jump to place the metastable runs below");
     for (double f : c.numbers("perturbed_of_theta_c")) {
       const double th = below_jump(f, jump.centre());
-      runs.push_back(run("perturbed", th, 2, {seconds("perturbed_duration_s"), "perturbation.probability = 0.2"}));
-      runs.push_back(run("unperturbed", th, 2, {seconds("perturbed_duration_s"), "measure.stop_when_settled = true"}));
+      runs.push_back(theta_run("perturbed", th, 2, {seconds("perturbed_duration_s"), "perturbation.probability = 0.2"}));
+      runs.push_back(theta_run("unperturbed", th, 2, {seconds("perturbed_duration_s"), "measure.stop_when_settled = true"}));
     }
     for (double f : c.numbers("settling_of_theta_c"))
       for (int s = 0; s < int(c.number("settling_seeds")); ++s)
-        runs.push_back(run("settling", below_jump(f, jump.centre()), 100 + s, {seconds("settling_limit_s"), "measure.stop_when_settled = true"}));
+        runs.push_back(theta_run("settling", below_jump(f, jump.centre()), 100 + s, {seconds("settling_limit_s"), "measure.stop_when_settled = true"}));
   }
   return runs;
 }

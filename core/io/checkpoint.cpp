@@ -106,6 +106,9 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     h5::write(f, "random_state", c.random_state);
     auto fields = h5::create_group(f, "fields");
     for (std::size_t k = 0; k < s.field_states.size(); ++k) h5::write(fields.id(), std::to_string(k), s.field_states[k]);
+    auto observers = h5::create_group(f, "observers");
+    for (std::size_t k = 0; k < c.observer_states.size(); ++k)
+      h5::write(observers.id(), std::to_string(k), c.observer_states[k]);
     h5::write_attribute(f, "scene_fingerprint", c.scene_fingerprint);
   }
   commit_partial(path);
@@ -130,6 +133,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   auto fields = h5::open_group(f, "fields");
   for (std::size_t k = 0; h5::exists(fields.id(), std::to_string(k)); ++k)
     s.field_states.push_back(h5::read_doubles(fields.id(), std::to_string(k)));
+  if (h5::exists(f, "observers")) {
+    auto observers = h5::open_group(f, "observers");
+    for (std::size_t k = 0; h5::exists(observers.id(), std::to_string(k)); ++k)
+      c.observer_states.push_back(h5::read_doubles(observers.id(), std::to_string(k)));
+  }
   c.scene_fingerprint = h5::read_attribute_string(f, "scene_fingerprint");
   return c;
 }

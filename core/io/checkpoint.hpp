@@ -28,6 +28,8 @@ struct Checkpoint {
   std::uint64_t series_bytes = 0;       // length of the time-series file at the checkpoint
   std::uint64_t snapshots_written = 0;
   std::string scene_fingerprint;        // the scene this run belongs to
+  // The measurements' states (Observer::state, scene_steps.hpp), in the order of the observers.
+  std::vector<std::vector<double>> observer_states;
 };
 
 // Written to <path>.partial and renamed, so a crash mid-write keeps the previous checkpoint.

@@ -1,5 +1,7 @@
 #include "observers.hpp"
 
+#include <stdexcept>
+
 namespace saltation {
 
 void FluxSeries::start(const SceneSteps& s) {
@@ -7,7 +9,23 @@ void FluxSeries::start(const SceneSteps& s) {
   every_ = s.steps_in(scene.measure.flux_interval_s);
   area_ = scene.measure.flux_area_D2 > 0 ? scene.measure.flux_area_D2 : scene.setup.box.bed_area();
   stop_when_settled_ = scene.measure.stop_when_settled;
-  sample(s);
+  if (t_s_.empty()) sample(s);  // the sample at t = 0 (a resumed series has it)
+}
+
+// {stop test (3), samples n, t_s (n), q (n)}
+std::vector<double> FluxSeries::state() const {
+  std::vector<double> s = stop_.state();
+  s.push_back(double(t_s_.size()));
+  s.insert(s.end(), t_s_.begin(), t_s_.end());
+  s.insert(s.end(), q_.begin(), q_.end());
+  return s;
+}
+
+void FluxSeries::restore(const std::vector<double>& s) {
+  stop_.restore(s);
+  const auto n = static_cast<std::ptrdiff_t>(s.at(3));
+  if (s.size() != 4 + 2 * static_cast<std::size_t>(n)) throw std::runtime_error("FluxSeries::restore: a state of another shape");
+  t_s_.assign(s.begin() + 4, s.begin() + 4 + n), q_.assign(s.begin() + 4 + n, s.end());
 }
 
 void FluxSeries::after_step(const SceneSteps& s) {
@@ -58,6 +76,27 @@ void ProfileMean::after_step(const SceneSteps& s) {
   accumulate(sum_, slice_profiles(s.sim().grains(), scene.setup.box, scene.material, scene.measure.slice_D, s.wind()));
   bed_height_sum_ += s.bed_height();
   ++samples_;
+}
+
+// {samples, sum of h0, last h0, slice_D, slices n, then y_D and the six sums (n each)}
+std::vector<double> ProfileMean::state() const {
+  std::vector<double> s = {double(samples_), bed_height_sum_, last_bed_height_, sum_.slice_D, double(sum_.y_D.size())};
+  for (const auto* v : {&sum_.y_D, &sum_.packing_fraction, &sum_.concentration, &sum_.mean_vx, &sum_.flux,
+                        &sum_.momentum_transfer, &sum_.wind})
+    s.insert(s.end(), v->begin(), v->end());
+  return s;
+}
+
+void ProfileMean::restore(const std::vector<double>& s) {
+  const auto n = static_cast<std::size_t>(s.at(4));
+  if (s.size() != 5 + 7 * n) throw std::runtime_error("ProfileMean::restore: a state of another shape");
+  samples_ = static_cast<std::size_t>(s[0]), bed_height_sum_ = s[1], last_bed_height_ = s[2];
+  sum_ = SliceProfiles{};
+  sum_.slice_D = s[3];
+  auto at = s.begin() + 5;
+  for (auto* v : {&sum_.y_D, &sum_.packing_fraction, &sum_.concentration, &sum_.mean_vx, &sum_.flux,
+                  &sum_.momentum_transfer, &sum_.wind})
+    v->assign(at, at + static_cast<std::ptrdiff_t>(n)), at += static_cast<std::ptrdiff_t>(n);
 }
 
 void ProfileMean::record(RunRecord& r) const {

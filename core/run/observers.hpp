@@ -20,6 +20,8 @@ class FluxSeries : public Observer {
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
   bool done() const override { return stop_when_settled_ && stop_.stopped(); }
+  std::vector<double> state() const override;
+  void restore(const std::vector<double>& s) override;
   void record(RunRecord& r) const;
 
  private:
@@ -35,6 +37,8 @@ class ProfileMean : public Observer {
  public:
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
+  std::vector<double> state() const override;
+  void restore(const std::vector<double>& s) override;
   void record(RunRecord& r) const;
 
  private:

@@ -133,7 +133,7 @@ class Outputs : public Observer {
     series_.flush();
     Checkpoint c{s.sim().state(), s.random().state(),
                  static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))), snapshots_.written(),
-                 scene_.fingerprint()};
+                 scene_.fingerprint(), {}};
     saltation::write_checkpoint(checkpoint_, c);
   }
   Progress& progress() { return progress_; }

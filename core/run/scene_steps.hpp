@@ -19,14 +19,19 @@ namespace saltation {
 
 class SceneSteps;
 
-// Something measured between steps. `start` sees the state at t = 0 (or at a resume), and
-// `after_step` the state after every step; `done` asks the loop to end early.
+// Something measured between steps. `start` sees the state at t = 0 (or at a resume: it may be
+// called again when a run continues in pieces, and must then change nothing it measured), and
+// `after_step` the state after every step; `done` asks the loop to end early. `state` and
+// `restore` carry what it has measured through a checkpoint, so that a resumed run measures what
+// an uninterrupted one would.
 class Observer {
  public:
   virtual ~Observer() = default;
   virtual void start(const SceneSteps&) {}
   virtual void after_step(const SceneSteps&) = 0;
   virtual bool done() const { return false; }
+  virtual std::vector<double> state() const { return {}; }
+  virtual void restore(const std::vector<double>&) {}
 };
 
 class SceneSteps {

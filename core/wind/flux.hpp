@@ -76,6 +76,9 @@ class SaltationStop {
   bool feed(double t, double dimensionless_flux);
   bool stopped() const { return stopped_; }
   double stopped_since() const { return since_; }
+  // For checkpoints: {below, stopped, since}.
+  std::vector<double> state() const { return {double(below_), double(stopped_), since_}; }
+  void restore(const std::vector<double>& s) { below_ = s.at(0) != 0, stopped_ = s.at(1) != 0, since_ = s.at(2); }
 
  private:
   double floor_, hold_;

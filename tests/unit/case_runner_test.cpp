@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include "support/temp_dir.hpp"
@@ -72,6 +74,42 @@ TEST(CaseRunner, TheRegressionGateFailsWithoutAReferenceAndPassesOrFailsOnOne) {
 
   EXPECT_EQ(run("--preset nosuch --check-only", dir.path() / "d.log"), 2);
   EXPECT_NE(text(dir.path() / "d.log").find("PRESET = nosuch is not a preset"), std::string::npos) << text(dir.path() / "d.log");
+}
+
+// A run stopped with a checkpoint (exit 3) and started again continues from it, and what it keeps
+// is the run an uninterrupted invocation keeps, number for number (only its wall time differs):
+// the flux series, the stop test's state and the profile sums go through the checkpoint with the
+// grains and the random stream. One short 2D run at theta = 0.1, stopped at about a third.
+TEST(CaseRunner, AnInterruptedRunContinuesFromItsCheckpointToTheSameRun) {
+  test::TempDir dir("case-runner-resume");
+  const std::string custom =
+      "--preset ci --workers 1 --no-figures --bed-store " + (dir.path() / "beds").string() +
+      " --param sweep=[0.1] series=[] grain_check=[] bed_height_check=[] perturbed_of_theta_c=[] settling_of_theta_c=[]"
+      " transient_s=0.1 --set scene.duration_s=0.3";
+  const auto store = [&](const char* name) { return " --run-store " + (dir.path() / name).string() + " --out " + (dir.path() / name / "out").string(); };
+  ASSERT_EQ(run(custom + store("whole"), dir.path() / "whole.log"), 0) << text(dir.path() / "whole.log");
+  ASSERT_EQ(run(custom + store("pieces") + " --stop-after-steps 20000", dir.path() / "first.log"), 3) << text(dir.path() / "first.log");
+  const auto files = [&](const char* name, const std::string& ending) {
+    std::vector<fs::path> found;
+    for (const auto& f : fs::directory_iterator(dir.path() / name))
+      if (f.path().string().size() > ending.size() && f.path().string().ends_with(ending)) found.push_back(f.path());
+    return found;
+  };
+  ASSERT_EQ(files("pieces", ".checkpoint.h5").size(), 1u) << "the interrupted run left its checkpoint";
+  ASSERT_EQ(run(custom + store("pieces"), dir.path() / "second.log"), 0) << text(dir.path() / "second.log");
+  EXPECT_TRUE(files("pieces", ".checkpoint.h5").empty()) << "a finished run removes its checkpoint";
+  const auto kept = [&](const char* name) {
+    const auto runs = files(name, ".tsv");
+    EXPECT_EQ(runs.size(), 1u);
+    std::istringstream in(runs.empty() ? "" : text(runs[0]));
+    std::string without_wall;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("scalar\twall_seconds", 0) != 0) without_wall += line + "\n";
+    return without_wall;
+  };
+  const std::string whole = kept("whole"), pieces = kept("pieces");
+  EXPECT_GT(whole.size(), 1000u);
+  EXPECT_EQ(whole, pieces);
 }
 
 }  // namespace
