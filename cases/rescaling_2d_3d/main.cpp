@@ -47,14 +47,21 @@ PlannedRun run(const CaseContext& c, const std::string& of, double theta, double
 std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>&, int stage) {
   std::vector<PlannedRun> runs;
   if (stage > 0) return runs;
-  std::vector<double> thetas = c.numbers("flux_theta");
-  if (std::find(thetas.begin(), thetas.end(), c.number("profile_theta")) == thetas.end()) thetas.push_back(c.number("profile_theta"));
-  for (double e : c.numbers("restitution"))
-    for (double th : thetas) {
-      runs.push_back(run(c, deep, th, e, ""));
+  // The 2D curve spans the 3D one and more: the caption's reading compares q~_3D(theta) with
+  // q~_2D(k theta), so the 2D curve must reach k theta for every 3D theta.
+  const auto with = [](std::vector<double> v, double x) {
+    if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+    return v;
+  };
+  const std::vector<double> deep_theta = with(c.numbers("flux_theta"), c.number("profile_theta"));
+  std::vector<double> flat_theta = deep_theta;
+  for (double th : c.numbers("flux_theta_2d")) flat_theta = with(flat_theta, th);
+  for (double e : c.numbers("restitution")) {
+    for (double th : deep_theta) runs.push_back(run(c, deep, th, e, ""));
+    for (double th : flat_theta)
       for (const std::string& mass : masses)
         if (mass == "disk" || e == c.number("profile_restitution")) runs.push_back(run(c, flat, th, e, mass));
-    }
+  }
   return runs;
 }
 
@@ -160,30 +167,34 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       }
       std::map<double, double> curve;
       for (const auto& [th, p] : q2) curve[th] = p.first;
-      auto chi2_at = [&](double k, std::size_t* n) {
+      // chi2 of every 3D point from collapse_from_theta on; infinite where the 2D curve does not
+      // reach k theta for all of them (the same points for every k, so that chi2 compares).
+      std::size_t points = 0;
+      auto chi2_at = [&](double k) {
         double chi2 = 0;
-        *n = 0;
+        points = 0;
         for (const auto& [th, p] : q3) {
-          const double model = th >= from_theta ? interpolate(curve, k * th) : NAN;
-          if (!std::isfinite(model)) continue;
-          const double sigma = std::max(p.second, 0.05 * p.first);
-          chi2 += (p.first - model) * (p.first - model) / (sigma * sigma), ++*n;
+          if (th < from_theta) continue;
+          const double model = interpolate(curve, k * th), sigma = std::max(p.second, 0.05 * p.first);
+          if (!std::isfinite(model)) return double(INFINITY);
+          chi2 += (p.first - model) * (p.first - model) / (sigma * sigma), ++points;
         }
-        return chi2;
+        return points >= 2 ? chi2 : double(INFINITY);
       };
       double best_k = NAN, best = INFINITY;
-      std::size_t best_n = 0, n = 0;
-      for (double k = 0.5; k <= 1.5001; k += 0.001) {  // the scan is fine enough for the error below
-        const double chi2 = chi2_at(k, &n);
-        if (n >= 2 && n >= best_n && (n > best_n || chi2 < best)) best = chi2, best_k = k, best_n = n;
-      }
+      const double step = 0.001;  // fine against the error found below
+      for (double k = 0.3; k <= 2.0; k += step)
+        if (const double chi2 = chi2_at(k); chi2 < best) best = chi2, best_k = k;
       if (std::isfinite(best_k)) {
-        double lo = best_k, hi = best_k;  // Delta chi2 = 1 at the same number of points
-        while (lo > 0.5 && chi2_at(lo, &n) - best < 1.0 && n == best_n) lo -= 0.001;
-        while (hi < 1.5 && chi2_at(hi, &n) - best < 1.0 && n == best_n) hi += 0.001;
+        double lo = best_k, hi = best_k;  // Delta chi2 = 1 (INFINITY beyond the reach of the 2D curve)
+        while (chi2_at(lo - step) - best < 1.0) lo -= step;
+        while (chi2_at(hi + step) - best < 1.0) hi += step;
+        chi2_at(best_k);
         values["theta_factor" + at] = best_k, values["theta_factor_error" + at] = 0.5 * (hi - lo);
-        values["theta_factor_chi2_per_dof" + at] = best_n > 1 ? best / double(best_n - 1) : NAN;
-        values["theta_factor_points" + at] = double(best_n);
+        values["theta_factor_chi2_per_dof" + at] = best / double(points - 1);
+        values["theta_factor_points" + at] = double(points);
+        // The best k at the end of the 2D curve's reach is a bound, not a minimum.
+        values["theta_factor_at_reach" + at] = !std::isfinite(chi2_at(best_k - step)) || !std::isfinite(chi2_at(best_k + step));
       }
       if (values.count("flux_factor_chi2_per_dof" + at) && values.count("theta_factor_chi2_per_dof" + at))
         values["theta_reading_collapses_better" + at] =

@@ -290,6 +290,11 @@ const std::vector<Key>& schema() {
        "end the run once saltation has stopped: q~ below 1e-4 for 0.5 s (wind/flux.hpp, SaltationStop)",
        [](Scene& s, N n, W w) { s.measure.stop_when_settled = boolean(n, w); },
        [](S s) { return flag(s.measure.stop_when_settled); }},
+      {"measure", "stop_above_bed_D", "number", "-1 (every grain)",
+       "the stop test's flux counts only grains whose centre is this far above h0, D_mean: creeping surface "
+       "grains then do not keep a run 'alive' (< 0: every grain, as q itself)",
+       [](Scene& s, N n, W w) { s.measure.stop_above_bed_D = number(n, w); },
+       [](S s) { return num(s.measure.stop_above_bed_D); }},
       {"output", "directory", "string", "(required for the saltation runner)", "where the run writes; created if missing",
        [](Scene& s, N n, W w) { s.output_directory = text(n, w); }, none},
       {"output", "series_interval_s", "number", "0.01", "time between rows of series.tsv, seconds",

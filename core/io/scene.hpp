@@ -28,6 +28,9 @@ struct MeasureSetup {
   double slice_D = 1.0;
   double flux_area_D2 = 0.0;          // 0: the box's bed area
   bool stop_when_settled = false;     // end the run once saltation has stopped (settling times)
+  // The stop test's flux counts only grains whose centre is this far above h0 (D_mean); < 0: every
+  // grain, as q itself. Creep (surface grains rocking in the wind) then cannot pass for saltation.
+  double stop_above_bed_D = -1.0;
 };
 
 // The model a scene starts from: MODEL.md's Choices (revised), which every case follows. The bare

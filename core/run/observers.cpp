@@ -33,9 +33,11 @@ void FluxSeries::after_step(const SceneSteps& s) {
 }
 
 void FluxSeries::sample(const SceneSteps& s) {
-  const double t = s.time_s(), q = dimensionless_flux(flux(s.sim().grains(), area_, s.scene().material), s.scene().material);
+  const Material& m = s.scene().material;
+  const double t = s.time_s(), q = dimensionless_flux(flux(s.sim().grains(), area_, m), m);
+  const double above = s.scene().measure.stop_above_bed_D;
   t_s_.push_back(t), q_.push_back(q);
-  stop_.feed(t, q);
+  stop_.feed(t, above < 0 ? q : dimensionless_flux(flux_above(s.sim().grains(), s.bed_height() + above, area_, m), m));
 }
 
 void FluxSeries::record(RunRecord& r) const {

@@ -18,6 +18,12 @@ double flux(const Grains& g, double area_D2, const Material& m) {
   return p / area_D2 * m.grain_density * m.diameter_mean_m * m.velocity_scale();
 }
 
+double flux_above(const Grains& g, double height, double area_D2, const Material& m) {
+  double p = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) p += g.y[i] > height ? g.mass[i] * g.vx[i] : 0.0;
+  return p / area_D2 * m.grain_density * m.diameter_mean_m * m.velocity_scale();
+}
+
 double dimensionless_flux(double q, const Material& m) {
   const double d = m.diameter_mean_m;
   return q / (m.grain_density * std::sqrt(m.shields_scale() * d * d));

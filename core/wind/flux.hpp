@@ -18,6 +18,8 @@ class WindField;
 // D_mean^2 (box.bed_area(): L_x L_z in 3D, L_x W in 2D; the 2D case also reports (50 x 7.5) D^2).
 double flux(const Grains& g, double area_D2, const Material& m);
 inline double flux(const Grains& g, const Box& box, const Material& m) { return flux(g, box.bed_area(), m); }
+// The same sum over the grains whose centre lies above `height` (D_mean) only.
+double flux_above(const Grains& g, double height, double area_D2, const Material& m);
 // q~ = q / (rho_s sqrt((s - 1) g D_mean^3)) (eq. 4.1).
 double dimensionless_flux(double q, const Material& m);
 

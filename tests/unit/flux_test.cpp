@@ -111,6 +111,21 @@ TEST(WindFlux, SliceProfilesIntegrateToTheTotals) {
   EXPECT_NEAR(p.wind[20] / (wind.wind_at(20.5) * m.velocity_scale()), 1.0, 1e-15);
 }
 
+// The stop test's airborne flux: only grains whose centre is above the height count, so that a
+// creeping bed (every surface grain at 0.01 sqrt(gD)) carries q but no airborne flux.
+TEST(WindFlux, FluxAboveAHeightCountsOnlyTheGrainsAboveIt) {
+  const Material m;
+  const Box box = box_2d(20.0, 40.0);
+  Grains g;
+  for (int i = 0; i < 20; ++i) g.add(1.0, i + 0.5, 3.5, 0.0, 0.01);
+  EXPECT_GT(flux(g, box, m), 0.0);
+  EXPECT_EQ(flux_above(g, 4.0, box.bed_area(), m), 0.0);
+  g.add(1.0, 3.0, 12.0, 0.0, 5.0);
+  const double one = g.mass.back() * 5.0 / box.bed_area() * m.grain_density * m.diameter_mean_m * m.velocity_scale();
+  EXPECT_NEAR(flux_above(g, 4.0, box.bed_area(), m) / one, 1.0, 1e-15);
+  EXPECT_NEAR(flux_above(g, -1.0, box.bed_area(), m) / flux(g, box, m), 1.0, 1e-14) << "below every grain: q itself";
+}
+
 // Saltation has stopped once q~ has stayed below the floor for the hold time; a burst above the
 // floor restarts the clock, and the reported time is the start of the quiet interval.
 TEST(WindFlux, SaltationStopNeedsAQuietInterval) {
