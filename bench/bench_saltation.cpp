@@ -1,9 +1,14 @@
-// bench_saltation: speed of a saltating scene (issue #4), in particle-steps per second, and the
-// share of a step that the wind (feedback and drag) takes.
+// bench_saltation: speed of a saltating scene (issues #4 and "3D saltation"), in particle-steps
+// per second, and where a step's time goes: the wind (feedback and drag), the pair list's
+// rebuilds, the pair forces, the integration (Simulation::time_stages), with the rebuild interval
+// and the airborne fraction that explain them.
 //
 // The scene is a scene file (default scenes/saltation_2d.toml: the thesis' 2D setting of ch. 4.1
-// with the choices of jump_metastability_2d, at theta = 0.1), plus the case's trigger of five
-// dropped grains. It first runs `--develop` seconds so that saltation is under way, then is timed.
+// with the choices of jump_metastability_2d, at theta = 0.1; scenes/saltation_3d.toml is the 3D
+// one of ch. 4.2), plus the case's trigger of five dropped grains. It first runs `--develop`
+// seconds so that saltation is under way, then is timed. A developed 3D layer takes seconds of
+// simulated time, minutes of computing: `--developed FILE` keeps the developed state in a
+// checkpoint and starts from it when it belongs to the same scene, settings and develop time.
 // `--height` raises the domain after the bed is made: the same scene 250 D and 1000 D tall shows
 // what the empty air costs.
 //
@@ -19,10 +24,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "bed_excitation.hpp"
+#include "fnv1a.hpp"
+#include "io/checkpoint.hpp"
 #include "optional_physics.hpp"
 #include "io/scene.hpp"
 #include "random.hpp"
@@ -60,17 +68,20 @@ class TimedField : public ForceField {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bench_saltation: particle-steps per second of a saltating 2D scene, and the wind's share"};
+  CLI::App app{"bench_saltation: particle-steps per second of a saltating scene, and the shares of its step"};
   int threads = 1;
   std::string scene_file = "scenes/saltation_2d.toml";
   double theta = NAN, height = NAN, skin = NAN, develop_s = 1.0, seconds = 10.0;
   app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 256));
   app.add_option("--scene", scene_file, "the scene (a [wind] section is required)");
-  app.add_option("--theta", theta, "Shields number of the wind, instead of the scene's")->check(CLI::Range(0.005, 1.0));
+  app.add_option("--theta,--shields", theta, "Shields number of the wind, instead of the scene's")->check(CLI::Range(0.005, 1.0));
   app.add_option("--height", height, "domain height in D_mean, instead of the scene's")->check(CLI::Range(30.0, 100000.0));
   app.add_option("--skin", skin, "Verlet-list skin in D_mean, instead of the scene's")->check(CLI::Range(0.01, 1.0));
   app.add_option("--develop", develop_s, "seconds run before timing, for saltation to develop")->check(CLI::NonNegativeNumber);
   app.add_option("--seconds", seconds, "wall time to measure for")->check(CLI::PositiveNumber);
+  std::string developed_file;
+  app.add_option("--developed", developed_file,
+                 "checkpoint of the developed state: read if it matches the scene, settings and --develop, else written");
   std::uint64_t fixed_steps = 0;
   double perturbation = 0.0;
   bool lift = false;
@@ -126,23 +137,54 @@ int main(int argc, char** argv) {
   const bool perturbed = perturbation > 0;
   auto step = [&] { scene_steps->step(); };
   const auto develop_steps = static_cast<std::uint64_t>(develop_s / dt_s);
-  for (std::uint64_t k = 0; k < develop_steps; ++k) step();
+  // The developed state's key: the scene as it runs (after the overrides above) and the develop
+  // time; the state is the same whatever the thread count. It holds the skin too: a restored
+  // pair list is listed from the stored order, which is sorted by the cells of its own skin.
+  Fnv1a key;
+  key.add(canonical_text(scene));
+  key.add(std::to_string(perturbation) + (lift ? " lift" : "") + " develop " + std::to_string(develop_steps));
+  const std::string fingerprint = "bench_saltation " + std::to_string(key.value());
+  bool restored = false;
+  if (!developed_file.empty() && std::filesystem::exists(developed_file)) {
+    try {
+      Checkpoint c = read_checkpoint(developed_file);
+      if (c.scene_fingerprint == fingerprint) {
+        sim.restore(c.state), scene_steps->random().restore(c.random_state), restored = true;
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "bench_saltation: " << developed_file << " not used: " << e.what() << "\n";
+    }
+  }
+  if (!restored) {
+    for (std::uint64_t k = 0; k < develop_steps; ++k) step();
+    if (!developed_file.empty()) {
+      Checkpoint c;
+      c.state = sim.state(), c.random_state = scene_steps->random().state(), c.scene_fingerprint = fingerprint;
+      std::filesystem::create_directories(std::filesystem::absolute(developed_file).parent_path());
+      write_checkpoint(developed_file, c);
+    }
+  }
 
   field->seconds = 0.0;
+  sim.time_stages(true), sim.reset_stage_seconds();
   const auto builds_before = sim.neighbours().builds();
   const auto start = clock_type::now();
   std::uint64_t steps = 0;
-  double elapsed = 0.0, airborne = 0.0, top = 0.0;
+  double elapsed = 0.0, airborne = 0.0, flying = 0.0, top = 0.0;
   std::uint64_t samples = 0;
   while (fixed_steps ? steps < fixed_steps : elapsed < seconds) {
     for (int k = 0; k < 500; ++k) step();
     steps += 500;
-    // Airborne: centre more than 1 D above h0 (sampled every 500 steps, outside the timing's bulk).
+    // Airborne: centre more than 1 D, and more than 5 D, above h0 (sampled every 500 steps,
+    // outside the timing's bulk). Above h0 + 1 D are the hopping surface grains too; above
+    // h0 + 5 D only grains in flight, far from the bed, which set the rebuilds and the air's share.
     const Grains& g = sim.grains();
     const double h0 = field->wind().bed_height();
-    std::size_t up = 0;
-    for (std::size_t i = 0; i < g.size(); ++i) up += g.y[i] > h0 + 1.0, top = std::max(top, g.y[i]);
+    std::size_t up = 0, high = 0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      up += g.y[i] > h0 + 1.0, high += g.y[i] > h0 + 5.0, top = std::max(top, g.y[i]);
     airborne += static_cast<double>(up) / static_cast<double>(g.size()), ++samples;
+    flying += static_cast<double>(high) / static_cast<double>(g.size());
     elapsed = std::chrono::duration<double>(clock_type::now() - start).count();
   }
   const double n = static_cast<double>(sim.grains().size());
@@ -152,12 +194,25 @@ int main(int argc, char** argv) {
   std::printf("build: %s; lift %s, perturbation %s\n",
               optional_physics_built ? "with the optional physics" : "without the optional physics (bare)",
               scene.wind.lift ? "on" : "off", perturbed ? "on" : "off");
-  std::printf("airborne (centre > h0 + 1 D): %.1f%% of the grains on average; highest grain %.0f D; h0 %.2f D\n",
-              100.0 * airborne / static_cast<double>(samples), top, field->wind().bed_height());
-  std::printf("list builds: %llu in %llu steps (skin %g D)\n",
-              static_cast<unsigned long long>(sim.neighbours().builds() - builds_before),
-              static_cast<unsigned long long>(steps), s.neighbour_skin);
-  std::printf("wind (feedback + drag): %.1f%% of the step\n", 100.0 * field->seconds / elapsed);
+  std::printf("developed: %g s of simulated time (%s)\n", develop_s,
+              restored ? ("restored from " + developed_file).c_str() : "run here");
+  std::printf("airborne: %.1f%% of the grains with their centre > h0 + 1 D, %.2f%% > h0 + 5 D (averages); "
+              "highest grain %.0f D; h0 %.2f D\n",
+              100.0 * airborne / static_cast<double>(samples), 100.0 * flying / static_cast<double>(samples), top,
+              field->wind().bed_height());
+  const auto builds = sim.neighbours().builds() - builds_before;
+  std::printf("list builds: %llu in %llu steps, one every %.1f steps (skin %g D); %zu listed pairs\n",
+              static_cast<unsigned long long>(builds), static_cast<unsigned long long>(steps),
+              builds ? static_cast<double>(steps) / static_cast<double>(builds) : INFINITY, s.neighbour_skin,
+              sim.neighbours().pair_count());
+  // The shares as the team's first thread sees them (StageSeconds, simulation.hpp); "other" is
+  // the rest of the wall time: the parallel regions' start and end, h0, the loop.
+  const StageSeconds& st = sim.stage_seconds();
+  const double wind_s = field->seconds, other = elapsed - st.rebuild - st.pairs - st.integration - st.fields;
+  const auto share = [&](double x) { return 100.0 * x / elapsed; };
+  std::printf("shares of the step: rebuild %.1f%%, pair forces %.1f%%, integration %.1f%%, wind %.1f%%, other %.1f%%\n",
+              share(st.rebuild), share(st.pairs), share(st.integration), share(wind_s), share(other));
+  std::printf("wind (feedback + drag): %.1f%% of the step\n", share(wind_s));
   if (fixed_steps)
     std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
                 static_cast<unsigned long long>(sim.grains().state_checksum()));

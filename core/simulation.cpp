@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -154,6 +155,25 @@ GrainPassTally combine(const GrainPassTally& a, const GrainPassTally& b) {
 }
 ContactTally combine(const ContactTally& a, const ContactTally& b) { return ContactTally::combine(a, b); }
 
+// Laps of the stages' wall time (Simulation::time_stages): each lap adds the time since the last
+// one to a stage's sum. Off, it reads no clock.
+class StageClock {
+ public:
+  explicit StageClock(bool on) : on_(on) {
+    if (on_) last_ = std::chrono::steady_clock::now();
+  }
+  void lap(double& seconds) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    seconds += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point last_;
+};
+
 // The threads' tallies (one member of them) folded in thread order, as for_blocks does.
 template <class Tally>
 Tally fold(const ThreadTallies* tallies, int team, Tally ThreadTallies::*member) {
@@ -231,9 +251,12 @@ GrainPassTally Simulation::close_block(std::size_t block, const Closing& closing
 
 // After the grains' own forces: the force fields, the closing half kick if they delayed it, tallies.
 void Simulation::after_forces(const ContactTally& pairs, double wall_depth, double then_kick) {
+  StageClock clock(timing_ && !fields_.empty());
   for (auto& field : fields_) field->add_forces(grains_, setup_.box, time_);
+  clock.lap(stage_seconds_.fields);
   if (!fields_.empty() && then_kick > 0.0)
     for_grains(grains_.size(), [&](std::size_t begin, std::size_t end) { half_kick(grains_, then_kick, begin, end); });
+  clock.lap(stage_seconds_.integration);
   tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
   tally_.contacts = pairs.contacts;
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
@@ -316,10 +339,14 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   on_grain_team(n, [&](std::size_t, std::size_t) {
     TeamMember team(shares_, barrier, n);
     const std::size_t t = team.thread();
+    StageClock clock(timing_ && t == 0);
+    StageSeconds& spent = stage_seconds_;  // written by thread 0 only
     // Half kick and drift (the first step's; a fused close does the next ones').
     set(0)[t].pass.drift = drift_stage(team.begin(), team.end());
     team.meet();  // once per call: every step of a run driven by step() (force fields)
+    clock.lap(spent.integration);
     rebuild_if_needed(team, set(0), [] {});
+    clock.lap(spent.rebuild);
     for (std::uint64_t s = 0; s < steps; ++s) {
       const bool last = s + 1 == steps;
       const Closing closing{kick, fuse && !last};
@@ -328,16 +355,19 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       // Pair forces; the walls, gravity and the closing half kick of each block they complete.
       mine[t].pairs = team.timed(mine[t].pair_seconds, [&] { return pair_stage(team.begin(), team.end(), closing, closed); });
       team.meet();
+      clock.lap(spent.pairs);
       // The walls, gravity and the closing half kick of the blocks at the shares' edges.
       close_stage(team.begin(), team.end(), closing, closed);
       mine[t].pass = closed;
       team.meet();
+      clock.lap(spent.integration);
       team.balance(s + 1, [&](std::size_t k) { return mine[k].pair_seconds; });
       const auto after_step = [&] {
         between(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass), last);
       };
       if (closing.drift) {
         rebuild_if_needed(team, mine, after_step);  // the next step's drift was fused with the close
+        clock.lap(spent.rebuild);
       } else {
 #pragma omp single
         after_step();

@@ -72,6 +72,17 @@ struct alignas(64) ThreadTallies {
   double pair_seconds = 0.0;  // the wall time of the thread's pair stage (for its share's size)
 };
 
+// The wall time of the steps' stages as the team's first thread sees them, in seconds, when
+// Simulation::time_stages is on (the saltation benchmark's shares of the step): a thread's wait
+// at the meeting that ends a stage goes to that stage, so a stage's time is the team's.
+// `integration` is the drift (half kick, drift, displacement check) and the close (walls,
+// gravity, the closing half kick) of the blocks the pair stage did not close; `pairs` the pair
+// forces with the blocks closed among them (with no force field a close is fused with the next
+// drift: Simulation::run); `rebuild` the pair list's rebuilds; `fields` the force fields.
+struct StageSeconds {
+  double integration = 0.0, rebuild = 0.0, pairs = 0.0, fields = 0.0;
+};
+
 // What the last step saw, for diagnostics and outputs.
 struct StepTally {
   double max_overlap = 0.0;    // largest grain-grain or grain-wall overlap, D_mean
@@ -112,6 +123,12 @@ class Simulation {
   const StepTally& last_step() const { return tally_; }
   double max_overlap_seen() const { return max_overlap_seen_; }
   std::uint64_t lid_hits() const { return lid_hits_; }
+
+  // The stages' wall times (StageSeconds), summed over the steps while on; off by default, when
+  // no clock is read.
+  void time_stages(bool on) { timing_ = on; }
+  const StageSeconds& stage_seconds() const { return stage_seconds_; }
+  void reset_stage_seconds() { stage_seconds_ = {}; }
 
   // Checkpoint support: the full state, in memory order (io/checkpoint.cpp).
   struct State {
@@ -165,6 +182,8 @@ class Simulation {
   std::uint64_t lid_hits_ = 0;
   double max_overlap_seen_ = 0.0;
   StepTally tally_;
+  bool timing_ = false;
+  StageSeconds stage_seconds_;
 };
 
 }  // namespace saltation
