@@ -1,6 +1,7 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -217,18 +218,42 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   const std::size_t n = grains.size();
   const double classic = 0.25 * skin_ * skin_;  // (skin/2)^2
   allowance2.assign(n, classic);
-  std::vector<char> listed(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (start[i] < start[i + 1]) listed[i] = 1;
-  for (std::uint32_t j : partners) listed[j] = 1;
+  // Each grain's listed partners, counted (saturating: only 0 .. few_partners matter).
+  std::vector<std::uint8_t> listed(n, 0);
+  const auto count = [&](std::uint32_t i) { listed[i] = static_cast<std::uint8_t>(std::min(listed[i] + 1, 255)); };
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t p = start[i]; p < start[i + 1]; ++p) count(i), count(partners[p]);
   std::vector<std::uint32_t> lonely;
   for (std::uint32_t i = 0; i < n; ++i)
     if (!listed[i]) lonely.push_back(i);
-  // Brute force costs lonely x n distances a build: beyond 2e5 (a dilute gas), the classic rule.
-  if (lonely.empty() || static_cast<double>(lonely.size()) * static_cast<double>(n) > 2e5) return;
+  if (lonely.empty()) return;
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
   constexpr double far = std::numeric_limits<double>::infinity();
+  // Brute force costs lonely x n distances a build: beyond 2e5 (a 3D bed of thousands of grains
+  // with tens in flight), the cells around each grain instead (searched_allowance), and then
+  // for the grains with one or two partners too: grains in flight side by side (a splash's
+  // ejecta), whose nearest unlisted grain is mostly far. They had set off two thirds of the
+  // rebuilds of the 3D scene at theta = 0.44 with half the skin each (bench/JOURNAL.md).
+  if (static_cast<double>(lonely.size()) * static_cast<double>(n) > 2e5) {
+    const double r_max = *std::max_element(grains.radius.begin(), grains.radius.end());
+    // The grains searched, and the partners of each (up to few_partners), which do not count.
+    std::vector<std::uint32_t> slot(n, ~0u), searched;
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (listed[i] <= few_partners) slot[i] = static_cast<std::uint32_t>(searched.size()), searched.push_back(i);
+    std::vector<std::array<std::uint32_t, few_partners>> partners_of(searched.size());
+    std::vector<std::uint8_t> known(searched.size(), 0);
+    const auto note = [&](std::uint32_t i, std::uint32_t j) {
+      if (slot[i] != ~0u) partners_of[slot[i]][known[slot[i]]++] = j;
+    };
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t p = start[i]; p < start[i + 1]; ++p) note(i, partners[p]), note(partners[p], i);
+    for (std::size_t k = 0; k < searched.size(); ++k) {
+      const double a = searched_allowance(grains, box, searched[k], slot.data(), partners_of[k].data(), known[k], r_max);
+      if (a > 0.5 * skin_) allowance2[searched[k]] = a * a;
+    }
+    return;
+  }
   for (std::uint32_t i : lonely) {
     const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i];
     double gap = far;
@@ -239,6 +264,74 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       gap = std::min(gap, j == i ? far : g);
     }
     if (gap > skin_) allowance2[i] = 0.25 * gap * gap;  // G_i >= skin for an unlisted grain
+  }
+}
+
+// Grain i's allowance from the cells of the last listing (set_allowances): the nearest gap to a
+// grain it is not listed with, G_s to one whose gap is searched too (slot != ~0u), G_o to one with
+// the classic skin/2, and a_i = min(G_s / 2, G_o - skin/2). Safe for every unlisted pair: two
+// searched grains may move G_s,i / 2 + G_s,k / 2 <= their gap, a searched and a classic one
+// G_o - skin/2 + skin/2 <= theirs. Against the bed (classic grains) a grain in flight is then
+// allowed nearly its whole gap instead of half of it; as it climbed from the bed, the halves
+// made a rebuild at every 1.5-fold of its height.
+// The cells are searched shell by shell around i's (Chebyshev distance r in cells, each cell once
+// across the periodic edges), until no grain outside the shells can lower a_i, or until the
+// nearest such grain's gap reaches `gap_reach` (it then counts as the gap: smaller than the
+// true one, so still safe): a grain in flight far above the bed would otherwise scan much of
+// the column for an allowance it seldom uses up. The distances are the brute force's.
+double NeighbourList::searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
+                                         const std::uint32_t* listed, std::size_t listed_count, double r_max) const {
+  const Grid& g = grid_;
+  const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
+  const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
+  const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_;
+  const auto [ix, iy, iz] = cells_[i];
+  // The offsets that reach each cell once: [-(n - 1) / 2, n / 2] across a periodic direction,
+  // the grid's own rows in y.
+  const int x_low = (g.nx - 1) / 2, x_high = g.nx / 2, z_low = (g.nz - 1) / 2, z_high = g.nz / 2;
+  const int y_low = iy, y_high = g.ny - 1 - iy;
+  constexpr double far = std::numeric_limits<double>::infinity();
+  double best[2] = {far, far};  // G_o, G_s so far
+  const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {  // cells (dx, dy, dz_from..dz_to)
+    const int jx = (ix + dx + g.nx) % g.nx, jy = iy + dy;
+    for (int dz = dz_from; dz <= dz_to; ++dz) {
+      const int jz = (iz + dz + g.nz) % g.nz;
+      const int cell = g.index(jx, jy, jz);
+      for (std::uint32_t j = cell_start_[cell], j_end = cell_start_[cell + 1]; j < j_end; ++j) {
+        const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
+        double& nearest = best[slot[j] != ~0u];
+        const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = nearest + ri + radius[j];
+        // The square root only for a grain nearer than the best so far (few: the cells near i
+        // hold the bed's grains, most of them farther).
+        if (d2 < beaten * beaten && j != i && std::find(listed, listed + listed_count, j) == listed + listed_count)
+          nearest = std::min(nearest, std::sqrt(d2) - ri - radius[j]);
+      }
+    }
+  };
+  for (int r = 0;; ++r) {
+    // Shell r: the cells whose largest offset is r.
+    for (int dx = -std::min(r, x_low); dx <= std::min(r, x_high); ++dx)
+      for (int dy = -std::min(r, y_low); dy <= std::min(r, y_high); ++dy) {
+        const int dz_from = -std::min(r, z_low), dz_to = std::min(r, z_high);
+        if (std::max(std::abs(dx), std::abs(dy)) == r) {
+          scan(dx, dy, dz_from, dz_to);
+        } else {
+          if (dz_from == -r) scan(dx, dy, -r, -r);
+          if (dz_to == r && r > 0) scan(dx, dy, r, r);
+        }
+      }
+    // Every grain not yet seen lies beyond shell r in a direction with cells left, at least r
+    // cells from i's cell: its gap is at least `unseen`, and it could lower a_i to no less than
+    // min(unseen / 2, unseen - skin/2) = unseen / 2 (unseen >= skin).
+    double reach = far;
+    if (r < x_low || r < x_high) reach = std::min(reach, r * g.cell_x);
+    if (r < y_low || r < y_high) reach = std::min(reach, r * g.cell_y);
+    if (r < z_low || r < z_high) reach = std::min(reach, r * g.cell_z);
+    const double unseen = reach - ri - r_max;
+    const double seen = std::min(0.5 * best[1], best[0] - half_skin);
+    if (unseen >= skin_ && seen <= 0.5 * unseen) return seen;
+    if (unseen >= gap_reach) return std::min(0.5 * std::min(best[1], unseen), std::min(best[0], unseen) - half_skin);
+    if (reach == far) return seen;  // every cell seen
   }
 }
 

@@ -68,6 +68,12 @@ class NeighbourList : public PairTables {
  private:
   void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref, on one thread
   void set_allowances(const Grains& grains, const Box& box);
+  double searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
+                            const std::uint32_t* listed, std::size_t listed_count, double r_max) const;
+  // The farthest a grain's gap is searched for among the cells (searched_allowance), D_mean,
+  // and the most partners a grain may have for its gap to be searched (set_allowances).
+  static constexpr double gap_reach = 8.0;
+  static constexpr std::uint8_t few_partners = 2;
   struct Grid {
     int nx = 1, ny = 1, nz = 1;
     double cell_x = 1, cell_y = 1, cell_z = 1, y_low = 0;

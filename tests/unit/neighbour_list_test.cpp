@@ -278,6 +278,44 @@ TEST(PairSearch, LonelyGrainsMoveTheirAllowanceAndTheListStillHoldsEveryContact)
   EXPECT_GE(arrived, divers / 2);
 }
 
+// The same in a scene too large for the brute-force gaps (lonely grains x grains above 2e5): a
+// dense gas below, a dilute one above, fast grains in both, some pairs of them listed side by
+// side. The allowances then come from the cells around each grain with at most two partners
+// (NeighbourList::searched_allowance), up to min(G_s / 2, G_o - skin/2): every pair in contact
+// must still be listed at every step, and many grains must have been allowed more than skin/2.
+TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = 24.0, setup.box.width = 8.0;
+  setup.box.height = 80.0;
+  setup.gravity = 0.0;
+  setup.neighbour_skin = 0.3;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  test::GasSpec dense;
+  dense.grains = 500, dense.y_low = 1.0, dense.y_high = 6.0, dense.speed = 0.5, dense.seed = 3;
+  Grains g = test::random_gas(setup.box, dense);
+  test::GasSpec dilute;
+  dilute.grains = 400, dilute.y_low = 8.0, dilute.y_high = 40.0, dilute.speed = 4.0, dilute.seed = 4;
+  dilute.equal_speeds = true;  // head-on pairs close their gap as fast as the rule allows
+  const Grains above = test::random_gas(setup.box, dilute);
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
+    const std::size_t k = g.size() - 1;
+    // Falling onto the dense gas, so that the fast grains also reach it.
+    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - 2.0, g.vz[k] = above.vz[i];
+  }
+  Simulation sim(setup, std::move(g));
+  const double classic = 0.25 * setup.neighbour_skin * setup.neighbour_skin;
+  std::size_t wide = 0;
+  for (double a2 : sim.neighbours().allowance2) wide += a2 > 4.0 * classic;
+  EXPECT_GT(wide, 200u) << "grains allowed more than the skin (of " << sim.grains().size() << ")";
+  std::size_t contacts_checked = 0;
+  const std::size_t missed = unlisted_contacts(sim, 600, contacts_checked);
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(contacts_checked, 10000u);
+  EXPECT_GT(sim.neighbours().builds(), 20u);
+}
+
 // The cell search needs at least three cells across each periodic direction (with fewer, a
 // neighbour cell would be visited twice); a shorter box is refused with a message naming the key.
 TEST(PairSearch, RefusesABoxShorterThanThreeCells) {
