@@ -28,15 +28,11 @@ namespace saltation {
 // shared by its team, each thread calling wait(team). libgomp's `#pragma omp barrier` costs
 // 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/JOURNAL.md); the
 // grains' steps meet at two a step. The last thread to arrive opens the next generation, the
-// others spin on it for ~20 us (longer than the usual wait), then sleep on it (a futex, through
-// C++20's atomic wait) until the last one wakes them. Sleeping, not yielding: with another
-// process on the machine the waiting thread's vCPU may be the one the late thread needs, and
-// sched_yield kept it spinning there (two threads on the bed fell from 1.03e8 to 2.8e7
-// particle-steps/s with a busy process). The wake-up costs a system call only when a thread
-// sleeps (`sleepers_`), so an idle machine's barrier is the spinning one. Spinning pays only when
-// every thread has a core of its own: with more threads than cores, use the OpenMP barrier
-// (TeamMember::meet). It orders memory as an OpenMP barrier does: what a thread wrote before
-// wait() is visible to every thread of the team after it. With one thread it returns at once.
+// others spin on it, then yield the core after ~20 us (longer than the usual wait, shorter than
+// a time slice). Spinning pays only when every thread has a core of its own: with more threads
+// than cores, use the OpenMP barrier (TeamMember::meet). It orders memory as an OpenMP
+// barrier does: what a thread wrote before wait() is visible to every thread of the team after
+// it. With one thread it returns at once.
 class SpinBarrier {
  public:
   void wait(unsigned team) {
@@ -44,18 +40,12 @@ class SpinBarrier {
     const unsigned generation = generation_.load(std::memory_order_acquire);
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team) {
       arrived_.store(0, std::memory_order_relaxed);  // before the release below, so seen by all
-      // Sequentially consistent, with the sleepers' count below: either a sleeper's count is
-      // seen here, or the sleeper sees the new generation before it sleeps.
-      generation_.store(generation + 1, std::memory_order_seq_cst);
-      if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
+      generation_.store(generation + 1, std::memory_order_release);
       return;
     }
     for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
-      if (spins >= spins_before_sleep) {
-        sleepers_.fetch_add(1, std::memory_order_seq_cst);
-        generation_.wait(generation, std::memory_order_seq_cst);  // returns at once if it moved on
-        sleepers_.fetch_sub(1, std::memory_order_relaxed);
-        spins = 0;
+      if (spins >= spins_before_yield) {
+        std::this_thread::yield();
       } else {
 #if defined(__x86_64__)
         __builtin_ia32_pause();  // the x86 `pause` hint, without the intrinsics' header
@@ -65,10 +55,9 @@ class SpinBarrier {
   }
 
  private:
-  static constexpr unsigned spins_before_sleep = 1u << 10;  // ~20 us of pauses
-  alignas(64) std::atomic<unsigned> arrived_{0};              // each on a cache line of its own
+  static constexpr unsigned spins_before_yield = 1u << 10;  // ~20 us of pauses
+  alignas(64) std::atomic<unsigned> arrived_{0};              // the two on separate cache lines
   alignas(64) std::atomic<unsigned> generation_{0};
-  alignas(64) std::atomic<unsigned> sleepers_{0};
 };
 
 
