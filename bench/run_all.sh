@@ -37,6 +37,18 @@ done
 (($(nproc) >= 2)) && add "3D bed 4,500, two 1-thread runs at once (sum)" ceiling
 add "2D saltation, theta 0.1, 250 D, 1 thread" "${pin[@]}" "$salt" --seconds "$seconds"
 add "2D saltation, theta 0.1, 1000 D, 1 thread" "${pin[@]}" "$salt" --seconds "$seconds" --height 1000
+# 3D saltation (scenes/saltation_3d.toml, 4,500 grains, 700 D tall) at theta = 0.1 and 0.44, timed
+# after 1 s of simulated time: q~ levels off by 0.3 s at 0.1 and by 0.5-0.6 s at 0.44 (within
+# 2% of its 0.5-2.5 s mean; bench/JOURNAL.md), so 1 s is a developed layer at both. The developed
+# states are kept in $build/bench/developed (a minute or two each to make, once): the rounds
+# start from them.
+for theta in 0.1 0.44; do
+  developed=(--scene "$here/../scenes/saltation_3d.toml" --shields $theta --develop 1
+             --developed "$build/bench/developed/saltation_3d_$theta.h5" --seconds "$seconds")
+  "$salt" "${developed[@]}" --steps 500 >/dev/null 2>&1  # makes the developed state if missing
+  add "3D saltation, theta $theta, 1 thread" "${pin[@]}" "$salt" "${developed[@]}" --threads 1
+  add "3D saltation, theta $theta, 2 threads" "$salt" "${developed[@]}" --threads 2
+done
 declare -a rates
 for ((r = 1; r <= rounds; ++r)); do
   for k in "${!commands[@]}"; do
