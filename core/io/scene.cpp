@@ -263,6 +263,11 @@ const std::vector<Key>& schema() {
          else fail(w, "value \"" + v + "\" is not one of \"log\", \"linear\"");
        },
        [](S s) { return s.wind_on ? quoted(s.wind.log_interpolation ? "log" : "linear") : std::string(); }},
+      {"wind", "grid_D", "number", "1.0",
+       "spacing of the wind profile's nodes, D_mean (0.05 to 5; the thesis' 1): the slices of the grain stress and of "
+       "the packing rule (a slab one D_mean thick at any spacing below 1)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.grid_D = number_in(n, w, 0.05, 5.0, "0.05 to 5"); },
+       [](S s) { return s.wind_on ? num(s.wind.grid_D) : std::string(); }},
       {"wind", "lift", "bool", "false", "shear lift, C_l = lift_ratio C_d (eq. 2.39)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.lift = boolean(n, w); },
        [](S s) { return s.wind_on ? flag(s.wind.lift) : std::string(); }},

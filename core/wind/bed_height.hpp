@@ -2,15 +2,23 @@
 // MODEL.md §3). Two rules.
 //
 // - Packing (the default, a Choice of MODEL.md §3): h0 is the height at which the horizontally
-//   averaged packing fraction, in slices [k, k+1) D_mean thick counted by grain centres, falls
-//   below `ratio` (1/2) of the bed's bulk value. The bulk value is the median of the three slices
-//   above the wall slice [0, 1) (whose flat wall orders the grains into a denser first layer): a
-//   median ignores one odd slice, and three slices fit in the thinnest bed of the thesis
-//   (500 grains on 75 D, ~6.5 D). The crossing is the highest one (so a loose slice inside the
+//   averaged packing fraction, in slabs one D_mean thick counted by grain centres, falls below
+//   `ratio` (1/2) of the bed's bulk value. The bulk value is the median of the three slabs from
+//   1, 2 and 3 D up, above the wall's [0, 1) (whose flat wall orders the grains into a denser
+//   first layer): a median ignores one odd slab, and three fit in the thinnest bed of the thesis
+//   (500 grains on 75 D, ~6.5 D). The crossing is the highest one (so a loose slab inside the
 //   bed cannot stop the search; no saltation cloud reaches half the bulk packing), interpolated
-//   linearly between slice centres, so h0 moves continuously as grains leave or join the
+//   linearly between slab centres, so h0 moves continuously as grains leave or join the
 //   surface. For a settled bed it lies near the centres of the top layer, about half a diameter
 //   below the highest grain tops.
+//   The grains come binned in the wind's slices [j Dy, (j+1) Dy) (wind_profile.hpp). With
+//   Dy = D_mean a slab is a slice. A slice thinner than a grain does not measure a packing
+//   fraction when it counts centres: it sees the layering of the centres (the slices of a
+//   lattice alternate full and empty at Dy = D/2, and three in four are empty at D/4), and in a
+//   saltation cloud it holds a few grains. So a slab is round(D/Dy) slices, one D_mean, and the
+//   slabs start at every slice: the packing is measured as on the unit grid, its crossing
+//   sampled Dy apart. Slices thicker than a grain are slabs of one slice; h0 is then resolved
+//   only to a slice. All slices are equally thick, so their volume cancels from the ratio.
 // - Wind threshold (the thesis, L2133-2140): h0 is where the computed wind first exceeds
 //   `threshold` (0.1) u*: the nodes above the current h0 where the relaxed profile is still
 //   below it are taken as bed. Read literally this rule only ever raises h0 (the profile is zero
@@ -24,13 +32,16 @@
 
 namespace saltation {
 
-// `filled[k]`: grain volume (or, in 2D, great-circle area) with centres in slice [k, k+1), in any
-// unit common to all slices; the slices above `top` are empty (the search starts there). Returns
-// 0 when there is no bed (the bulk slices are empty).
-double bed_height_from_packing(const std::vector<double>& filled, double ratio, std::size_t top = SIZE_MAX);
+// `filled[k]`: grain volume (or, in 2D, great-circle area) with centres in slice
+// [k Dy, (k+1) Dy), Dy = `spacing` in D_mean, in any unit common to all slices; the slices above
+// `top` are empty (the search starts there). Returns h0 in D_mean, 0 when there is no bed (the
+// bulk slabs are empty).
+double bed_height_from_packing(const std::vector<double>& filled, double ratio, std::size_t top = SIZE_MAX,
+                               double spacing = 1.0);
 
 // The highest node j >= h0 such that every node in (h0, j] has u below `threshold`; h0 itself when
-// the first node above it already exceeds the threshold. `u` holds node values at y_j = j.
-double bed_height_from_wind(const std::vector<double>& u, double h0, double threshold);
+// the first node above it already exceeds the threshold. `u` holds node values at y_j = j Dy,
+// Dy = `spacing` (WindProfile::node_height); heights in D_mean.
+double bed_height_from_wind(const std::vector<double>& u, double h0, double threshold, double spacing = 1.0);
 
 }  // namespace saltation

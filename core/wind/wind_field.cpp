@@ -45,6 +45,7 @@ void WindSetup::validate() const {
     throw std::invalid_argument("[wind] lift = true, but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)");
   require_wind(lift_ratio >= 0 && std::isfinite(lift_ratio), "lift_ratio", lift_ratio, ">= 0 (C_l / C_d; 0.425 in L2866)");
   require_wind(roughness_D > 0 && roughness_D < 1, "roughness_D", roughness_D, "0 < y0 < 1 D_mean (1/30 in L4501)");
+  require_wind(grid_D >= 0.05 && grid_D <= 5.0, "grid_D", grid_D, "0.05 to 5 D_mean (1 in L2082)");
 }
 
 double WindSetup::shear_velocity(const Material& m) const {
@@ -57,7 +58,7 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
   setup_.validate();
   const double u_star = setup_.shear_velocity(material) / material.velocity_scale();
   profile_ = WindProfile(box.height, u_star, material.von_karman, setup_.roughness_D,
-                         1.0 / material.density_ratio(), setup_.log_interpolation);
+                         1.0 / material.density_ratio(), setup_.log_interpolation, setup_.grid_D);
   keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);
   filled_.assign(profile_.nodes() - 1, 0.0);
   partials_.assign(slice_slots(filled_.size()), 0.0);
@@ -114,8 +115,8 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
 }
 
 // Bins this step's drag x-forces (the grain stress, eq. 2.34) and, for the packing rule, the grain
-// volumes by the slice [k, k+1) of their centres (slice_sums.hpp), in an order fixed by the
-// grains' order whatever the thread count.
+// volumes by the profile's cell [y_k, y_k+1) of their centres (slice_sums.hpp), in an order fixed
+// by the grains' order whatever the thread count.
 void WindField::bin(const Grains& g, bool cells_known) {
   const std::size_t n = g.size();
   std::fill(partials_.begin(), partials_.begin() + static_cast<std::ptrdiff_t>(slice_slots(filled_top_ + 1)), 0.0);
@@ -136,7 +137,7 @@ void WindField::bin(const Grains& g, bool cells_known) {
   const std::size_t top = highest;
   // Windows of eight slices up to a slice above the bed surface (the last step's h0), at most
   // four: the grains above them are few and go one by one.
-  const auto surface = static_cast<std::size_t>(std::max(profile_.bed_height(), 0.0)) + 1;
+  const std::size_t surface = profile_.cell(profile_.bed_height()) + 1;
   const std::size_t windows = std::min({dense_slices / slice_lanes, top / slice_lanes + 1, surface / slice_lanes + 1});
   // A slot's drag and volume side by side, in one cache line. In two arrays, the one-by-one loop
   // ran 1.3x slower in one build than in the other (perf: the stores stalled), which made "off
@@ -175,14 +176,14 @@ void WindField::bin(const Grains& g, bool cells_known) {
 
 double WindField::current_bed_height() const {
   if (setup_.bed_height_rule == BedHeightRule::wind_threshold) return profile_.bed_height();
-  return bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_);
+  return bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_, profile_.spacing());
 }
 
 double WindField::update_profile(double h0, double keep, bool track_change) {
   const double change = profile_.relax(h0, area_, setup_.feedback ? keep : 0.0, track_change);
   if (setup_.bed_height_rule == BedHeightRule::wind_threshold)
     profile_.raise_bed(bed_height_from_wind(profile_.velocity(), profile_.bed_height(),
-                                            setup_.wind_threshold * profile_.shear_velocity()));
+                                            setup_.wind_threshold * profile_.shear_velocity(), profile_.spacing()));
   return change;
 }
 

@@ -46,6 +46,10 @@ struct WindSetup {
   // instead of linear in y (60% below the law 0.25 D above h0, 9-13% over a resting bed).
   bool log_interpolation = true;
   double roughness_D = 1.0 / 30.0;  // y0 / D_mean (L4501)
+  // The spacing Dy of the profile's nodes / D_mean: the thesis' slices are one diameter thick
+  // (L2082-2094); halving it shows what the answer owes to the grid (MODEL.md §3). The drag, the
+  // grain volumes and the packing rule's slices are binned on it (wind_profile.hpp, bed_height.hpp).
+  double grid_D = 1.0;
 
   // Throws std::invalid_argument naming the key, its value and the valid range.
   void validate() const;
@@ -110,7 +114,7 @@ class WindField : public ForceField {
   double initial_residual_ = 0.0;
   std::vector<double> drag_x_;  // per grain, this step (scratch)
   std::vector<std::uint32_t> cell_;  // per grain, its profile cell this step (scratch)
-  std::vector<double> filled_;  // grain volume per slice [k, k+1) (scratch)
+  std::vector<double> filled_;  // grain volume per slice [y_k, y_k+1) of the profile's cells (scratch)
   std::vector<double> partials_;  // lane sums of drag and volume per slice (slice_sums.hpp; scratch)
   std::size_t filled_top_ = 0;  // highest slice holding a grain at the last binning
   int dimension_;

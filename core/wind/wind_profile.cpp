@@ -7,14 +7,16 @@
 namespace saltation {
 
 WindProfile::WindProfile(double height, double shear_velocity, double kappa, double roughness,
-                         double stress_scale, bool log_interpolation)
+                         double stress_scale, bool log_interpolation, double spacing)
     : u_star_(shear_velocity),
       kappa_(kappa),
       y0_(roughness),
       inv_y0_(1.0 / roughness),
       inv_stress_(1.0 / (stress_scale * shear_velocity * shear_velocity)),
+      dy_(spacing),
+      inv_dy_(1.0 / spacing),
       log_interpolation_(log_interpolation) {
-  const auto nodes = static_cast<std::size_t>(std::ceil(height)) + 1;
+  const auto nodes = static_cast<std::size_t>(std::ceil(height / spacing)) + 1;
   last_cell_ = static_cast<std::int64_t>(nodes) - 2;
   u_.assign(nodes, 0.0), tau_.assign(nodes, 0.0), ell_.assign(nodes, 0.0);
   shear_.assign(nodes, 0.0), slope_of_deficit_.assign(nodes, 0.0), deficit_.assign(nodes, 0.0);
@@ -30,7 +32,7 @@ double WindProfile::log_law(double y, double h0) const {
 void WindProfile::set_log_law(double h0) {
   h0_ = h0;
   update_ell();
-  for (std::size_t j = 0; j < u_.size(); ++j) u_[j] = static_cast<double>(j) > h0_ ? node_value(ell_[j], 0.0) : 0.0;
+  for (std::size_t j = 0; j < u_.size(); ++j) u_[j] = node_height(j) > h0_ ? node_value(ell_[j], 0.0) : 0.0;
   std::fill(tau_.begin(), tau_.end(), 0.0);
   build_cells();
 }
@@ -38,7 +40,7 @@ void WindProfile::set_log_law(double h0) {
 void WindProfile::update_ell() {
   if (h0_ == ell_h0_) return;
   for (std::size_t j = 0; j < ell_.size(); ++j) {
-    const double y = static_cast<double>(j);
+    const double y = node_height(j);
     ell_[j] = y > h0_ ? std::log((y - h0_ + y0_) * inv_y0_) : 0.0;
   }
   ell_h0_ = h0_;
@@ -68,7 +70,9 @@ double WindProfile::relax_tracked(double h0, double area, double keep) {
   }
   stressed_top_ = stressed;
   // Integrate du/dy = u_tau / (kappa (y - h0 + y0)) upward from u(h0) = 0 as log law minus deficit.
-  const auto j0 = std::min(static_cast<std::size_t>(std::max(h0_, 0.0)), n - 1);  // node at or below h0
+  // The node at or below h0. (For h0 on a node, h0 / Dy may round to just below it: that node,
+  // whose l is 0, is then the end of a cell of no width, and its target is 0.)
+  const auto j0 = std::min(static_cast<std::size_t>(std::max(h0_, 0.0) * inv_dy_), n - 1);
   double change = 0.0;
   for (std::size_t j = 0; j <= j0; ++j) change = std::max(change, std::abs(u_[j])), u_[j] = 0.0;
   if (j0 + 1 >= n) {
@@ -80,7 +84,9 @@ double WindProfile::relax_tracked(double h0, double area, double keep) {
   // The stressed nodes in passes: their u_tau and increments, independent, in SIMD lanes; the
   // running sum, the one chain; the new u. The same operations as one node after the other.
   const std::size_t free_from = std::max(j0 + 1, std::min(stressed + 2, n));
-  const double tau_h0 = tau_[j0 + 1] + drag_[j0] * inv_area * (static_cast<double>(j0 + 1) - h0_);
+  // (The cell's part above h0 as a fraction of the cell, inside the product, so that the
+  // compiler fuses the same multiply-add as on a grid of unit spacing.)
+  const double tau_h0 = tau_[j0 + 1] + drag_[j0] * inv_area * ((node_height(j0 + 1) - h0_) * inv_dy_);
   double *shear = shear_.data(), *slope = slope_of_deficit_.data(), *deficit = deficit_.data();
   const double *tau = tau_.data(), *ell_of = ell_.data();
   shear[j0] = local_shear(tau_h0);
@@ -119,7 +125,7 @@ void WindProfile::raise_bed(double h) {
   if (!(h > h0_)) return;
   h0_ = h;
   update_ell();
-  for (std::size_t j = 0; j < u_.size() && static_cast<double>(j) <= h0_; ++j) u_[j] = 0.0;
+  for (std::size_t j = 0; j < u_.size() && node_height(j) <= h0_; ++j) u_[j] = 0.0;
   build_cells();
 }
 
@@ -131,8 +137,8 @@ void WindProfile::build_cells() {
   // In the bed and in the cell holding its surface, case by case; above, each cell runs from
   // its lower node to its upper one, in one vectorised pass.
   std::size_t k = 0;
-  for (; k < cells && static_cast<double>(k) <= h0_; ++k) {
-    const double y_low = static_cast<double>(k), y_high = y_low + 1.0;
+  for (; k < cells && node_height(k) <= h0_; ++k) {
+    const double y_high = node_height(k + 1);
     if (y_high <= h0_) {  // inside the bed: no wind
       base_x_[k] = slope_[k] = 0.0;
       continue;
@@ -152,8 +158,9 @@ void WindProfile::build_cells() {
       slope[c] = ell[c + 1] > ell[c] ? (u[c + 1] - u[c]) / (ell[c + 1] - ell[c]) : 0.0;
     }
   } else {
+    const double inv_dy = inv_dy_;  // a full cell is Dy wide
 #pragma omp simd
-    for (std::size_t c = k; c < cells; ++c) slope[c] = u[c + 1] - u[c];  // a full cell is 1 D wide
+    for (std::size_t c = k; c < cells; ++c) slope[c] = (u[c + 1] - u[c]) * inv_dy;
   }
 }
 

@@ -14,10 +14,18 @@
 // u <- (1 - w) u + w U, w = 0.01 (eq. 2.35).
 //
 // ## Discretisation
-// Nodes y_j = j (spacing D_mean, from the wall to the lid, L2082-2094). tau_g at node j sums the
-// drag binned in the cells [k, k+1), k >= j; in the cell holding h0 it is interpolated linearly.
-// Across each cell the integral of dy / (y - h0 + y0) is exact (a difference of logarithms) and
-// u_tau is the mean of its two end values (trapezoid). Written as the log law minus a deficit,
+// Nodes y_j = j Dy from the wall to the lid; the thesis' spacing is Dy = D_mean (L2082-2094),
+// `spacing` sets another ([wind] grid_D). tau_g at node j sums the drag binned in the cells
+// [y_k, y_k+1), k >= j, so it is exact at the nodes (the grains above y_j are those of the cells
+// at and above j); in the cell holding h0 it is interpolated linearly. Across each cell the
+// integral of dy / (y - h0 + y0) is exact (a difference of logarithms) and u_tau is the mean of
+// its two end values (trapezoid). The integration runs in l = ln((y - h0 + y0)/y0), which has no
+// length scale: Dy enters only through the nodes' heights j Dy and the linear interpolation's
+// slopes per D_mean, so at Dy = 1 every product by Dy is exact and the arithmetic is that of the
+// grid of unit spacing. Where u_tau varies smoothly the trapezoid is second order in Dy; across a
+// grain's own height tau_g jumps (a grain is a step of stress), and a cell holding one is first
+// order (half the jump of u_tau times the cell's width in l, at most). Written as the log law
+// minus a deficit,
 //     U_j = (u* l_j - delta_j) / kappa,   l_j = ln((y_j - h0 + y0)/y0),
 //     delta_j = sum over cells below j of (u* - mean u_tau) (l_{k+1} - l_k),
 // the deficit is exactly zero where tau_g = 0 (u_tau = u* exactly), so with no grain stress the
@@ -40,9 +48,9 @@
 // - The profile itself is relaxed, on a fixed grid, as the thesis writes: when h0 moves, the
 //   old and new log laws mix for ~25 steps. Nodes at and below h0 are set to zero (L2133-2140).
 // - Between nodes u is linear in y, the first cell running from (h0, 0) to the first node above.
-//   Within about a diameter of h0 this underestimates the log law, by an amount that depends on
-//   where h0 falls between nodes (by 38% half-way across a full first cell, 17% half-way across
-//   the second when h0 lies 0.1 D below a node); `log_interpolation` makes u linear in l(y)
+//   Within about a cell of h0 this underestimates the log law, by an amount that depends on
+//   where h0 falls between nodes (at Dy = D_mean by 38% half-way across a full first cell, 17%
+//   half-way across the second when h0 lies 0.1 D below a node); `log_interpolation` makes u linear in l(y)
 //   instead, exact for the log law, at the cost of one logarithm per grain (core/simd_log.hpp,
 //   within 1 ulp of std::log and in SIMD lanes, which std::log does not allow).
 //
@@ -63,19 +71,24 @@ namespace saltation {
 class WindProfile {
  public:
   WindProfile() = default;
-  // A column [0, height] of nodes y_j = j; u* in sqrt(g D_mean), y0 in D_mean; `stress_scale` is
-  // rho_a/rho_s, so that rho_a u*^2 in reduced units is stress_scale u*^2.
+  // A column [0, height] of nodes y_j = j spacing (heights in D_mean, as everywhere in this class);
+  // u* in sqrt(g D_mean), y0 in D_mean; `stress_scale` is rho_a/rho_s, so that rho_a u*^2 in
+  // reduced units is stress_scale u*^2.
   WindProfile(double height, double shear_velocity, double kappa, double roughness, double stress_scale,
-              bool log_interpolation = false);
+              bool log_interpolation = false, double spacing = 1.0);
 
   std::size_t nodes() const { return u_.size(); }
+  double spacing() const { return dy_; }  // Dy, D_mean
+  // y_j = j Dy: the one expression of a node's height, so that a height taken from a node (the
+  // thesis rule's h0, bed_height.hpp) compares equal with it.
+  double node_height(std::size_t j) const { return static_cast<double>(j) * dy_; }
   double bed_height() const { return h0_; }
   double shear_velocity() const { return u_star_; }
   double kappa() const { return kappa_; }
   double roughness() const { return y0_; }
   const std::vector<double>& velocity() const { return u_; }       // u at the nodes
   const std::vector<double>& grain_stress() const { return tau_; } // tau_g at the nodes (last update)
-  const std::vector<double>& drag_per_cell() const { return drag_; }  // binned F^x, cells [k, k+1)
+  const std::vector<double>& drag_per_cell() const { return drag_; }  // binned F^x, cells [y_k, y_k+1)
 
   // The law of the wall over h0 with no grain stress, evaluated as the solver evaluates it.
   double log_law(double y, double h0) const;
@@ -88,7 +101,8 @@ class WindProfile {
     // y >= 0 here and below the lid, so the value always fits. Ternaries on values, not std::min
     // and std::max, whose references to a member GCC 12 cannot select in SIMD lanes: with them
     // the drag pass did not vectorise.
-    const std::int64_t floor_y = static_cast<std::int64_t>(y > 0.0 ? y : 0.0), last = last_cell_;
+    const double in_cells = y * inv_dy_;
+    const std::int64_t floor_y = static_cast<std::int64_t>(in_cells > 0.0 ? in_cells : 0.0), last = last_cell_;
     return static_cast<std::size_t>(floor_y < last ? floor_y : last);
   }
   void add_drag(std::size_t cell_index, double fx) {
@@ -114,7 +128,7 @@ class WindProfile {
   // Moves the bed up to h >= h0 without a new target (the thesis rule): u = 0 at and below h.
   void raise_bed(double h);
 
-  // The wind at height y, and its slope du/dy (for the lift). The per-grain loops call the
+  // The wind at height y, and its slope du/dy per D_mean (for the lift). The per-grain loops call the
   // templated forms, compiled once per interpolation so that the linear one has no logarithm.
   template <bool Log>
   double at(double y) const { return at<Log>(y, cell(y)); }
@@ -154,19 +168,20 @@ class WindProfile {
     return y;
   }
   // Where the interpolation starts in cell k, base_x_[k]. Linear in y, that is the cell's floor
-  // k, or h0 in the cell holding the bed surface, and in the cells below it (slope 0) any value
-  // does: max(k, h0) in all of them, computed rather than gathered (one gather of three fewer a
+  // y_k, or h0 in the cell holding the bed surface, and in the cells below it (slope 0) any value
+  // does: max(y_k, h0) in all of them, computed rather than gathered (one gather of three fewer a
   // grain in the drag pass, which the gathers dominate: bench/JOURNAL.md).
   template <bool Log>
   double cell_base(std::size_t k) const {
     if constexpr (Log) return base_x_[k];
-    const double floor_k = static_cast<double>(static_cast<std::int64_t>(k)), h0 = h0_;
+    const double floor_k = static_cast<double>(static_cast<std::int64_t>(k)) * dy_, h0 = h0_;
     return floor_k > h0 ? floor_k : h0;
   }
   void update_ell();  // l_j for the current h0 (only when h0 changed)
   void build_cells();
 
   double u_star_ = 0.0, kappa_ = 0.4, y0_ = 1.0 / 30.0, inv_y0_ = 30.0, inv_stress_ = 0.0;
+  double dy_ = 1.0, inv_dy_ = 1.0;  // the node spacing Dy and 1/Dy, D_mean
   template <bool track_change>
   double relax_tracked(double h0, double area, double keep);
   bool log_interpolation_ = false;
@@ -177,7 +192,8 @@ class WindProfile {
   std::vector<double> u_, tau_, ell_;        // per node
   std::vector<double> shear_, slope_of_deficit_, deficit_;  // per node, relax's scratch
   std::vector<double> drag_;                 // per cell
-  std::vector<double> base_x_, slope_;  // per cell: u = u_k + slope max(0, x - base_x) (base_x: log only)
+  // per cell: u = u_k + slope max(0, x - base_x) (base_x: log only), x = l(y) or y in D_mean
+  std::vector<double> base_x_, slope_;
 };
 
 }  // namespace saltation
