@@ -37,6 +37,8 @@ saltation_test(wind_test unit unit/wind_test.cpp)
 # The drag pass's logarithm (core/simd_log.hpp) against the logarithm in extended precision.
 saltation_test(simd_log_test unit unit/simd_log_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
+# The wind's vertical grid ([wind] grid_D): exactness, the bed height and convergence as the spacing shrinks.
+saltation_test(wind_grid_test unit unit/wind_grid_test.cpp)
 
 # The case helpers: the reference checker can fail; the fits recover known parameters.
 saltation_test(checks_test unit unit/checks_test.cpp)

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "simulation.hpp"
 #include "support/temp_dir.hpp"
 #include "support/tolerances.hpp"
+#include "support/wind_beds.hpp"
 #include "units.hpp"
 #include "wind/bed_height.hpp"
 #include "wind/drag.hpp"
@@ -34,6 +36,10 @@
 namespace saltation {
 namespace {
 
+using test::box_2d;
+using test::lattice_bed;
+using test::small_bed_2d;
+using test::wind_with_shields;
 using test::tolerance::eps;
 
 std::string num(double v) {
@@ -42,29 +48,6 @@ std::string num(double v) {
   return s.str();
 }
 std::string num(std::size_t v) { return std::to_string(v); }
-
-Box box_2d(double length, double height) {
-  Box b;
-  b.dimension = 2;
-  b.length = length, b.height = height, b.width = 1.3;
-  return b;
-}
-
-WindSetup wind_with_shields(double theta) {
-  WindSetup w;
-  w.shields = theta;
-  return w;
-}
-
-// A square lattice of unit grains at rest, `layers` deep: every slice [k, k+1), k < layers, holds
-// the same grains, so the packing rule puts h0 exactly at y = layers (half-way between the full
-// slice centred at layers - 1/2 and the empty one above), above every centre: no grain feels wind.
-Grains lattice_bed(double length, int layers) {
-  Grains g;
-  for (int j = 0; j < layers; ++j)
-    for (int i = 0; i < static_cast<int>(length); ++i) g.add(1.0, i + 0.5, j + 0.5, 0.0);
-  return g;
-}
 
 // SI drag coefficient, written out from eq. 2.37 independently of core/wind/drag.hpp.
 double cheng_si(double reynolds) { return std::pow(std::pow(32.0 / reynolds, 2.0 / 3.0) + 1.0, 1.5); }
@@ -247,15 +230,17 @@ TEST(WindDrag, SpanwiseMotionIsDraggedIn3D) {
 // The drag, the binning and the profile do not depend on the number of threads (threads.hpp):
 // the same grains on 1 and 2 threads give the same forces and the same profile, to the bit.
 // The test lowers parallel_threshold() to 0 so that 2 threads do split the work; 2333 grains, odd,
-// so that the threads' blocks and the SIMD remainder both have odd sizes.
+// so that the threads' blocks and the SIMD remainder both have odd sizes. On the thesis' grid
+// and on a grid of D/4, whose bed spans more slices than the binning's SIMD windows.
 TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
   const Material m;
   const Box box = box_2d(30.0, 60.0);
   WindSetup w = wind_with_shields(0.1);
   w.lift = true;
   w.initial_sweeps = 20;  // a short start: the test is about the arithmetic, not the fixed point
-  auto run = [&](int threads) {
+  auto run = [&](int threads, double grid) {
     omp_set_num_threads(threads);
+    w.grid_D = grid;
     Grains g;
     for (int i = 0; i < 2333; ++i)
       g.add(0.8 + 0.0001 * i, 0.0129 * i, 0.5 + 0.03 * (i % 333), 0.0, 0.01 * (i % 17), 0.02 * (i % 5));
@@ -265,11 +250,13 @@ TEST(WindDrag, ResultsDoNotDependOnTheThreadCount) {
   };
   const std::size_t threshold_before = parallel_threshold();
   parallel_threshold() = 0;
-  const auto one = run(1), two = run(2);
+  for (const double grid : {1.0, 0.25}) {
+    const auto one = run(1, grid), two = run(2, grid);
+    EXPECT_EQ(one.first, two.first) << "grid_D = " << grid;
+    EXPECT_EQ(one.second, two.second) << "grid_D = " << grid;
+  }
   parallel_threshold() = threshold_before;
   omp_set_num_threads(1);
-  EXPECT_EQ(one.first, two.first);
-  EXPECT_EQ(one.second, two.second);
 }
 
 // --- The feedback ----------------------------------------------------------------------------
@@ -380,18 +367,6 @@ TEST(WindFeedback, RelaxationLagsByTheStatedFactor) {
 }
 
 // --- The bed height --------------------------------------------------------------------------
-
-BedRecipe small_bed_2d() {
-  BedRecipe r;
-  r.setup.box = box_2d(30.0, 60.0);
-  r.setup.contact.contact_time = 0.05;
-  r.setup.contact.restitution_bed = r.setup.contact.restitution_midair = 0.7;
-  r.setup.contact.restitution_wall = 0.2;
-  r.setup.gravity = Material{}.reduced_gravity();
-  r.grains = BedRecipe::grains_for_layers(r.setup.box, 6.0);
-  r.seed = 3;
-  return r;
-}
 
 // The bed surface: the mean, over columns 1.5 D wide, of the highest grain top in the column.
 double surface_height(const Grains& g, const Box& box) {
@@ -509,11 +484,10 @@ TEST(WindBedHeight, PackingRuleOnKnownSlices) {
 // A run resumed from a state taken mid-way continues bit for bit: a settled bed, a few grains
 // kicked into the wind at theta = 0.1 (so the feedback, h0 and the restitution classes all move),
 // 10 steps, the state, 590 more; a second simulation restored from that state must end with the
-// same grains and the same wind state, to the bit. For both bed-height rules, with lift.
-class WindCheckpoint : public ::testing::TestWithParam<BedHeightRule> {};
-}  // namespace
-void PrintTo(BedHeightRule r, std::ostream* os) { *os << (r == BedHeightRule::packing ? "packing" : "wind_threshold"); }
-namespace {
+// same grains and the same wind state, to the bit. For both bed-height rules, with lift, on the
+// thesis' grid and on one of 0.3 D (whose node heights j 0.3 do not divide back to j exactly).
+class WindCheckpoint : public ::testing::TestWithParam<std::tuple<BedHeightRule, double>> {};
+std::string rule_name(BedHeightRule r) { return r == BedHeightRule::packing ? "packing" : "wind_threshold"; }
 
 TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
   test::TempDir store("wind-checkpoint");
@@ -523,7 +497,8 @@ TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
   for (std::size_t i = 0; i < bed.size(); ++i)
     if (bed.y[i] > 4.5 && i % 3 == 0) bed.vx[i] = 20.0, bed.vy[i] = 15.0;  // a splash
   WindSetup w = wind_with_shields(0.1);
-  w.bed_height_rule = GetParam();
+  w.bed_height_rule = std::get<0>(GetParam());
+  w.grid_D = std::get<1>(GetParam());
   w.lift = true;
   const Material m;
   SimulationSetup setup = recipe.setup;
@@ -563,10 +538,11 @@ TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
   EXPECT_GT(h0_moves_first, 0) << "h0 should have moved in the resumed stretch, or the test proves little";
 }
 
-INSTANTIATE_TEST_SUITE_P(BothRules, WindCheckpoint,
-                         ::testing::Values(BedHeightRule::packing, BedHeightRule::wind_threshold),
-                         [](const ::testing::TestParamInfo<BedHeightRule>& p) {
-                           return p.param == BedHeightRule::packing ? "packing" : "wind_threshold";
+INSTANTIATE_TEST_SUITE_P(BothRulesTwoGrids, WindCheckpoint,
+                         ::testing::Combine(::testing::Values(BedHeightRule::packing, BedHeightRule::wind_threshold),
+                                            ::testing::Values(1.0, 0.3)),
+                         [](const ::testing::TestParamInfo<std::tuple<BedHeightRule, double>>& p) {
+                           return rule_name(std::get<0>(p.param)) + (std::get<1>(p.param) == 1.0 ? "" : "_grid_0_3");
                          });
 
 // --- Setup errors --------------------------------------------------------------------------
@@ -591,6 +567,8 @@ TEST(WindSetupErrors, NameTheKey) {
       {[](WindSetup& w) { w.wind_threshold = 0.0; }, "wind_threshold", "0"},
       {[](WindSetup& w) { w.lift_ratio = -0.4; }, "lift_ratio", "-0.4"},
       {[](WindSetup& w) { w.roughness_D = 0.0; }, "roughness_D", "0"},
+      {[](WindSetup& w) { w.grid_D = 0.01; }, "grid_D", "0.01"},
+      {[](WindSetup& w) { w.grid_D = 6.0; }, "grid_D", "6"},
       {[](WindSetup& w) { w.bed_height_rule = BedHeightRule::wind_threshold, w.feedback = false; }, "bed_height_rule",
        "wind_threshold"},
   };
