@@ -6,44 +6,38 @@
 
 namespace saltation {
 
-namespace {
-// The highest slab below `start` at or above the threshold, k >= 1, or 0 when none is: the scan
-// down through the saltation cloud, every step's.
-template <class Slab>
-std::size_t highest_reaching(const Slab& slab, std::size_t start, double threshold) {
-  std::size_t k = start;
-  while (k-- > 1 && slab(k) < threshold) {}
-  return k;
+PackingSlabs::PackingSlabs(double dy) : spacing(dy) {
+  const double per_D = 1.0 / dy;  // slices per D_mean
+  slices = per_D > 1.0 ? static_cast<std::size_t>(std::lround(per_D)) : 1;
+  for (std::size_t j = 0; j < bulk.size(); ++j) bulk[j] = static_cast<std::size_t>(static_cast<double>(j + 1) * per_D);
 }
-}  // namespace
 
-double bed_height_from_packing(const std::vector<double>& filled, double ratio, std::size_t top, double spacing) {
-  const std::size_t n = filled.size();
-  // A slab: the m slices from k up, one D_mean (one slice at Dy >= D_mean); bed_height.hpp says why.
-  const double per_D = 1.0 / spacing;  // slices per D_mean
-  const std::size_t m = per_D > 1.0 ? static_cast<std::size_t>(std::lround(per_D)) : 1;
+double bed_height_from_packing(const std::vector<double>& filled, double ratio, std::size_t top, const PackingSlabs& slabs) {
+  const std::size_t n = filled.size(), m = slabs.slices;
+  // A slab: the m slices from k up (bed_height.hpp says why).
   const auto sum = [&](std::size_t k) {
     double s = 0.0;
     for (std::size_t i = k; i < std::min(k + m, n); ++i) s += filled[i];
     return s;
   };
-  const auto slice = [&](std::size_t k) { return filled[k]; };
-  const auto slab = [&](std::size_t k) { return m == 1 ? slice(k) : sum(k); };
-  const auto slice_at = [&](double y) { return static_cast<std::size_t>(y * per_D); };
-  if (slice_at(3.0) + m > n) return 0.0;
-  std::array<double, 3> bulk{slab(slice_at(1.0)), slab(slice_at(2.0)), slab(slice_at(3.0))};
+  const auto slab = [&](std::size_t k) { return m == 1 ? filled[k] : sum(k); };
+  if (slabs.bulk[2] + m > n) return 0.0;
+  std::array<double, 3> bulk{slab(slabs.bulk[0]), slab(slabs.bulk[1]), slab(slabs.bulk[2])};
   std::sort(bulk.begin(), bulk.end());
   const double threshold = ratio * bulk[1];
   if (!(threshold > 0.0)) return 0.0;
   // The highest slab at or above the threshold; h0 is interpolated between its centre and the
   // centre of the slab one slice above it (which is below the threshold).
-  // (From just above the highest filled slice; with slabs of one slice the scan takes the slices
-  // themselves, as fast as it was before there were slabs.)
-  const std::size_t start = std::min(top, n - 2) + 1;
-  const std::size_t k = m == 1 ? highest_reaching(slice, start, threshold) : highest_reaching(sum, start, threshold);
-  if (k + 1 >= n) return static_cast<double>(n) * spacing;  // the bed fills the column
+  // With slabs of one slice the scan down through the saltation cloud, every step's, reads the
+  // slices themselves, in the loop it had before there were slabs.
+  std::size_t k = std::min(top, n - 2) + 1;  // from just above the highest filled slice
+  if (m == 1)
+    while (k-- > 1 && filled[k] < threshold) {}
+  else
+    while (k-- > 1 && sum(k) < threshold) {}
+  if (k + 1 >= n) return static_cast<double>(n) * slabs.spacing;  // the bed fills the column
   const double here = slab(k), fraction = (here - threshold) / (here - slab(k + 1));
-  return (static_cast<double>(k) + 0.5 * static_cast<double>(m) + fraction) * spacing;
+  return (static_cast<double>(k) + 0.5 * static_cast<double>(m) + fraction) * slabs.spacing;
 }
 
 double bed_height_from_wind(const std::vector<double>& u, double h0, double threshold, double spacing) {

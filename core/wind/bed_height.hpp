@@ -26,18 +26,28 @@
 //   initial profile's sweeps lift it to the top of the layer that absorbs the wind's stress.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace saltation {
 
+// The slabs the packing rule reads off slices Dy = `spacing` thick (D_mean): `slices` slices each,
+// one D_mean (one slice at Dy >= D_mean), the bulk's starting at the slices that hold 1, 2 and
+// 3 D. Made once per grid, so that a step's rule does only the step's work.
+struct PackingSlabs {
+  explicit PackingSlabs(double spacing = 1.0);
+  double spacing;
+  std::size_t slices;
+  std::array<std::size_t, 3> bulk;
+};
+
 // `filled[k]`: grain volume (or, in 2D, great-circle area) with centres in slice
-// [k Dy, (k+1) Dy), Dy = `spacing` in D_mean, in any unit common to all slices; the slices above
-// `top` are empty (the search starts there). Returns h0 in D_mean, 0 when there is no bed (the
-// bulk slabs are empty).
+// [k Dy, (k+1) Dy), in any unit common to all slices; the slices above `top` are empty (the
+// search starts there). Returns h0 in D_mean, 0 when there is no bed (the bulk slabs are empty).
 double bed_height_from_packing(const std::vector<double>& filled, double ratio, std::size_t top = SIZE_MAX,
-                               double spacing = 1.0);
+                               const PackingSlabs& slabs = PackingSlabs());
 
 // The highest node j >= h0 such that every node in (h0, j] has u below `threshold`; h0 itself when
 // the first node above it already exceeds the threshold. `u` holds node values at y_j = j Dy,

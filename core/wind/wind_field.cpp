@@ -61,6 +61,7 @@ WindField::WindField(const WindSetup& setup, const Material& material, const Box
                          1.0 / material.density_ratio(), setup_.log_interpolation, setup_.grid_D);
   keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);
   filled_.assign(profile_.nodes() - 1, 0.0);
+  slabs_ = PackingSlabs(setup_.grid_D);
   partials_.assign(slice_slots(filled_.size()), 0.0);
 }
 
@@ -176,7 +177,7 @@ void WindField::bin(const Grains& g, bool cells_known) {
 
 double WindField::current_bed_height() const {
   if (setup_.bed_height_rule == BedHeightRule::wind_threshold) return profile_.bed_height();
-  return bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_, profile_.spacing());
+  return bed_height_from_packing(filled_, setup_.bed_packing_ratio, filled_top_, slabs_);
 }
 
 double WindField::update_profile(double h0, double keep, bool track_change) {

@@ -18,6 +18,7 @@
 
 #include "../force_field.hpp"
 #include "../units.hpp"
+#include "bed_height.hpp"
 #include "drag.hpp"
 #include "wind_profile.hpp"
 
@@ -117,6 +118,7 @@ class WindField : public ForceField {
   std::vector<double> filled_;  // grain volume per slice [y_k, y_k+1) of the profile's cells (scratch)
   std::vector<double> partials_;  // lane sums of drag and volume per slice (slice_sums.hpp; scratch)
   std::size_t filled_top_ = 0;  // highest slice holding a grain at the last binning
+  PackingSlabs slabs_;          // how the packing rule reads filled_
   int dimension_;
 };
 

@@ -143,7 +143,7 @@ TEST(WindGrid, PackingRuleReadsSlabsOneDiameterThick) {
   for (const double dy : {1.0, 0.5, 0.25, 0.125}) {
     std::vector<double> filled(static_cast<std::size_t>(10.0 / dy), 0.0);
     for (int layer = 0; layer < 4; ++layer) filled[static_cast<std::size_t>((layer + 0.5) / dy)] = 1.0;
-    EXPECT_EQ(bed_height_from_packing(filled, 0.5, SIZE_MAX, dy), dy < 1 ? 4.0 + dy / 2 : 4.0) << "grid_D = " << dy;
+    EXPECT_EQ(bed_height_from_packing(filled, 0.5, SIZE_MAX, PackingSlabs(dy)), dy < 1 ? 4.0 + dy / 2 : 4.0) << "grid_D = " << dy;
   }
 }
 
