@@ -52,6 +52,9 @@ SaturatedFlux saturated_flux(const std::vector<double>& t, const std::vector<dou
 //   current profile (one relaxation update after the forces of the last step were computed);
 //   zero without a wind;
 // - wind: the wind at the slice centre, m/s; zero without a wind.
+// The slices are the measurement's own: the drag is each grain's and the wind is read between the
+// wind's nodes as the grains read it, so the profiles do not change with the wind's grid spacing
+// ([wind] grid_D) except as the wind itself does.
 struct SliceProfiles {
   double slice_D = 1.0;
   std::vector<double> y_D;  // slice centres, D_mean
