@@ -248,7 +248,7 @@ void WindField::restore(const std::vector<double>& s) {
   if (s.size() != expected || s[0] != state_tag)
     throw std::invalid_argument("wind state does not match this wind field: " + std::to_string(s.size()) +
                                 " values, expected " + std::to_string(expected) +
-                                " (a box of another height, or another field's state)");
+                                " (a box of another height, another grid_D, or another field's state)");
   initialised_ = s[1] != 0.0;
   initial_sweeps_taken_ = static_cast<std::size_t>(s[2]);
   initial_residual_ = s[3];

@@ -148,7 +148,9 @@ class WindProfile {
   double shear_at(double y) const { return log_interpolation_ ? shear_at<true>(y) : shear_at<false>(y); }
   bool log_interpolation() const { return log_interpolation_; }
 
-  // Checkpoint: h0, the node velocities and the last grain stress (everything else is derived).
+  // Checkpoint: h0, the node velocities and the last grain stress (everything else is derived;
+  // the spacing is the scene's, which a resumed run must have unchanged, and a state of another
+  // node count is refused).
   std::vector<double> state() const;
   void restore(const std::vector<double>& s, std::size_t& offset);
   static constexpr std::size_t state_size(std::size_t nodes) { return 1 + 2 * nodes; }
