@@ -1,6 +1,10 @@
 // The boxes and beds the wind's tests stand on (wind_test.cpp, wind_grid_test.cpp).
 #pragma once
 
+#include <iomanip>
+#include <sstream>
+#include <string>
+
 #include "bed.hpp"
 #include "box.hpp"
 #include "grains.hpp"
@@ -15,6 +19,14 @@ inline Box box_2d(double length, double height) {
   b.length = length, b.height = height, b.width = 1.3;
   return b;
 }
+
+// A number for a test's trace or recorded property, to `digits` significant digits.
+inline std::string num(double v, int digits = 6) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+inline std::string num(std::size_t v) { return std::to_string(v); }
 
 inline WindSetup wind_with_shields(double theta) {
   WindSetup w;

@@ -238,19 +238,24 @@ TEST(PairSearch, ListHoldsEveryContactBetweenBuilds) {
   EXPECT_GT(contacts_checked, 1000u);
 }
 
+// A 3D box without gravity for the allowance tests, every restitution class 0.9 (lively gas).
+SimulationSetup weightless_box(double length, double width, double height, double skin) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = length, setup.box.width = width, setup.box.height = height;
+  setup.gravity = 0.0;
+  setup.neighbour_skin = skin;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  return setup;
+}
+
 // A grain far from all others may move half its distance to the nearest before the list is
 // rebuilt (its allowance, neighbour_list.hpp), not just half the skin. Checked at every step of a
 // gas at rest with fast grains diving into it from 15-25 D above: every pair in contact must be
 // listed, and the divers' allowances must have been larger than the classic skin/2 (or the test
 // would not exercise the rule). Exact: a missed contact is a count, no tolerance.
 TEST(PairSearch, LonelyGrainsMoveTheirAllowanceAndTheListStillHoldsEveryContact) {
-  SimulationSetup setup;
-  setup.box.dimension = 3;
-  setup.box.length = setup.box.width = 8.0;
-  setup.box.height = 60.0;
-  setup.gravity = 0.0;
-  setup.neighbour_skin = 0.2;
-  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  const SimulationSetup setup = weightless_box(8.0, 8.0, 60.0, 0.2);
   test::GasSpec spec;
   // The gas at rest, so that the divers alone set off the rebuilds.
   spec.grains = 120, spec.y_low = 1.0, spec.y_high = 6.0, spec.speed = 0.0, spec.seed = 11;
@@ -284,13 +289,7 @@ TEST(PairSearch, LonelyGrainsMoveTheirAllowanceAndTheListStillHoldsEveryContact)
 // (NeighbourList::searched_allowance), up to min(G_s / 2, G_o - skin/2): every pair in contact
 // must still be listed at every step, and many grains must have been allowed more than skin/2.
 TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
-  SimulationSetup setup;
-  setup.box.dimension = 3;
-  setup.box.length = 24.0, setup.box.width = 8.0;
-  setup.box.height = 80.0;
-  setup.gravity = 0.0;
-  setup.neighbour_skin = 0.3;
-  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
   test::GasSpec dense;
   dense.grains = 500, dense.y_low = 1.0, dense.y_high = 6.0, dense.speed = 0.5, dense.seed = 3;
   Grains g = test::random_gas(setup.box, dense);

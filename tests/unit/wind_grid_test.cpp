@@ -32,11 +32,7 @@ using test::lattice_bed;
 using test::wind_with_shields;
 using test::tolerance::eps;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(4) << v;
-  return s.str();
-}
+std::string num(double v) { return test::num(v, 4); }
 
 WindSetup on_grid(double grid_D, WindSetup w = wind_with_shields(0.1)) {
   w.grid_D = grid_D;

@@ -42,12 +42,7 @@ using test::small_bed_2d;
 using test::wind_with_shields;
 using test::tolerance::eps;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << v;
-  return s.str();
-}
-std::string num(std::size_t v) { return std::to_string(v); }
+using test::num;
 
 // SI drag coefficient, written out from eq. 2.37 independently of core/wind/drag.hpp.
 double cheng_si(double reynolds) { return std::pow(std::pow(32.0 / reynolds, 2.0 / 3.0) + 1.0, 1.5); }
