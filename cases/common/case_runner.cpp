@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -153,10 +154,11 @@ struct CheckpointPolicy {
 std::mutex hdf5_turn;
 
 // One run: the scene's steps with the flux and profile observers, then the core's tallies. It
-// continues from its checkpoint when one of this run (the same key) exists; nothing when it
+// continues from its checkpoint when one of this run exists (the same key; with any_build, from
+// another build too: the user vouches that the physics did not change); nothing when it
 // stopped at stop_after_steps.
 std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs::path& checkpoint, const std::string& key,
-                                 const CheckpointPolicy& policy) {
+                                 const CheckpointPolicy& policy, bool any_build) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   std::optional<Checkpoint> resumed;
@@ -164,7 +166,9 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     std::lock_guard<std::mutex> hold(hdf5_turn);
     if (fs::exists(checkpoint)) {
       resumed = read_checkpoint(checkpoint);
-      if (resumed->scene_fingerprint != key || resumed->observer_states.size() != 3) resumed.reset();  // another run's
+      const bool same = any_build ? key_without_build(resumed->scene_fingerprint) == key_without_build(key)
+                                  : resumed->scene_fingerprint == key;
+      if (!same || resumed->observer_states.size() != 3) resumed.reset();  // another run's
     }
   }
   SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
@@ -184,6 +188,7 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     Checkpoint c{steps.sim().state(), steps.random().state(), 0, 0, key, {flux.state(), profiles.state(), {wall}}};
     std::lock_guard<std::mutex> hold(hdf5_turn);
     write_checkpoint(checkpoint, c);
+    std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
   };
   while (steps.sim().steps() < total) {
     std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
@@ -285,8 +290,8 @@ int run_case(const Case& c, int argc, char** argv) {
                  "stop each run with a checkpoint after this many steps of this invocation, exit 3 (for tests of resuming)");
   app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in the run store");
   app.add_flag("--reuse-runs-of-any-build", any_build,
-               "reuse kept runs even if another build of this program computed them: for a changed analysis "
-               "when the physics is unchanged (you vouch for it)");
+               "reuse kept runs and continue checkpoints even if another build computed them: for a changed "
+               "analysis, or a change of the code that leaves the physics as it was (you vouch for it)");
   app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
   app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
   app.add_flag("--write-reference", write_reference,
@@ -346,7 +351,7 @@ int run_case(const Case& c, int argc, char** argv) {
           const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
           const fs::path checkpoint = fs::path(kept).replace_extension(".checkpoint.h5");
           if (fresh) fs::remove(checkpoint);
-          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy);
+          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build);
           if (!record) {
             ++interrupted;
             return;
