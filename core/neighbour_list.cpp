@@ -210,8 +210,29 @@ void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size
   for (std::size_t t = 0; t < parts; ++t)
     at = static_cast<std::size_t>(std::copy_n(found_[t].begin(), found_count_[t], partners.begin() + static_cast<std::ptrdiff_t>(at)) -
                                   partners.begin());
-  tabulate(n, start.data(), partners.data(), x_ref.data(), z_ref.data(), box);
+  // The allowances first: in a large scene they list the pairs of grains in flight side by side
+  // (set_allowances), which the tables must hold.
   set_allowances(grains, box);
+  tabulate(n, start.data(), partners.data(), x_ref.data(), z_ref.data(), box);
+}
+
+// The pairs (i, j), i < j, that set_allowances lists besides those within the skin, merged into
+// the CSR list: each after i's own, by ascending j.
+void NeighbourList::add_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra) {
+  if (extra.empty()) return;
+  std::sort(extra.begin(), extra.end());
+  const std::size_t n = start.size() - 1;
+  std::vector<std::uint32_t> merged(partners.size() + extra.size());
+  std::size_t at = 0, e = 0;
+  std::uint32_t begin = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t end = start[i + 1];
+    at = static_cast<std::size_t>(std::copy(partners.begin() + begin, partners.begin() + end, merged.begin() + static_cast<std::ptrdiff_t>(at)) -
+                                  merged.begin());
+    for (; e < extra.size() && extra[e].first == i; ++e) merged[at++] = extra[e].second;
+    begin = end, start[i + 1] = static_cast<std::uint32_t>(at);
+  }
+  partners.swap(merged);
 }
 
 void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
@@ -248,10 +269,51 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     };
     for (std::uint32_t i = 0; i < n; ++i)
       for (std::uint32_t p = start[i]; p < start[i + 1]; ++p) note(i, partners[p]), note(partners[p], i);
+    // A listed pair keeps the periodic image of its build until the next one (pair_tables.hpp):
+    // its two grains must not move so far that they could touch through another image, at least
+    // period - |d| away along x or z at the build. Half that room to each grain.
+    const auto image_room = [&](std::uint32_t i, std::uint32_t j) {
+      const double dx = std::abs(minimum_image(x[i] - x[j], Lx, inv_Lx)), dz = std::abs(minimum_image(z[i] - z[j], Lz, inv_Lz));
+      const double room = box.periodic_z() ? std::min(Lx - dx, Lz - dz) : Lx - dx;
+      return 0.5 * (room - radius[i] - radius[j]);
+    };
+    // The pairs of searched grains closer than flight_reach, i < j, from the searched grains
+    // alone (few: the bed's are not among them), by x column of cells: memory order is x
+    // slowest, so each grain's candidates are the next ones up to `columns` columns on, and
+    // the first ones again across the periodic edge.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    const int columns = static_cast<int>(std::ceil((2.0 * r_max + flight_reach) / grid_.cell_x));
+    const bool all = 2 * columns + 1 >= grid_.nx;  // every pair of searched grains, each once
+    const auto try_pair = [&](std::uint32_t i, std::uint32_t j) {
+      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
+      const double listed_reach = radius[i] + radius[j] + flight_reach;
+      if (dx * dx + dy * dy + dz * dz < listed_reach * listed_reach) extra.emplace_back(std::min(i, j), std::max(i, j));
+    };
     for (std::size_t k = 0; k < searched.size(); ++k) {
-      const double a = searched_allowance(grains, box, searched[k], slot.data(), partners_of[k].data(), known[k], r_max);
-      if (a > 0.5 * skin_) allowance2[searched[k]] = a * a;
+      const std::uint32_t i = searched[k];
+      const int ix = cells_[i].ix;
+      for (std::size_t m = k + 1; m < searched.size() && (all || cells_[searched[m]].ix <= ix + columns); ++m) try_pair(i, searched[m]);
+      if (!all && ix + columns >= grid_.nx)
+        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + columns - grid_.nx; ++m) try_pair(i, searched[m]);
     }
+    // Within the skin they are listed already.
+    std::erase_if(extra, [&](const auto& p) {
+      const auto [i, j] = p;
+      return std::find(partners.begin() + start[i], partners.begin() + start[i + 1], j) != partners.begin() + start[i + 1];
+    });
+    std::vector<double> allowance(searched.size());
+    for (std::size_t k = 0; k < searched.size(); ++k) {
+      const std::uint32_t i = searched[k];
+      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max);
+      for (std::uint8_t p = 0; p < known[k]; ++p) allowance[k] = std::min(allowance[k], image_room(i, partners_of[k][p]));
+    }
+    for (const auto& [i, j] : extra) {
+      const double room = image_room(i, j);
+      allowance[slot[i]] = std::min(allowance[slot[i]], room), allowance[slot[j]] = std::min(allowance[slot[j]], room);
+    }
+    for (std::size_t k = 0; k < searched.size(); ++k)
+      if (allowance[k] > 0.5 * skin_) allowance2[searched[k]] = allowance[k] * allowance[k];
+    add_pairs(extra);
     return;
   }
   for (std::uint32_t i : lonely) {
@@ -299,8 +361,16 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
       const int cell = g.index(jx, jy, jz);
       for (std::uint32_t j = cell_start_[cell], j_end = cell_start_[cell + 1]; j < j_end; ++j) {
         const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
-        double& nearest = best[slot[j] != ~0u];
+        const bool searched = slot[j] != ~0u;
+        double& nearest = best[searched];
         const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = nearest + ri + radius[j];
+        // Another searched grain closer than flight_reach is listed with i (set_allowances): no
+        // gap between them to share. The same test as the listing's, the same number from
+        // either grain (ri + rj commutes, the minimum image is odd).
+        if (searched && j != i) {
+          const double listed_reach = ri + radius[j] + flight_reach;
+          if (d2 < listed_reach * listed_reach) continue;
+        }
         // The square root only for a grain nearer than the best so far (few: the cells near i
         // hold the bed's grains, most of them farther).
         if (d2 < beaten * beaten && j != i && std::find(listed, listed + listed_count, j) == listed + listed_count)

@@ -8,6 +8,11 @@
 // is taken as the skin (the classic skin/2 rule); a grain with none (one in flight, far from the
 // others) gets its true G_i, found by brute force. In a saltating bed those grains, tens of
 // diameters up at tens of sqrt(g D), had set off 97% of the rebuilds (bench/JOURNAL.md).
+// In a scene too large for brute force the gaps come from the cells (set_allowances), and two
+// grains whose gaps are both searched are listed together out to `flight_reach`, so that grains
+// in flight side by side do not share a small gap between them. A listed pair keeps its periodic
+// image until the next build, so a grain with partners is allowed at most half the room to the
+// pair's next image.
 // `needs_rebuild` tracks the rule with one pass over the displacements.
 //
 // The search is exact: it finds the same pairs as brute force over all periodic images
@@ -16,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "box.hpp"
@@ -70,9 +76,16 @@ class NeighbourList : public PairTables {
   void set_allowances(const Grains& grains, const Box& box);
   double searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
                             const std::uint32_t* listed, std::size_t listed_count, double r_max) const;
+  void add_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra);
   // The farthest a grain's gap is searched for among the cells (searched_allowance), D_mean,
   // and the most partners a grain may have for its gap to be searched (set_allowances).
   static constexpr double gap_reach = 8.0;
+ public:
+  // Two grains whose gaps are both searched are listed together when their gap is below this,
+  // D_mean (searched_allowance): grains in flight side by side, a splash's ejecta, mostly
+  // keep their gap, and sharing it had rebuilt the list every 3.4 steps (bench/JOURNAL.md).
+  static constexpr double flight_reach = 3.0;
+   private:
   static constexpr std::uint8_t few_partners = 2;
   struct Grid {
     int nx = 1, ny = 1, nz = 1;

@@ -107,8 +107,9 @@ void PairTables::tabulate(std::size_t n, const std::uint32_t* start_of, const st
       inner_at += is_outer ? 0 : lanes, outer_at += is_outer ? lanes : 0;
       second_of[k] = j;
       // Grains are wrapped into the box at builds only, so the image that is nearest now stays
-      // the nearest until the next build (a grain with a listed pair moves less than skin/2 in
-      // between; only a grain with none may move farther, neighbour_list.hpp).
+      // the nearest until the next build, or the pair cannot touch through another: the
+      // allowances of a pair's grains leave it half the room to its next image each
+      // (NeighbourList::set_allowances).
       image_x_of[k] = static_cast<std::int8_t>(-std::nearbyint((x[i] - x[j]) * inv_Lx));
       image_z_of[k] = static_cast<std::int8_t>(-std::nearbyint((z[i] - z[j]) * inv_Lz));
     }

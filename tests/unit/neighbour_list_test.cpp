@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <ostream>
 #include <random>
 #include <stdexcept>
@@ -313,7 +315,78 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
   const std::size_t missed = unlisted_contacts(sim, 600, contacts_checked);
   EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
   EXPECT_GT(contacts_checked, 10000u);
-  EXPECT_GT(sim.neighbours().builds(), 20u);
+  // Fewer since grains in flight side by side are listed together (the next test), but many.
+  EXPECT_GT(sim.neighbours().builds(), 10u);
+}
+
+// Two grains whose gaps are both searched (at most two partners within the skin) are listed
+// together when their gap is below NeighbourList::flight_reach, and then share no gap. Checked
+// in a scene on the cells' path (a dense gas below, a dilute one and pairs of fast grains above, each pair
+// flying together and closing its gap slowly, some across the periodic edges): the list holds
+// exactly those pairs besides the skin's (brute force), and every pair in contact is listed at
+// every step. The exact equality is what fails when the listing is weakened (pairs listed out to
+// half the reach that the allowances skip): the list is rebuilt every ~30 steps here, before an
+// unlisted pair can close a gap of 1.5 D.
+TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
+  SimulationSetup setup;
+  setup.box.dimension = 3;
+  setup.box.length = 24.0, setup.box.width = 8.0;
+  setup.box.height = 80.0;
+  setup.gravity = 0.0;
+  setup.neighbour_skin = 0.3;
+  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  test::GasSpec dense;
+  dense.grains = 500, dense.y_low = 1.0, dense.y_high = 6.0, dense.speed = 0.05, dense.seed = 7;
+  Grains g = test::random_gas(setup.box, dense);
+  // A dilute gas above, so that the lonely grains put the scene on the cells' path.
+  test::GasSpec dilute;
+  dilute.grains = 300, dilute.y_low = 8.0, dilute.y_high = 70.0, dilute.speed = 3.0, dilute.seed = 9;
+  const Grains above = test::random_gas(setup.box, dilute);
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
+    g.vx[g.size() - 1] = above.vx[i], g.vy[g.size() - 1] = above.vy[i], g.vz[g.size() - 1] = above.vz[i];
+  }
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double reach = NeighbourList::flight_reach;
+  for (int k = 0; k < 60; ++k) {
+    // A pair 10-60 D up, its gap between the skin and the reach, both at one fast velocity,
+    // closing along their separation at 10-20 sqrt(g D), faster than the rebuilds come.
+    const double x = setup.box.length * u(rng), y = 10.0 + 50.0 * u(rng), z = setup.box.width * u(rng);
+    const double gap = setup.neighbour_skin + (reach - setup.neighbour_skin) * u(rng);
+    const double phi = 6.283185307179586 * u(rng), c = std::cos(phi), s = std::sin(phi);
+    const double d = 1.0 + gap;  // unit diameters
+    const double vx = 8.0 * (u(rng) - 0.5), vy = -3.0 * u(rng), vz = 8.0 * (u(rng) - 0.5), closing = 10.0 + 10.0 * u(rng);
+    g.add(1.0, x, y, z);
+    g.vx[g.size() - 1] = vx + 0.5 * closing * c, g.vy[g.size() - 1] = vy, g.vz[g.size() - 1] = vz + 0.5 * closing * s;
+    g.add(1.0, x + d * c, y, z + d * s);  // across an edge for some: the build wraps it
+    g.vx[g.size() - 1] = vx - 0.5 * closing * c, g.vy[g.size() - 1] = vy, g.vz[g.size() - 1] = vz - 0.5 * closing * s;
+  }
+  Simulation sim(setup, std::move(g));
+
+  // The rule by brute force, at the build's positions: the searched grains have at most two
+  // partners within the skin; the list holds the skin's pairs and those of searched grains
+  // within the reach.
+  const Grains& grains = sim.grains();
+  const Box& box = sim.box();
+  const test::PairSet skin_pairs = test::brute_force_pairs(grains, box, setup.neighbour_skin);
+  std::map<std::uint32_t, int> count;
+  for (const auto& [a, b] : skin_pairs) ++count[a], ++count[b];
+  test::PairSet expected = skin_pairs;
+  std::size_t flying = 0;
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    for (std::size_t j = i + 1; j < grains.size(); ++j)
+      if (count[grains.id[i]] <= 2 && count[grains.id[j]] <= 2 &&
+          test::separation(grains, box, i, j) - grains.radius[i] - grains.radius[j] < reach)
+        flying += expected.insert(test::ordered(grains.id[i], grains.id[j])).second;
+  EXPECT_EQ(test::listed_pairs(sim.neighbours(), grains).pairs, expected);
+  EXPECT_GE(flying, 50u) << "pairs listed for the reach alone: too few for the test to mean much";
+
+  std::size_t contacts_checked = 0;
+  const std::size_t missed = unlisted_contacts(sim, 700, contacts_checked);
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(contacts_checked, 5000u);
+  EXPECT_GT(sim.neighbours().builds(), 10u);
 }
 
 // The cell search needs at least three cells across each periodic direction (with fewer, a
