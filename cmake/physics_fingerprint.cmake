@@ -5,9 +5,12 @@
 # the analysis reads kept runs without changing them. So every case program of one build shares
 # one fingerprint and one run store, and a change to an analysis keeps the runs.
 # Arguments: -DROOT=<project root> -DOUT=<file> -DCOMPILER=<id and version> -DFLAGS=<flags>
-file(GLOB_RECURSE sources LIST_DIRECTORIES false RELATIVE "${ROOT}"
-     "${ROOT}/core/*.hpp" "${ROOT}/core/*.cpp" "${ROOT}/cases/common/*.hpp" "${ROOT}/cases/common/*.cpp")
+file(GLOB_RECURSE sources LIST_DIRECTORIES false RELATIVE "${ROOT}" "${ROOT}/core/*.hpp" "${ROOT}/core/*.cpp")
 list(SORT sources)
+# Of cases/common, what runs a run (the runner, its store and its workers); not the analysis
+# helpers (saltation_analysis.hpp, fit, checks), which read kept runs.
+list(APPEND sources cases/common/case_runner.hpp cases/common/case_runner.cpp cases/common/run_store.hpp
+     cases/common/run_store.cpp cases/common/work_queue.hpp)
 # -march=native makes the code depend on the processor too.
 file(STRINGS /proc/cpuinfo cpu REGEX "^model name" LIMIT_COUNT 1)
 set(text "${COMPILER}|${FLAGS}|${cpu}")

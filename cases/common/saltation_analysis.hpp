@@ -75,7 +75,9 @@ inline SaturatedFlux run_saturated_flux(const PlannedRun& r, double transient_s)
 }
 
 // The saltation layer of a run, from its time-averaged slice profiles (profiles_from_s on): what
-// lies above the mean bed height h0. load: airborne mass per bed area (kg/m^2), the integral of the
+// lies more than `above_D` above the mean bed height h0 (default 1 D, as the stop test of
+// owen_fit_3d: below it the bed's loose top creeps, and near the jump its slow grains would
+// outweigh the few in flight). load: airborne mass per bed area (kg/m^2), the integral of the
 // concentration; flux: its integral of the flux density (kg/(m s)); mean_vx = flux / load, the
 // mass-weighted v_x of the airborne grains (m/s); flux_height: the flux-weighted mean height above
 // h0 and top_height: the height above h0 below which 99% of the layer's flux passes (D_mean), the
@@ -85,7 +87,7 @@ struct SaltationLayer {
   double load = NAN, flux = NAN, mean_vx = NAN, flux_height = NAN, top_height = NAN;
 };
 
-inline SaltationLayer saltation_layer(const PlannedRun& r, double diameter_m) {
+inline SaltationLayer saltation_layer(const PlannedRun& r, double diameter_m, double above_D = 1.0) {
   SaltationLayer l;
   if (!r.record.has_table("profiles") || r.record.table("profiles").rows() < 2) return l;
   const Table& t = r.record.table("profiles");
@@ -93,12 +95,12 @@ inline SaltationLayer saltation_layer(const PlannedRun& r, double diameter_m) {
   const double h0 = r.record.scalar("bed_height_D"), dy = y[1] - y[0], dy_m = dy * diameter_m;
   double load = 0, flux = 0, moment = 0;
   for (std::size_t k = 0; k < t.rows(); ++k)
-    if (y[k] > h0) load += c[k] * dy_m, flux += f[k] * dy_m, moment += f[k] * dy_m * (y[k] - h0);
+    if (y[k] > h0 + above_D) load += c[k] * dy_m, flux += f[k] * dy_m, moment += f[k] * dy_m * (y[k] - h0);
   if (!(flux > 0.0)) return l;
   l.load = load, l.flux = flux, l.mean_vx = flux / load, l.flux_height = moment / flux;
   double below = 0;
   for (std::size_t k = 0; k < t.rows(); ++k) {
-    if (y[k] <= h0) continue;
+    if (y[k] <= h0 + above_D) continue;
     const double next = below + f[k] * dy_m;
     if (next >= 0.99 * flux) {  // linear within the slice [y - dy/2, y + dy/2)
       l.top_height = y[k] - 0.5 * dy - h0 + dy * (0.99 * flux - below) / (next - below);

@@ -106,7 +106,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
                 << "# blocks separated by blank lines; concentration: grain mass over A x slice (2D: the feedback's slab)\n"
                 << "# dimension\ttheta\ty_above_bed_D\tconcentration_kg_m3\tmean_vx_m_s\tflux_kg_m2_s\n";
   AtomicTextFile layers(c.out / "layers.tsv");
-  layers.stream() << "# the saltation layer above h0 (saltation_analysis.hpp): airborne load, its mean v_x, heights\n"
+  layers.stream() << "# the saltation layer, more than 1 D above h0 (saltation_analysis.hpp): airborne load, its mean v_x, heights\n"
                   << "# dimension\ttheta\tload_kg_m2\tmean_vx_m_s\tflux_height_D\ttop_height_D\n";
   std::map<int, std::map<double, SaltationLayer>> layer;  // dimension -> theta -> layer
   for (const PlannedRun& r : runs) {
