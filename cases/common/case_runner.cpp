@@ -2,12 +2,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
-#include <atomic>
 #include <mutex>
 #include <optional>
 #include <set>
@@ -97,13 +97,6 @@ void read_preset(const fs::path& file, const std::string& preset, std::vector<st
   parameters.erase("set");
 }
 
-// A case's context under a preset: its table of presets.toml with the --param's, and the scene
-// its runs start from (its own scene.toml, or `scene_from`'s with that case's preset settings)
-// with its preset's and the command line's settings.
-CaseContext load_context(const fs::path& root, const std::string& name, const std::string& scene_from,
-                         const std::string& preset, const std::vector<std::string>& settings_cli,
-                         const std::vector<std::string>& parameters_cli);
-
 // A --param key=value over the preset's parameters (a TOML value).
 void apply_parameter(toml::table& parameters, const std::string& assignment) {
   const auto eq = assignment.find('=');
@@ -118,6 +111,9 @@ void apply_parameter(toml::table& parameters, const std::string& assignment) {
   parameters.insert_or_assign(key, *parsed.get("v"));
 }
 
+// A case's context under a preset: its table of presets.toml with the --param's, and the scene
+// its runs start from (its own scene.toml, or `scene_from`'s with that case's preset settings)
+// with its preset's and the command line's settings.
 CaseContext load_context(const fs::path& root, const std::string& name, const std::string& scene_from,
                          const std::string& preset, const std::vector<std::string>& settings_cli,
                          const std::vector<std::string>& parameters_cli) {

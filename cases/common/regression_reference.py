@@ -7,10 +7,12 @@ RESULTS_DIR: a directory holding the results.tsv of one run of the preset (e.g. 
 scene.seed=S bed.seed=S).
 
 Our own numbers, not the thesis'. For every quantity matching one of the --key patterns and finite
-in every run: with three runs or more, the value is their mean and the tolerance 3 sigma of one new
-run against that mean, 3 x s x sqrt(1 + 1/N) with s the runs' standard deviation, and at least 5%
-of the value, and at least its --floor (e.g. one sweep step for a bracket of the jump, which moves
-by whole steps). With fewer runs there is no measured spread: the tolerance is the larger of 5% and
+in every run: with three runs or more, the value is their mean and the tolerance the 99.73% ("3
+sigma") prediction interval of one new run, t x s x sqrt(1 + 1/N), with s the runs' standard
+deviation and t Student's quantile for N - 1 degrees of freedom (19.2 for N = 3, 4.9 for 7, 3 as
+N grows): s from a few runs is itself uncertain, and with 3 x s three ci seeds that happened to
+agree within 1.5% set a gate that the next realisation missed by 6%. At least 5% of the value, and
+at least its --floor (e.g. one sweep step for a bracket of the jump, which moves by whole steps). With fewer runs there is no measured spread: the tolerance is the larger of 5% and
 4.2 x the quantity's own <name>_error / <name with "q_" -> "q_error_"> when the results give one (3
 sigma if sigma were 1.4 standard errors, as the 2D case's paper-scale trade table measured), else
 10%. A change of summation order alone gives another chaotic realisation of the same statistics and
@@ -20,6 +22,16 @@ import math
 import re
 import statistics
 import sys
+
+
+# Student's t at 0.99865 (two-sided 99.73%) by degrees of freedom (gsl_cdf_tdist_Pinv); 3.0 beyond.
+T_99_73 = {2: 19.206, 3: 9.219, 4: 6.620, 5: 5.507, 6: 4.904, 7: 4.530, 8: 4.277, 9: 4.094, 10: 3.957,
+           15: 3.584, 20: 3.420, 30: 3.273}
+
+
+def t_quantile(dof):
+    known = [d for d in sorted(T_99_73) if d <= dof]
+    return T_99_73[known[-1]] if dof <= 30 else 3.0
 
 
 def read_values(directory):
@@ -66,18 +78,19 @@ def main():
     print(f"# Regression reference of {case}, preset {preset}: our own numbers, not the thesis'.")
     print(f"# Provenance: {provenance}")
     print(f"# Written by cases/common/regression_reference.py from {n} run(s) of the preset; its docstring states")
-    print("# the tolerance rule: 3 x the seed spread x sqrt(1 + 1/N), at least 5% (and the floor given) with three")
-    print("# runs or more; 4.2 x the quantity's own error, at least 5%, with fewer.")
+    print("# the tolerance rule: with three runs or more Student's t (99.73%, N - 1 dof) x the seed spread x")
+    print("# sqrt(1 + 1/N), at least 5% and the floor given; with fewer, 4.2 x the quantity's own error, at least 5%.")
     print("# quantity\tsource\tvalue\ttolerance\twhy")
     for k in keys:
         xs = [r[k] for r in runs]
         floor = floors.get(k, 0.0)
         if n >= 3:
             v, s = statistics.mean(xs), statistics.stdev(xs)
-            spread = 3.0 * s * math.sqrt(1.0 + 1.0 / n)
+            t = t_quantile(n - 1)
+            spread = t * s * math.sqrt(1.0 + 1.0 / n)
             tol = max(0.05 * abs(v), spread, floor)
-            rule = (f"3 x seed spread {s:.2g} x sqrt(1 + 1/{n})" if tol == spread else
-                    ("the floor" if tol == floor else f"5% (3 x seed spread {s:.2g} is less)"))
+            rule = (f"t = {t:.3g} x seed spread {s:.2g} x sqrt(1 + 1/{n})" if tol == spread else
+                    ("the floor" if tol == floor else f"5% (t x seed spread {s:.2g} is less)"))
             why = f"mean of {n} runs (from {min(xs):.6g} to {max(xs):.6g}); {rule}"
         else:
             v = xs[0]
