@@ -240,6 +240,15 @@ TEST(PairSearch, ListHoldsEveryContactBetweenBuilds) {
   EXPECT_GT(contacts_checked, 1000u);
 }
 
+// Every pair in contact is listed at each of `steps` steps (unlisted_contacts), and more than
+// `at_least` contact pair-steps were seen, or the test would not have watched the list at work.
+void expect_every_contact_listed(Simulation& sim, int steps, std::size_t at_least) {
+  std::size_t contacts_checked = 0;
+  const std::size_t missed = unlisted_contacts(sim, steps, contacts_checked);
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(contacts_checked, at_least);
+}
+
 // A 3D box without gravity for the allowance tests, every restitution class 0.9 (lively gas).
 SimulationSetup weightless_box(double length, double width, double height, double skin) {
   SimulationSetup setup;
@@ -310,10 +319,7 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
   std::size_t wide = 0;
   for (double a2 : sim.neighbours().allowance2) wide += a2 > 4.0 * classic;
   EXPECT_GT(wide, 200u) << "grains allowed more than the skin (of " << sim.grains().size() << ")";
-  std::size_t contacts_checked = 0;
-  const std::size_t missed = unlisted_contacts(sim, 600, contacts_checked);
-  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
-  EXPECT_GT(contacts_checked, 10000u);
+  expect_every_contact_listed(sim, 600, 10000);
   // Fewer since grains in flight side by side are listed together (the next test), but many.
   EXPECT_GT(sim.neighbours().builds(), 10u);
 }
@@ -327,13 +333,7 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
 // half the reach that the allowances skip): the list is rebuilt every ~30 steps here, before an
 // unlisted pair can close a gap of 1.5 D.
 TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
-  SimulationSetup setup;
-  setup.box.dimension = 3;
-  setup.box.length = 24.0, setup.box.width = 8.0;
-  setup.box.height = 80.0;
-  setup.gravity = 0.0;
-  setup.neighbour_skin = 0.3;
-  setup.contact.restitution_bed = setup.contact.restitution_midair = setup.contact.restitution_wall = 0.9;
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
   test::GasSpec dense;
   dense.grains = 500, dense.y_low = 1.0, dense.y_high = 6.0, dense.speed = 0.05, dense.seed = 7;
   Grains g = test::random_gas(setup.box, dense);
@@ -381,10 +381,7 @@ TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
   EXPECT_EQ(test::listed_pairs(sim.neighbours(), grains).pairs, expected);
   EXPECT_GE(flying, 50u) << "pairs listed for the reach alone: too few for the test to mean much";
 
-  std::size_t contacts_checked = 0;
-  const std::size_t missed = unlisted_contacts(sim, 700, contacts_checked);
-  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
-  EXPECT_GT(contacts_checked, 5000u);
+  expect_every_contact_listed(sim, 700, 5000);
   EXPECT_GT(sim.neighbours().builds(), 10u);
 }
 
