@@ -10,8 +10,9 @@ Our own numbers, not the thesis'. For every quantity matching one of the --key p
 in every run: with three runs or more, the value is their mean and the tolerance the 99.73% ("3
 sigma") prediction interval of one new run, t x s x sqrt(1 + 1/N), with s the runs' standard
 deviation and t Student's quantile for N - 1 degrees of freedom (19.2 for N = 3, 4.9 for 7, 3 as
-N grows; between the tabulated dof the smaller dof's, larger t): s from a few runs is itself uncertain, and with 3 x s three ci seeds that happened to
-agree within 1.5% set a gate that the next realisation missed by 6%. At least 5% of the value, and
+N grows; between tabulated dof, the smaller dof's larger t): s from a few runs is itself
+uncertain, and with 3 x s three ci seeds that happened to agree within 1.5% set a gate that the
+next realisation missed by 6%. At least 5% of the value, and
 at least its --floor (e.g. one sweep step for a bracket of the jump, which moves by whole steps).
 With fewer runs there is no measured spread: the tolerance is the larger of 5% and 4.2 x the
 quantity's own <name>_error / <name with "q_" -> "q_error_"> when the results give one (3
