@@ -29,6 +29,8 @@ saltation_test(scene_test unit unit/scene_test.cpp)
 target_compile_definitions(scene_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
+# The default thread count: the CPUs the process may use (core/thread_count.hpp).
+saltation_test(thread_count_test unit unit/thread_count_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 

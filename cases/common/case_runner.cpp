@@ -12,7 +12,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "checks.hpp"
 #include "io/atomic_file.hpp"
@@ -21,6 +20,7 @@
 #include "run/scene_run.hpp"
 #include "run/scene_steps.hpp"
 #include "run_store.hpp"
+#include "thread_count.hpp"
 #include "work_queue.hpp"
 
 #ifndef SALTATION_SOURCE_DIR
@@ -263,7 +263,8 @@ int run_case(const Case& c, int argc, char** argv) {
   std::string run_store = "build/runs";
   std::string results_dir;
   bool check_only = false, fresh = false, any_build = false, write_reference = false, no_figures = false;
-  unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+  // One run per CPU this process may use (thread_count.hpp), not per CPU of the machine.
+  auto workers = static_cast<unsigned>(default_thread_count());
   std::vector<std::string> settings_cli, parameters_cli;
   app.add_option("--preset", preset, "a preset of cases/" + c.name + "/presets.toml (ci, paper, thesis)");
   app.add_option("--out", out_dir, "output directory (default build/cases/" + c.name + "/<preset>)");

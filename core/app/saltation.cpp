@@ -1,10 +1,13 @@
 // saltation: runs one scene file. `saltation --help` lists every scene key.
 #include <CLI/CLI.hpp>
 
+#include <omp.h>
+
 #include <iostream>
 
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
+#include "thread_count.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"saltation: DEM of wind-blown sand. Runs one scene file (TOML) and writes its outputs."};
@@ -16,6 +19,7 @@ int main(int argc, char** argv) {
                  "stop with a checkpoint once this many steps are done (for tests of --resume)");
   app.footer("\nScene keys (section, key, type, default, meaning):\n" + saltation::scene_reference());
   CLI11_PARSE(app, argc, argv);
+  omp_set_num_threads(saltation::default_thread_count());  // OpenMP alone would not read Slurm's count
   try {
     const saltation::Scene scene = saltation::read_scene_file(scene_file);
     saltation::run_scene(scene, options);
