@@ -7,7 +7,7 @@
 // passed back and forth between threads 0 and 1 (ping-pong on one atomic): what every line
 // written by one core and read by the other costs. On this project's VM it was 230-245 ns at
 // some moments and 65 ns at others, as the host moved the vCPUs (bench/JOURNAL.md).
-// It also times the spinning barrier that the grains' steps meet at (core/thread_team.hpp).
+// It also times the barrier that the grains' steps meet at (core/backoff_barrier.hpp), while it spins.
 // Usage: build/bench/region_cost [threads] [repetitions]
 #include <omp.h>
 
@@ -18,8 +18,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "thread_team.hpp"
-#include "threads.hpp"
+#include "backoff_barrier.hpp"
 
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
@@ -45,14 +44,14 @@ int main(int argc, char** argv) {
 #pragma omp barrier
   }
   const auto t2 = clock::now();
-  saltation::SpinBarrier spinning;  // the steps' barrier (core/thread_team.hpp)
+  saltation::BackoffBarrier steps_barrier;  // the steps' barrier (core/backoff_barrier.hpp)
 #pragma omp parallel num_threads(threads)
   for (int r = 0; r < reps; ++r) {
     lines[static_cast<std::size_t>(omp_get_thread_num()) * 8] += 1.0;
-    spinning.wait(static_cast<unsigned>(omp_get_num_threads()));
+    steps_barrier.wait(static_cast<unsigned>(omp_get_num_threads()));
   }
   const auto t2s = clock::now();
-  std::printf("threads: %d  region (fork and join): %.2f us  barrier inside one region: %.2f us  spinning barrier: %.2f us\n",
+  std::printf("threads: %d  region (fork and join): %.2f us  barrier inside one region: %.2f us  steps' barrier: %.2f us\n",
               threads, us_per_rep(t0, t1), us_per_rep(t1, t2), us_per_rep(t2, t2s));
   if (threads >= 2) {
     alignas(64) std::atomic<long> turn{0};

@@ -335,7 +335,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   const auto max_team = static_cast<std::size_t>(omp_get_max_threads());
   tallies.resize(2 * max_team);
   const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
-  SpinBarrier barrier;  // shared by the team
+  BackoffBarrier barrier;  // shared by the team
   on_grain_team(n, [&](std::size_t, std::size_t) {
     TeamMember team(shares_, barrier, n);
     const std::size_t t = team.thread();

@@ -11,55 +11,17 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "backoff_barrier.hpp"
 #include "require.hpp"
 #include "threads.hpp"
 
 namespace saltation {
-
-// A barrier for the threads of one parallel region: one object, declared outside the region and
-// shared by its team, each thread calling wait(team). libgomp's `#pragma omp barrier` costs
-// 1.4-1.7 us for two threads on this project's VM and this one 0.3 us (bench/JOURNAL.md); the
-// grains' steps meet at two a step. The last thread to arrive opens the next generation, the
-// others spin on it, then yield the core after ~20 us (longer than the usual wait, shorter than
-// a time slice). Spinning pays only when every thread has a core of its own: with more threads
-// than cores, use the OpenMP barrier (TeamMember::meet). It orders memory as an OpenMP
-// barrier does: what a thread wrote before wait() is visible to every thread of the team after
-// it. With one thread it returns at once.
-class SpinBarrier {
- public:
-  void wait(unsigned team) {
-    if (team <= 1) return;
-    const unsigned generation = generation_.load(std::memory_order_acquire);
-    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team) {
-      arrived_.store(0, std::memory_order_relaxed);  // before the release below, so seen by all
-      generation_.store(generation + 1, std::memory_order_release);
-      return;
-    }
-    for (unsigned spins = 0; generation_.load(std::memory_order_acquire) == generation; ++spins) {
-      if (spins >= spins_before_yield) {
-        std::this_thread::yield();
-      } else {
-#if defined(__x86_64__)
-        __builtin_ia32_pause();  // the x86 `pause` hint, without the intrinsics' header
-#endif
-      }
-    }
-  }
-
- private:
-  static constexpr unsigned spins_before_yield = 1u << 10;  // ~20 us of pauses
-  alignas(64) std::atomic<unsigned> arrived_{0};              // the two on separate cache lines
-  alignas(64) std::atomic<unsigned> generation_{0};
-};
-
 
 // The threads' shares of the work blocks, kept between parallel regions: thread t takes blocks
 // [edges[t], edges[t + 1]), edges[0] = 0, edges.back() = the block count, each share at least
@@ -98,14 +60,14 @@ class BlockShares {
 class TeamMember {
  public:
   // Called by every thread of the region (or outside one, as a team of one thread).
-  TeamMember(BlockShares& shares, SpinBarrier& barrier, std::size_t grains)
+  TeamMember(BlockShares& shares, BackoffBarrier& barrier, std::size_t grains)
       : shares_(shares), barrier_(barrier), grains_(grains), team_(omp_get_num_threads()),
         thread_(static_cast<std::size_t>(omp_get_thread_num())) {
 #pragma omp single
     shares_.fit(static_cast<std::size_t>(team_), work_blocks(grains_));
     // One thread has nothing to balance: no copies and no clock (step() comes here every step).
     balancing_ = team_ > 1;
-    spinning_ = team_ > 1 && team_ <= processors();
+    own_barrier_ = team_ > 1 && team_ <= processors();
     if (balancing_) edges_ = shares_.edges(), spent_.assign(static_cast<std::size_t>(team_), 0.0);
     take_share();
   }
@@ -116,11 +78,11 @@ class TeamMember {
   std::size_t begin() const { return begin_; }
   std::size_t end() const { return end_; }
 
-  // Where the threads meet: at the spinning barrier while every thread has a core of its own, at
-  // the OpenMP one when there are more threads than cores, where a spinning thread would hold a
-  // core that the thread it waits for needs (10x slower, bench/JOURNAL.md).
+  // Where the threads meet: at the backing-off barrier while the team has no more threads than
+  // the process has CPUs, at the OpenMP one when it has more, where even a short spin holds a core
+  // that the thread it waits for needs (10x slower, bench/JOURNAL.md).
   void meet() {
-    if (spinning_) {
+    if (own_barrier_) {
       barrier_.wait(static_cast<unsigned>(team_));
     } else {
 #pragma omp barrier
@@ -176,12 +138,12 @@ class TeamMember {
   }
 
   BlockShares& shares_;
-  SpinBarrier& barrier_;
+  BackoffBarrier& barrier_;
   std::size_t grains_;
   int team_;
   std::size_t thread_;
   bool balancing_ = false;
-  bool spinning_ = false;
+  bool own_barrier_ = false;
   std::vector<std::size_t> edges_;  // this thread's copy of the shares while balancing
   std::vector<double> spent_;       // each thread's timed seconds since the last rebalance
   std::size_t begin_ = 0, end_ = 0;

@@ -31,6 +31,8 @@ add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
 # The default thread count: the CPUs the process may use (core/thread_count.hpp).
 saltation_test(thread_count_test unit unit/thread_count_test.cpp)
+# The steps' barrier: nobody passes early, in any of its phases.
+saltation_test(backoff_barrier_test unit unit/backoff_barrier_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 

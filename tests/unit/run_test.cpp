@@ -305,7 +305,7 @@ TEST(Run, ResultsDoNotDependOnTheThreadsShares) {
 
 // A team of three. On a machine of fewer cores (the project's has two) its steps meet at the
 // OpenMP barrier, since a spinning thread would hold a core the others need; on a larger one, at
-// the spinning barrier (threads.hpp) with three members. Either way the run ends in the same
+// the backing-off barrier (backoff_barrier.hpp) with three members. Either way the run ends in the same
 // state as on one thread, to the bit; a barrier that let a thread through early would show here
 // as a different state (a grain's record read before its drift).
 TEST(Run, ResultsDoNotDependOnTheThreadCountAboveTheCores) {
