@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
     std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
                 static_cast<unsigned long long>(sim.grains().state_checksum()));
   }
+  if (threads > 1)  // the team falls back to one thread while one is faster (team_size.hpp)
+    std::printf("team: %llu windows of ~20 ms on %d threads, %llu on one\n",
+                static_cast<unsigned long long>(sim.team_size().windows_on_team()), threads,
+                static_cast<unsigned long long>(sim.team_size().windows_on_one()));
   std::printf("ns per particle-step: %.3f wall, %.3f cpu (cpu/wall = %.2f)\n", 1e9 / rate,
               1e9 * cpu / (n * static_cast<double>(steps)), cpu / elapsed);
   std::printf("particle-steps/s: %.4g threads: %d\n", rate, threads);

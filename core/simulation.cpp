@@ -383,6 +383,7 @@ void Simulation::share_blocks(const std::vector<std::size_t>& edges) { shares_.s
 // (grain_steps), then the force fields and the closing half kick (after_forces).
 void Simulation::step() {
   if (fields_.empty()) return run(1);
+  const OnChosenTeam team(team_size_, 1);
   // The fields come after the grains' part and open their own parallel regions; the closing half
   // kick waits for their forces.
   ContactTally pairs;
@@ -395,9 +396,10 @@ void Simulation::step() {
 }
 
 // Without force fields, the closing pass of each step and the drift of the next are one pass
-// (close_block), and with more than one thread all the steps are one parallel region,
-// with three barriers a step: the same operations in the same order as `steps` calls of a step,
-// so the same result bit for bit (tests/unit/run_test.cpp).
+// (close_block), and with more than one thread the steps of a ~20 ms window are one parallel
+// region on the team chosen for it (team_size.hpp), with three barriers a step: the same
+// operations in the same order as `steps` calls of a step, so the same result bit for bit
+// (tests/unit/run_test.cpp).
 void Simulation::run(std::uint64_t steps) {
   if (steps == 0) return;
   if (!fields_.empty()) {
@@ -405,10 +407,17 @@ void Simulation::run(std::uint64_t steps) {
     return;
   }
   const double kick = 0.5 * dt_;
-  grain_steps(steps, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
-    after_forces(pairs, pass.deepest, kick);
-    ++steps_;
-  });
+  // A window's last step is not fused with the next drift, which changes no bit.
+  const bool one_thread = omp_get_max_threads() == 1;
+  for (std::uint64_t done = 0; done < steps;) {
+    const std::uint64_t window = one_thread ? steps : std::min(steps - done, team_size_.window_steps());
+    const OnChosenTeam team(team_size_, window);
+    grain_steps(window, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
+      after_forces(pairs, pass.deepest, kick);
+      ++steps_;
+    });
+    done += window;
+  }
 }
 
 Simulation::State Simulation::state() const {

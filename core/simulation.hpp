@@ -15,6 +15,7 @@
 #include "grain_mass.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
+#include "team_size.hpp"
 #include "thread_team.hpp"
 
 namespace saltation {
@@ -106,6 +107,9 @@ class Simulation {
   // the faster thread; results do not depend on them (tests/unit/run_test.cpp sets skewed ones).
   void share_blocks(const std::vector<std::size_t>& edges);
   const std::vector<std::size_t>& block_shares() const { return shares_.edges(); }
+  // How many threads the steps have taken lately: all OpenMP allows, or one when one was faster
+  // (team_size.hpp).
+  const TeamSize& team_size() const { return team_size_; }
 
   // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule).
   void set_bed_height(double h0) { bed_height_ = h0; }
@@ -175,6 +179,7 @@ class Simulation {
   PairForces pair_forces_;
   std::vector<ThreadTallies> thread_tallies_;  // for grain_steps
   BlockShares shares_;  // grain_steps' shares of the work blocks
+  TeamSize team_size_;  // the team for step() and each window of run()
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;

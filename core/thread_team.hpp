@@ -63,12 +63,15 @@ class TeamMember {
   TeamMember(BlockShares& shares, BackoffBarrier& barrier, std::size_t grains)
       : shares_(shares), barrier_(barrier), grains_(grains), team_(omp_get_num_threads()),
         thread_(static_cast<std::size_t>(omp_get_thread_num())) {
-#pragma omp single
-    shares_.fit(static_cast<std::size_t>(team_), work_blocks(grains_));
-    // One thread has nothing to balance: no copies and no clock (step() comes here every step).
+    // One thread has nothing to balance: no copies and no clock (step() comes here every step),
+    // and it leaves the team's shares as they were, for when the team is back (team_size.hpp).
     balancing_ = team_ > 1;
+    if (balancing_) {
+#pragma omp single
+      shares_.fit(static_cast<std::size_t>(team_), work_blocks(grains_));
+      edges_ = shares_.edges(), spent_.assign(static_cast<std::size_t>(team_), 0.0);
+    }
     own_barrier_ = team_ > 1 && team_ <= processors();
-    if (balancing_) edges_ = shares_.edges(), spent_.assign(static_cast<std::size_t>(team_), 0.0);
     take_share();
   }
 
@@ -120,10 +123,12 @@ class TeamMember {
  private:
   static constexpr std::uint64_t rebalance_every = 64;
 
-  const std::vector<std::size_t>& share() const { return balancing_ ? edges_ : shares_.edges(); }
   void take_share() {
-    const std::vector<std::size_t>& edges = share();
-    begin_ = std::min(grains_, edges[thread_] * work_block), end_ = std::min(grains_, edges[thread_ + 1] * work_block);
+    if (!balancing_) {
+      begin_ = 0, end_ = grains_;
+      return;
+    }
+    begin_ = std::min(grains_, edges_[thread_] * work_block), end_ = std::min(grains_, edges_[thread_ + 1] * work_block);
   }
   void rebalance() {
     std::vector<std::size_t>& edges = edges_;

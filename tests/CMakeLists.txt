@@ -33,6 +33,8 @@ saltation_test(run_test unit unit/run_test.cpp)
 saltation_test(thread_count_test unit unit/thread_count_test.cpp)
 # The steps' barrier: nobody passes early, in any of its phases.
 saltation_test(backoff_barrier_test unit unit/backoff_barrier_test.cpp)
+# The team a run takes: the faster of all threads and one.
+saltation_test(team_size_test unit unit/team_size_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 

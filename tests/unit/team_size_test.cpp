@@ -1,0 +1,90 @@
+// The team a run's steps take (core/team_size.hpp): the faster of the whole team and one thread,
+// found by probes that grow rare while the choice stands; and a run whose team changes between
+// its steps ends as the run on one thread does, to the bit.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "simulation.hpp"
+#include "support/gas.hpp"
+#include "support/same_grains.hpp"
+#include "support/threads.hpp"
+#include "team_size.hpp"
+
+namespace saltation {
+namespace {
+
+// `windows` windows, each one full (took() with seconds of a whole window): the team's windows take
+// `team_seconds`, one thread's `one_seconds`, per window of 100 steps.
+void run_windows(TeamSize& size, int windows, double team_seconds, double one_seconds) {
+  for (int w = 0; w < windows; ++w) {
+    const int threads = size.threads(2);
+    ASSERT_TRUE(threads == 1 || threads == 2);
+    size.took(100, threads == 2 ? team_seconds : one_seconds);
+  }
+}
+
+// Seconds per window: whole windows (at least TeamSize::window_seconds()), one rate twice the other.
+const double fast = 0.02, slow = 0.04;
+
+// The first probe after one window, then the hold doubles from 8 to 64 windows: 4 probes in the
+// first 61 windows, then one in 65.
+std::uint64_t most_probes(int windows) { return 5 + static_cast<std::uint64_t>(windows) / 65; }
+
+TEST(TeamSize, KeepsTheWholeTeamWhileItIsTheFaster) {
+  TeamSize size;
+  run_windows(size, 1000, fast, slow);
+  EXPECT_LE(size.windows_on_one(), most_probes(1000));
+}
+
+TEST(TeamSize, FallsBackToOneThreadWhenItIsTheFaster) {
+  TeamSize size;
+  run_windows(size, 1000, slow, fast);
+  EXPECT_LE(size.windows_on_team(), 1 + most_probes(1000));  // the first window, then probes
+}
+
+TEST(TeamSize, ComesBackToTheTeamWithinAHoldOfTheMachineQuieteningDown) {
+  TeamSize size;
+  run_windows(size, 1000, slow, fast);  // the hold is at its longest, 64 windows
+  run_windows(size, 65, fast, slow);    // within them the next probe, which the team wins
+  const std::uint64_t before = size.windows_on_one();
+  run_windows(size, 200, fast, slow);
+  EXPECT_LE(size.windows_on_one() - before, most_probes(200));  // back on the team, one thread probed
+}
+
+TEST(TeamSize, IsOneThreadWhenOneIsAllowed) {
+  TeamSize size;
+  for (int w = 0; w < 10; ++w) {
+    EXPECT_EQ(size.threads(1), 1);
+    size.took(100, fast);
+  }
+}
+
+TEST(TeamSize, MeasuresAnotherTeamAfresh) {
+  TeamSize size;
+  run_windows(size, 100, slow, fast);
+  ASSERT_EQ(size.windows_on_team(), 1 + 3u);  // the first window; probes after 8, 16 and 32 more
+  EXPECT_EQ(size.threads(4), 4);  // the count changed (omp_set_num_threads): the team first
+  EXPECT_EQ(size.windows_on_team(), 0u);
+}
+
+// Windows of no length: every step is a window, so the run's team changes between its steps
+// (the first window on two threads, the second a probe on one, then as the timings fall). The
+// dense gas rebuilds its pair list often, so the changes come at rebuilds too.
+TEST(TeamSize, ARunWhoseTeamChangesBetweenStepsEndsAsOnOneThread) {
+  const test::DenseGas gas = test::dense_gas(21);
+  const test::SplitAmongThreads split;
+  TeamSize::window_seconds() = 0.0;
+  omp_set_num_threads(1);
+  Simulation one(gas.setup, gas.start);
+  one.run(300);
+  omp_set_num_threads(2);
+  Simulation changing(gas.setup, gas.start);
+  changing.run(300);
+  EXPECT_GT(changing.team_size().windows_on_team(), 0u);
+  EXPECT_GT(changing.team_size().windows_on_one(), 0u);
+  test::expect_same_grains(one.grains(), changing.grains(), "one thread against a team that changes");
+  EXPECT_EQ(one.grains().fx, changing.grains().fx);
+}
+
+}  // namespace
+}  // namespace saltation
