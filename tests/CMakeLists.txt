@@ -46,6 +46,14 @@ saltation_test(flux_test unit unit/flux_test.cpp)
 # The wind's vertical grid ([wind] grid_D): exactness, the bed height and convergence as the spacing shrinks.
 saltation_test(wind_grid_test unit unit/wind_grid_test.cpp)
 
+# The scene parser under seeded random mutations of the repository's scenes (tests/fuzz/): a fixed
+# number of them here, a few seconds; `build/tests/scene_fuzz --seconds 600` for a longer search.
+add_executable(scene_fuzz fuzz/scene_fuzz.cpp)
+target_link_libraries(scene_fuzz PRIVATE saltation_core CLI11::CLI11)
+target_compile_definitions(scene_fuzz PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME scene_fuzz COMMAND scene_fuzz --mutations 20000 --seed 1)
+set_tests_properties(scene_fuzz PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
+
 # The case helpers: the reference checker can fail; the fits recover known parameters.
 saltation_test(checks_test unit unit/checks_test.cpp)
 target_link_libraries(checks_test PRIVATE saltation_cases)

@@ -462,6 +462,23 @@ std::string trimmed(const std::string& t) {
   const auto a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
   return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
 }
+
+// A setting's value as TOML, `v = <value>` (0.05, true, "log"); a bare word that is no TOML value
+// is taken as a string, so that --set wind.interpolation=linear needs no shell-escaped quotes. A
+// value that is neither (a lone quote, a control character) is refused as bad input, naming the
+// setting, not let out as the TOML library's own error.
+toml::table setting_value(const std::string& setting, const std::string& value) {
+  try {
+    return toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+  }
+  try {
+    return toml::parse("v = \"" + value + "\"");
+  } catch (const toml::parse_error& e) {
+    throw std::invalid_argument("--set " + setting + ": the value is neither a TOML value nor a plain word (" +
+                                std::string(e.description()) + ")");
+  }
+}
 }  // namespace
 
 std::string with_settings(const std::string& scene_text, const std::string& source,
@@ -477,14 +494,7 @@ std::string with_settings(const std::string& scene_text, const std::string& sour
     const std::string section = path.substr(0, dot), key = path.substr(dot + 1), value = trimmed(setting.substr(eq + 1));
     if (std::find(sections().begin(), sections().end(), section) == sections().end())
       throw std::invalid_argument("--set " + setting + ": unknown section [" + section + "]");
-    // The value as TOML (0.05, true, "log"); a bare word that is no TOML value is taken as a
-    // string, so that --set wind.interpolation=linear needs no shell-escaped quotes.
-    toml::table parsed;
-    try {
-      parsed = toml::parse("v = " + value);
-    } catch (const toml::parse_error&) {
-      parsed = toml::parse("v = \"" + value + "\"");
-    }
+    const toml::table parsed = setting_value(setting, value);
     if (!doc.contains(section)) doc.insert(section, toml::table{});
     toml::table* table = doc[section].as_table();
     if (!table) throw std::invalid_argument("--set " + setting + ": '" + section + "' is not a section in " + source);
