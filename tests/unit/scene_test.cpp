@@ -144,6 +144,20 @@ TEST(Scene, CanonicalTextHasEveryKeyAndSettingsChangeOnlyTheirOwn) {
   EXPECT_THROW(parse_scene(with_settings(scene(), source, {"contact.nosuch=1"}), source), std::invalid_argument);
 }
 
+// A --set value that is neither TOML nor a plain word (a lone quote, a control character: found by
+// tests/fuzz/scene_fuzz.cpp) is bad input, refused naming the setting; it used to escape as the
+// TOML library's own exception.
+TEST(Scene, ASettingThatIsNoValueIsRefusedNamingIt) {
+  for (const std::string setting : {"wind.interpolation=a\"b", "wind.interpolation=a\x01", "scene.seed=\\5"}) {
+    try {
+      with_settings(scene(), source, {setting});
+      ADD_FAILURE() << setting << " was taken";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--set " + setting + ": ", 0), 0u) << e.what();
+    }
+  }
+}
+
 // A TOML syntax error names the line it is on.
 TEST(Scene, SyntaxErrorNamesTheLine) {
   const std::string text = scene("tau_c = = 0.05\n");
