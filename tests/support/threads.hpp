@@ -7,8 +7,10 @@
 #include <omp.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
+#include "simulation.hpp"
 #include "team_size.hpp"
 #include "threads.hpp"
 
@@ -23,5 +25,13 @@ struct SplitAmongThreads {
     omp_set_num_threads(threads_before), parallel_threshold() = threshold_before, TeamSize::window_seconds() = window_before;
   }
 };
+
+// `steps` steps of run() from `start`, with OpenMP allowing `threads` threads.
+inline Simulation run_on_threads(int threads, const SimulationSetup& setup, const Grains& start, std::uint64_t steps) {
+  omp_set_num_threads(threads);
+  Simulation sim(setup, start);
+  sim.run(steps);
+  return sim;
+}
 
 }  // namespace saltation::test

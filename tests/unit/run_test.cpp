@@ -265,12 +265,7 @@ TEST(Run, ResultsDoNotDependOnTheThreadCount) {
   Grains end[2];
   {
     const SplitAmongThreads split;
-    for (int t = 0; t < 2; ++t) {
-      omp_set_num_threads(t + 1);
-      Simulation sim(gas.setup, gas.start);
-      sim.run(300);
-      end[t] = sim.grains();
-    }
+    for (int t = 0; t < 2; ++t) end[t] = test::run_on_threads(t + 1, gas.setup, gas.start, 300).grains();
   }
   expect_same_grains(end[0], end[1], "one thread against two");
   EXPECT_EQ(end[0].fx, end[1].fx);
@@ -305,19 +300,15 @@ TEST(Run, ResultsDoNotDependOnTheThreadsShares) {
 
 // A team of three. On a machine of fewer cores (the project's has two) its steps meet at the
 // OpenMP barrier, since a spinning thread would hold a core the others need; on a larger one, at
-// the backing-off barrier (backoff_barrier.hpp) with three members. Either way the run ends in the same
-// state as on one thread, to the bit; a barrier that let a thread through early would show here
-// as a different state (a grain's record read before its drift).
+// the backing-off barrier (backoff_barrier.hpp) with three members. Either way the run ends in
+// the same state as on one thread, to the bit; a barrier that let a thread through early would
+// show here as a different state (a grain's record read before its drift).
 TEST(Run, ResultsDoNotDependOnTheThreadCountAboveTheCores) {
   const DenseGas gas = six_block_gas(9);
   ASSERT_EQ(work_blocks(gas.start.size()), 6u);  // two blocks a thread
   const SplitAmongThreads split;
-  omp_set_num_threads(1);
-  Simulation one(gas.setup, gas.start);
-  one.run(200);
-  omp_set_num_threads(3);
-  Simulation three(gas.setup, gas.start);
-  three.run(200);
+  const Simulation one = test::run_on_threads(1, gas.setup, gas.start, 200);
+  const Simulation three = test::run_on_threads(3, gas.setup, gas.start, 200);
   expect_same_grains(one.grains(), three.grains(), "one thread against three");
   EXPECT_EQ(one.grains().fx, three.grains().fx);
 }

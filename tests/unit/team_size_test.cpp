@@ -74,12 +74,8 @@ TEST(TeamSize, ARunWhoseTeamChangesBetweenStepsEndsAsOnOneThread) {
   const test::DenseGas gas = test::dense_gas(21);
   const test::SplitAmongThreads split;
   TeamSize::window_seconds() = 0.0;
-  omp_set_num_threads(1);
-  Simulation one(gas.setup, gas.start);
-  one.run(300);
-  omp_set_num_threads(2);
-  Simulation changing(gas.setup, gas.start);
-  changing.run(300);
+  const Simulation one = test::run_on_threads(1, gas.setup, gas.start, 300);
+  const Simulation changing = test::run_on_threads(2, gas.setup, gas.start, 300);
   EXPECT_GT(changing.team_size().windows_on_team(), 0u);
   EXPECT_GT(changing.team_size().windows_on_one(), 0u);
   test::expect_same_grains(one.grains(), changing.grains(), "one thread against a team that changes");
