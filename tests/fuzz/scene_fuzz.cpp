@@ -2,7 +2,8 @@
 // (scenes/*.toml and cases/*/scene.toml by default). Each mutated scene, with or without a few
 // `--set` settings over it (with_settings), must either parse or be refused with the project's
 // error for bad input, std::invalid_argument, whose message starts with where the mistake is (the
-// file, or the --set setting): never crash, hang, or throw anything else. A fixed number of
+// file, or the --set setting): never crash, hang, or throw anything else. A scene that parses has
+// its canonical text written too (the run store's key: every value dumped). A fixed number of
 // mutations runs in the unit tests (same seed, same inputs); `--seconds` runs longer, e.g.
 //   build/tests/scene_fuzz --seconds 600 --seed 7
 // A failure prints its seed and mutation number (rerun with the same --seed and --mutations to
@@ -32,6 +33,7 @@
 #endif
 
 namespace fs = std::filesystem;
+using saltation::canonical_text;
 using saltation::parse_scene;
 using saltation::with_settings;
 
@@ -218,6 +220,7 @@ int main(int argc, char** argv) {
   Mutator mutator(seed, seeds);
   const auto start = std::chrono::steady_clock::now();
   std::uint64_t done = 0, parsed = 0, refused = 0, failures = 0;
+  double slowest = 0.0;  // seconds, of one mutated scene: how far from a hang
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   for (; mutations ? done < mutations : elapsed() < seconds; ++done) {
     const std::string text = mutator.scene();
@@ -226,9 +229,10 @@ int main(int argc, char** argv) {
     for (const std::string& s : settings) input += "\n# --set " + s;
     current = &input;
     ::alarm(hang_seconds);
+    const auto parse_start = std::chrono::steady_clock::now();
     std::string failure;
     try {
-      parse_scene(with_settings(text, source, settings), source);
+      canonical_text(parse_scene(with_settings(text, source, settings), source));  // a run's key, from every value
       ++parsed;
     } catch (const std::invalid_argument& e) {
       const std::string message = e.what();
@@ -241,13 +245,15 @@ int main(int argc, char** argv) {
     }
     ::alarm(0);
     current = nullptr;
+    slowest = std::max(slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - parse_start).count());
     if (failure.empty()) continue;
     std::cerr << "scene_fuzz: seed " << seed << ", mutation " << done + 1 << ": " << failure << "\n";
     if (++failures <= 3) std::cerr << "--- input:\n" << input << "\n---\n";  // the first few in full
   }
-  std::printf("scene_fuzz: %llu mutated scenes of %zu seeds (seed %llu, %.1f s): %llu parsed, %llu refused, %llu failures\n",
+  std::printf("scene_fuzz: %llu mutated scenes of %zu seeds (seed %llu, %.1f s): %llu parsed, %llu refused, %llu failures; "
+              "slowest %.1f ms\n",
               static_cast<unsigned long long>(done), seeds.size(), static_cast<unsigned long long>(seed), elapsed(),
               static_cast<unsigned long long>(parsed), static_cast<unsigned long long>(refused),
-              static_cast<unsigned long long>(failures));
+              static_cast<unsigned long long>(failures), 1e3 * slowest);
   return failures == 0 ? 0 : 1;
 }
