@@ -11,6 +11,7 @@ endif()
 option(SALTATION_NATIVE "Optimise for this machine's instruction set (-march=native)" ON)
 option(SALTATION_TESTS "Build the tests" ON)
 option(SALTATION_BENCH "Build the benchmarks" ON)
+option(SALTATION_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (make test-sanitize)" OFF)
 
 # -fno-math-errno: sqrt sets no errno, so the pair kernel can use SIMD square roots (still IEEE).
 add_compile_options(-fno-math-errno)
@@ -27,6 +28,18 @@ if(SALTATION_NATIVE)
 endif()
 # Release: -O3, and no -ffast-math: results must be reproducible and IEEE.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+if(SALTATION_SANITIZE)
+  # Memory errors (out of bounds, use after free, leaks) and undefined behaviour, each one stopping
+  # the test at its first report with a stack. GCC leaves float-cast-overflow out of `undefined`:
+  # a double too large for the integer it is cast to (a count from a huge scene value) is
+  # undefined too, so it is asked for by name.
+  set(saltation_sanitizers -fsanitize=address,undefined,float-cast-overflow)
+  add_compile_options(${saltation_sanitizers} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(${saltation_sanitizers})
+  # With the instrumentation GCC 12 sees values "used uninitialized" inside library headers
+  # (Eigen's AVX-512 transposes, std::regex's automaton); the Release build keeps these warnings.
+  add_compile_options(-Wno-uninitialized -Wno-maybe-uninitialized)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)

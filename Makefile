@@ -1,7 +1,8 @@
 # saltation front door. On a fresh Debian machine:
 #   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
 #   make test                           # unit, stability and short reference tests (ctest)
-# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), clean.
+# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), test-sanitize,
+# clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 SCENE ?= scenes/bed_3d.toml
@@ -12,7 +13,7 @@ PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libto
             libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test bench bench-run run clean
+.PHONY: all deps configure build test test-sanitize bench bench-run run clean
 all: build
 
 deps:
@@ -32,6 +33,14 @@ build: deps configure
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The unit and stability tests built with AddressSanitizer and UndefinedBehaviorSanitizer, in a build
+# directory of their own (-O2 with debug information: readable stacks, tests not much slower).
+SANITIZE_BUILD ?= build-sanitize
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTATION_SANITIZE=ON -DSALTATION_BENCH=OFF
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) -L "unit|stability"
 
 bench: deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target bench_bed bench_saltation bench_saltation_bare region_cost kernel_cost
