@@ -16,12 +16,16 @@
 namespace saltation {
 
 // The steps are measured in windows of ~20 ms of wall time (several of the scheduler's time
-// slices, so one window sees what the machine gives, not one slice's luck). A window on the team
-// that is not the current choice is a probe: after the first window on the whole team, one window
-// on one thread, and the faster per step is kept; then a probe after every `hold` windows, the
-// hold doubling from 8 (~0.16 s) to 64 (~1.3 s) while the choice stands, and back to 8 when a
-// probe wins. On a quiet machine the probes cost ~0.6% (one window in 65 at 0.6x the speed of two
-// threads; a run's first ~1.2 s, four probes, ~3%), and on a busy one as much of one thread's rate.
+// slices, so one window sees what the machine gives, not one slice's luck), each after ~10 ms
+// unmeasured when the team has just changed. A window on the team that is not the current choice
+// is a probe: after the first window on the whole team, one window on one thread, and the faster
+// per step is kept; then a probe after every `hold` windows, the hold doubling from 8 (~0.16 s)
+// to 64 (~1.3 s) while the choice stands, and back to 8 when a probe wins; a window of the chosen
+// team at less than half the rate of its last one calls a probe at once (another process has
+// taken a core: two threads have been seen to fall from 5e7 to 3e5 particle-steps/s from one
+// window to the next, and a hold of 64 such windows would lose 1.3 s). On a quiet machine the
+// probes cost ~0.9% (30 ms in 1.3 s at 0.6x the speed of two threads; a run's first ~1.3 s, four
+// probes, ~4%), and on a busy one as much of one thread's rate.
 class TeamSize {
  public:
   // The team for the next steps: `most` (omp_get_max_threads()) or 1.
@@ -39,15 +43,21 @@ class TeamSize {
     double per_step = steps_ > 0 ? seconds_ / static_cast<double>(steps_) : seconds_per_step_[on_one];
     if (!(per_step > 0)) per_step = seconds_per_step_[!on_one];
     if (!(per_step > 0)) return 1;  // nothing measured yet: one step, to measure it
-    const double steps = (window_seconds() - seconds_) / per_step;  // inf for a window without end
+    const double left = settling_ > 0 ? settling_ : window_seconds() - seconds_;
+    const double steps = left / per_step;  // inf for a window without end
     return steps >= 1e9 ? 1'000'000'000 : steps >= 1 ? static_cast<std::uint64_t>(steps) : 1;
   }
 
   // `steps` steps took `seconds` on the team threads() gave.
   void took(std::uint64_t steps, double seconds) {
+    if (settling_ > 0) {
+      settling_ -= seconds;
+      return;
+    }
     steps_ += steps, seconds_ += seconds;
     if (seconds_ < window_seconds()) return;
     const bool on_one = probing_ != one_chosen_;
+    const double before = seconds_per_step_[on_one];
     seconds_per_step_[on_one] = seconds_ / static_cast<double>(steps_);
     ++windows_[on_one];
     steps_ = 0, seconds_ = 0.0;
@@ -56,9 +66,10 @@ class TeamSize {
       if (seconds_per_step_[on_one] < seconds_per_step_[!on_one]) one_chosen_ = on_one, hold_ = min_hold;
       else hold_ = std::clamp(2 * hold_, min_hold, max_hold);
       held_ = 0;
-    } else if (++held_ >= hold_) {
-      probing_ = true;
+    } else if (++held_ >= hold_ || seconds_per_step_[on_one] > 2 * before) {
+      probing_ = true;  // due, or the chosen team at half its last rate: the machine has changed
     }
+    if ((probing_ != one_chosen_) != on_one) settling_ = window_seconds() / 2;
   }
 
   // Windows measured on the whole team and on one thread: what a benchmark reports.
@@ -78,6 +89,10 @@ class TeamSize {
   unsigned hold_ = 1, held_ = 0;  // the first probe after the first window
   std::uint64_t steps_ = 0;  // in this window
   double seconds_ = 0.0;
+  // Left of the unmeasured start of a window on the other team: after a region of two threads
+  // libgomp's idle thread spins on for 6-9 ms of CPU, and a window on one thread that counted them
+  // ran at half its rate beside it on a busy machine.
+  double settling_ = 0.0;
   double seconds_per_step_[2] = {0.0, 0.0};  // the last window's, on the whole team [0] and on one [1]
   std::uint64_t windows_[2] = {0, 0};
 };

@@ -51,6 +51,32 @@ TEST(TeamSize, ComesBackToTheTeamWithinAHoldOfTheMachineQuieteningDown) {
   EXPECT_LE(size.windows_on_one() - before, most_probes(200));  // back on the team, one thread probed
 }
 
+// The team chosen long ago (a hold of 64 windows) falls to a quarter of its rate: the next window is
+// a probe, not the rest of the hold.
+TEST(TeamSize, ProbesAtOnceWhenTheChosenTeamFallsToLessThanHalfItsRate) {
+  TeamSize size;
+  run_windows(size, 1000, fast, slow);
+  while (size.threads(2) == 1) size.took(100, slow);  // to the end of a probe, if in one
+  size.took(100, fast);                               // a window of the team as before
+  ASSERT_EQ(size.threads(2), 2);
+  size.took(100, 4 * fast);
+  EXPECT_EQ(size.threads(2), 1);
+}
+
+// After two threads, libgomp's idle thread spins on for a few milliseconds beside the one thread:
+// the first half window on one thread is not measured. Counted, its 5 slow steps would make the
+// probe's 155 steps in 30 ms slower than the team's 125 in 20 ms; left out, 150 in 20 ms win.
+TEST(TeamSize, TheStartOfAWindowOnAnotherTeamIsNotMeasured) {
+  TeamSize size;
+  ASSERT_EQ(size.threads(2), 2);
+  size.took(125, 0.02);
+  ASSERT_EQ(size.threads(2), 1);  // the probe
+  size.took(5, 0.01);             // beside the spinning thread
+  size.took(150, 0.02);
+  EXPECT_EQ(size.threads(2), 1);  // one thread chosen
+  EXPECT_EQ(size.windows_on_one(), 1u);
+}
+
 TEST(TeamSize, IsOneThreadWhenOneIsAllowed) {
   TeamSize size;
   for (int w = 0; w < 10; ++w) {
