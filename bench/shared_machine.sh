@@ -27,7 +27,7 @@ for b in "${builds[@]}"; do
 done
 cpus=$(nproc)
 pids=()
-stop_busy() { ((${#pids[@]})) && kill "${pids[@]}" 2>/dev/null; true; }
+stop_busy() { ((${#pids[@]})) && kill "${pids[@]}" 2>/dev/null && wait "${pids[@]}" 2>/dev/null; true; }
 trap stop_busy EXIT
 for ((k = 0; k < busy; ++k)); do
   if ((pin_busy)); then taskset -c $(((cpus - 1 - k % cpus))) yes >/dev/null & else yes >/dev/null & fi
