@@ -53,14 +53,16 @@ clean:
 PRESET ?= ci
 ARGS ?=
 CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
-.PHONY: $(CASES) $(addsuffix -check,$(CASES)) jump_metastability_2d-trade
+TRADES := $(patsubst cases/%/trade.conf,%,$(wildcard cases/*/trade.conf))
+.PHONY: $(CASES) $(addsuffix -check,$(CASES)) $(addsuffix -trade,$(TRADES))
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
 	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
-# The speed-accuracy trade of the 2D case (resumable; the table goes to cases/.../results/trade/).
-jump_metastability_2d-trade: deps configure
-	cmake --build $(BUILD) -j $(JOBS) --target jump_metastability_2d
-	bash cases/jump_metastability_2d/trade.sh $(BUILD)
+# A case's speed-accuracy trade (cases/<case>/trade.conf; resumable; the table goes to
+# cases/<case>/results/trade/trade.tsv).
+$(addsuffix -trade,$(TRADES)): deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target $(@:-trade=)
+	bash cases/common/trade.sh $(@:-trade=) $(BUILD)
 $(addsuffix -check,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
 	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# A case's speed-accuracy trade: flux runs at a few theta with one knob changed at a time from a
+# base setting, each setting's cost and saturated flux collected into one table. What is traded
+# (the theta, the base, the knobs) is the case's own: cases/<case>/trade.conf, a bash file that
+# sets
+#   thetas    the sweep, as the case's --param takes it, e.g. "[0.10,0.20]"
+#   tags      the same theta as the case's result keys write them, e.g. "0.100 0.200"
+#   common    arguments of every run (the preset, the plan's other runs switched off)
+#   q_key, err_key   result-key prefixes of the flux and its error (the tag is appended)
+#   about     comment lines for the table's head (what the base setting is, the units of q)
+#   settings  "name|knob|value|arguments" per setting
+# Resumable: a setting whose results.tsv exists is not run again; interrupted runs continue from
+# their checkpoints in the run store.
+# Usage: cases/common/trade.sh <case> [build-dir] [table]
+set -euo pipefail
+case_name=${1:?usage: trade.sh <case> [build-dir] [table]}
+build=${2:-build}
+table=${3:-cases/$case_name/results/trade/trade.tsv}
+conf=cases/$case_name/trade.conf
+[[ -f $conf ]] || { echo "trade: $conf not found (the case has no speed-accuracy trade)" >&2; exit 2; }
+# shellcheck source=/dev/null
+source "$conf"
+out=$build/cases/$case_name/trade
+case_bin=$build/bin/$case_name
+mkdir -p "$out"
+for s in "${settings[@]}"; do
+  IFS='|' read -r name knob value args <<<"$s"
+  if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
+  echo "trade: running $name ($args)"
+  # shellcheck disable=SC2086
+  "$case_bin" $common --out "$out/$name" --bed-store "$build/beds" --run-store "$build/runs" \
+    --param "sweep=$thetas" $args >"$out/$name.log" 2>&1 ||
+    { echo "trade: $name failed, see $out/$name.log" >&2; exit 1; }
+done
+mkdir -p "$(dirname "$table")"
+tmp=$table.partial
+{
+  echo "# $case_name speed-accuracy trade: one knob changed at a time from the base setting"
+  printf '%s\n' "${about[@]/#/# }"
+  echo "# cost = particle-steps and summed run seconds of the setting's runs"
+  echo "# $(date -u +%Y-%m-%d) $(git rev-parse --short HEAD 2>/dev/null || echo '?') $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+  printf 'name\tknob\tvalue\tparticle_steps\trun_seconds'
+  for t in $tags; do printf '\tq_%s\terr_%s' "$t" "$t"; done
+  printf '\n'
+  for s in "${settings[@]}"; do
+    IFS='|' read -r name knob value args <<<"$s"
+    awk -v name="$name" -v knob="$knob" -v value="$value" -v tags="$tags" \
+        -v q_key="$q_key" -v err_key="$err_key" -F'\t' '
+      { v[$1] = $2 }
+      END {
+        printf "%s\t%s\t%s\t%.4g\t%.1f", name, knob, value, v["cost_particle_steps"], v["cost_run_seconds"]
+        n = split(tags, th, " ")
+        for (k = 1; k <= n; ++k) printf "\t%.5g\t%.2g", v[q_key th[k]], v[err_key th[k]]
+        printf "\n"
+      }' "$out/$name/results.tsv"
+  done
+} >"$tmp"
+mv "$tmp" "$table"
+echo "trade: table in $table"
+column -t -s $'\t' "$table" | grep -v '^#'
