@@ -1,6 +1,7 @@
 # saltation front door. On a fresh Debian machine:
 #   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
 #   make test                           # unit, stability and short reference tests (ctest)
+#   make report                         # build/report/index.html: every case's results on one page
 # Other targets: build, deps, bench (build the benchmarks), bench-run (run them), clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
@@ -9,10 +10,10 @@ SCENE ?= scenes/bed_3d.toml
 # The Debian packages the project needs (checked one by one; only the missing ones are installed).
 # The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-            libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
+            libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test bench bench-run run clean
+.PHONY: all deps configure build test bench bench-run run report clean
 all: build
 
 deps:
@@ -42,6 +43,11 @@ bench-run: bench
 
 run: build
 	$(BUILD)/saltation $(SCENE)
+
+# One static page of every case's results, fresh (build/cases/) and committed (cases/*/results/),
+# with its figures copied beside it: open $(BUILD)/report/index.html in a browser.
+report:
+	python3 tools/report.py --out $(BUILD)/report --fresh $(BUILD)/cases
 
 clean:
 	rm -rf $(BUILD)

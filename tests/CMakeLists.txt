@@ -1,5 +1,6 @@
 # Test tiers (ctest labels): unit (physics and behaviour of the core), stability (the extremes),
-# refcheck (short reference cases). `make test` runs them all.
+# refcheck (short reference cases), report (the report page).
+# `make test` runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -50,3 +51,15 @@ target_link_libraries(run_store_test PRIVATE saltation_cases)
 
 # Reference cases, short presets (label refcheck): registered with each case (cases/CMakeLists.txt,
 # saltation_case), since SALTATION_TESTS is on.
+
+# The report page (tools/report.py) built from the committed results and loaded in headless
+# Chromium (label report): every figure loads, every case and committed result set appears; and
+# a figure overwritten with garbage is the one failure the page's check finds.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME report.figures_and_cases
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py --root ${CMAKE_SOURCE_DIR}
+                 --out ${CMAKE_BINARY_DIR}/report_test/page)
+add_test(NAME report.broken_figure_found
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py --root ${CMAKE_SOURCE_DIR}
+                 --out ${CMAKE_BINARY_DIR}/report_test/broken --break-one-figure)
+set_tests_properties(report.figures_and_cases report.broken_figure_found PROPERTIES LABELS report TIMEOUT 300)
