@@ -2,7 +2,7 @@
 #   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
 #   make test                           # unit, stability and short reference tests (ctest)
 #   make report                         # build/report/index.html: every case's results on one page
-# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), clean.
+# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), install, clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 SCENE ?= scenes/bed_3d.toml
@@ -13,7 +13,7 @@ PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libto
             libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test bench bench-run run report clean
+.PHONY: all deps configure build test bench bench-run run report install clean
 all: build
 
 deps:
@@ -48,6 +48,11 @@ run: build
 # with its figures copied beside it: open $(BUILD)/report/index.html in a browser.
 report:
 	python3 tools/report.py --out $(BUILD)/report --fresh $(BUILD)/cases
+
+# The core library, its headers and its CMake package (find_package(saltation)) into PREFIX.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD)

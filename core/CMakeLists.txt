@@ -25,7 +25,7 @@ set(SALTATION_CORE_SOURCES
 
 )
 add_library(saltation_core ${SALTATION_CORE_SOURCES})
-target_include_directories(saltation_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(saltation_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus)
 # GCC 12 reports a false -Wmaybe-uninitialized inside avx512fintrin.h for Eigen (time_step.cpp)
@@ -44,3 +44,21 @@ target_link_libraries(saltation_core_bare PUBLIC Eigen3::Eigen GSL::gsl HDF5::HD
 add_executable(saltation app/saltation.cpp)
 target_link_libraries(saltation PRIVATE saltation_core CLI11::CLI11)
 set_target_properties(saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# `cmake --install`: the core as a CMake package, for find_package(saltation) in a user's program
+# (examples/): the target saltation::core, its headers under include/saltation/ in their tree
+# (#include <saltation/simulation.hpp>), cmake/saltationConfig.cmake; and the scene runner.
+include(GNUInstallDirs)
+set_target_properties(saltation_core PROPERTIES EXPORT_NAME core)
+target_include_directories(saltation_core INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The headers choose their SIMD width from the instruction set (simd.hpp): a program compiled
+# against them must use the core's.
+if(SALTATION_NATIVE)
+  target_compile_options(saltation_core INTERFACE $<INSTALL_INTERFACE:-march=native>)
+endif()
+install(TARGETS saltation_core EXPORT saltation_targets)
+install(TARGETS saltation)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/saltation
+        FILES_MATCHING PATTERN "*.hpp" PATTERN app EXCLUDE)
+install(EXPORT saltation_targets NAMESPACE saltation:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saltation)
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/saltationConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saltation)

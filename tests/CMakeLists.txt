@@ -1,5 +1,5 @@
 # Test tiers (ctest labels): unit (physics and behaviour of the core), stability (the extremes),
-# refcheck (short reference cases), report (the report page).
+# refcheck (short reference cases), report (the report page), install (the installed package).
 # `make test` runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -63,3 +63,10 @@ add_test(NAME report.broken_figure_found
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py --root ${CMAKE_SOURCE_DIR}
                  --out ${CMAKE_BINARY_DIR}/report_test/broken --break-one-figure)
 set_tests_properties(report.figures_and_cases report.broken_figure_found PROPERTIES LABELS report TIMEOUT 300)
+
+# The core as a package (label install): `cmake --install` into a scratch prefix, then
+# examples/grain_drop configured, built against it alone and run.
+add_test(NAME install.example_builds_against_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/install_test)
+set_tests_properties(install.example_builds_against_package PROPERTIES LABELS install TIMEOUT 600)
