@@ -321,6 +321,8 @@ def page(root, out, fresh_dir):
             comments, header, rows = read_tsv(trade)
             sections.append(f"<h3>{e(case)} · speed–accuracy trade (cases/{e(case)}/results/trade/trade.tsv)</h3>"
                             f"<p class='prov'>{'<br>'.join(e(c) for c in comments)}</p>{html_table(header, rows)}")
+        elif (root / "cases" / case / "trade.conf").exists():
+            sections.append(f"<p class='none'>no speed–accuracy table yet: <code>make {e(case)}-trade</code></p>")
         rows = [summary_row(root, s) for s in sets] or [["no results yet", "", "", "", "", ""]]
         overview.append(f"<h3><a href='#case-{e(case)}'>{e(case)}</a></h3>"
                         + html_table(["set", "source", "thesis", "regression", "particle-steps", "run seconds"],
