@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "checks.hpp"
+#include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "run/observers.hpp"
@@ -293,7 +294,12 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--write-reference", write_reference,
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
-  CLI11_PARSE(app, argc, argv);
+  app.footer(exit_codes_help(true));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::ok : exit_code::bad_input;  // --help is a ParseError too
+  }
   policy.every_s = 60.0 * checkpoint_minutes;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
   const bool custom = !settings_cli.empty() || !parameters_cli.empty();
@@ -359,7 +365,7 @@ int run_case(const Case& c, int argc, char** argv) {
         if (interrupted) {
           std::cout << "interrupted: " << interrupted << " run(s) stopped with a checkpoint in " << run_store
                     << "; run the same command again to continue them\n";
-          return 3;
+          return exit_code::interrupted;
         }
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
       }
@@ -389,7 +395,7 @@ int run_case(const Case& c, int argc, char** argv) {
     } else if (!fs::exists(regression)) {
       std::cout << "FAIL: no regression reference " << regression.string() << " for preset " << preset
                 << " (write one with --write-reference and review it)\n";
-      status = 1;
+      status = exit_code::check_failed;
       if (write_reference) {  // every value, with no tolerance yet: a person sets them
         std::vector<Reference> rows;
         for (const auto& [quantity, value] : values)
@@ -401,7 +407,8 @@ int run_case(const Case& c, int argc, char** argv) {
       const auto checks = compare(rows, values);
       write_check_table(ctx.out / "regression_check.tsv", checks);
       print_check_table(std::cout, c.name + " [" + preset + "] against its regression reference", checks);
-      for (const Check& check : checks) status |= !check.pass();
+      for (const Check& check : checks)
+        if (!check.pass()) status = exit_code::check_failed;
       if (write_reference)
         write_received(regression, rows, values, "preset " + preset + ", physics " + physics_fingerprint());
     }
@@ -410,15 +417,18 @@ int run_case(const Case& c, int argc, char** argv) {
       const std::string command = "gnuplot -e \"dir='" + ctx.out.string() + "'\" " + plot.string();
       if (std::system(command.c_str()) != 0) {
         std::cerr << c.name << ": error: the figures failed (" << command << ")\n";
-        return 2;
+        return exit_code::io_failure;  // the figures could not be written
       }
       std::cout << "figures (PNG, SVG): " << ctx.out.string() << "/*.png *.svg\n";
     }
     std::cout << "outputs in " << ctx.out.string() << "\n";
     return status;
+  } catch (const std::bad_alloc&) {
+    std::cerr << c.name << ": error: out of memory\n";
+    return exit_code::internal_error;
   } catch (const std::exception& e) {
     std::cerr << c.name << ": error: " << e.what() << "\n";
-    return 2;
+    return exit_code_for(e);
   }
 }
 

@@ -76,9 +76,11 @@ struct Case {
   std::string scene_from = {};
 };
 
-// The case's program: parses the command line (--help lists it) and returns the exit status:
-// 0 when every run ran and the regression gate passed, 1 when the gate failed, 2 on an error,
-// 3 when runs were interrupted with a checkpoint (--stop-after-steps) and the case did not finish.
+// The case's program: parses the command line (--help lists it and the exit codes) and returns
+// the exit status of exit_codes.hpp: 0 when every run ran and the regression gate passed, 1 when
+// the gate failed, 2 on bad input, 3 when runs were interrupted with a checkpoint
+// (--stop-after-steps) and the case did not finish, 4 on an I/O failure, 5 when a run went wrong
+// (blow_up.hpp; its checkpoint is kept), 6 otherwise.
 int run_case(const Case& c, int argc, char** argv);
 
 }  // namespace saltation::cases

@@ -1,27 +1,36 @@
-// saltation: runs one scene file. `saltation --help` lists every scene key.
+// saltation: runs one scene file. `saltation --help` lists every scene key and the exit codes.
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
+#include "exit_codes.hpp"
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
 
 int main(int argc, char** argv) {
+  using namespace saltation;
   CLI::App app{"saltation: DEM of wind-blown sand. Runs one scene file (TOML) and writes its outputs."};
   std::string scene_file;
-  saltation::RunOptions options;
+  RunOptions options;
   app.add_option("scene", scene_file, "scene file (TOML); the keys are listed below")->required();
   app.add_flag("--resume", options.resume, "continue from <output>/checkpoint.h5, bit for bit");
   app.add_option("--stop-after-steps", options.stop_after_steps,
-                 "stop with a checkpoint once this many steps are done (for tests of --resume)");
-  app.footer("\nScene keys (section, key, type, default, meaning):\n" + saltation::scene_reference());
-  CLI11_PARSE(app, argc, argv);
+                 "stop with a checkpoint once this many steps are done, exit 3 (for tests of --resume)");
+  app.footer("\nScene keys (section, key, type, default, meaning):\n" + scene_reference() + exit_codes_help(false));
   try {
-    const saltation::Scene scene = saltation::read_scene_file(scene_file);
-    saltation::run_scene(scene, options);
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::ok : exit_code::bad_input;  // --help is a ParseError too
+  }
+  try {
+    const Scene scene = read_scene_file(scene_file);
+    return run_scene(scene, options).completed ? exit_code::ok : exit_code::interrupted;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "saltation: error: out of memory\n";
+    return exit_code::internal_error;
   } catch (const std::exception& e) {
     std::cerr << "saltation: error: " << e.what() << "\n";
-    return 2;
+    return exit_code_for(e);
   }
-  return 0;
 }

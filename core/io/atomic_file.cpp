@@ -1,6 +1,6 @@
 #include "atomic_file.hpp"
 
-#include <stdexcept>
+#include "../exit_codes.hpp"
 
 namespace saltation {
 
@@ -15,7 +15,7 @@ void commit_partial(const std::filesystem::path& final_path) {
 AtomicTextFile::AtomicTextFile(std::filesystem::path final_path, bool append)
     : final_(std::move(final_path)),
       out_(partial_path(final_), append ? std::ios::app : std::ios::trunc) {
-  if (!out_) throw std::runtime_error("cannot write " + partial_path(final_).string());
+  if (!out_) throw IoFailure("cannot write " + partial_path(final_).string());
   out_.precision(17);
 }
 
@@ -30,7 +30,7 @@ AtomicTextFile::~AtomicTextFile() {
 
 void AtomicTextFile::commit() {
   out_.close();
-  if (!out_) throw std::runtime_error("failed writing " + partial_path(final_).string());
+  if (!out_) throw IoFailure("failed writing " + partial_path(final_).string());
   commit_partial(final_);
   committed_ = true;
 }

@@ -1,16 +1,16 @@
 #include "hdf5.hpp"
 
-#include <stdexcept>
+#include "../exit_codes.hpp"
 
 namespace saltation::h5 {
 
 namespace {
 hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
+  if (id < 0) throw IoFailure("HDF5: cannot " + what);
   return id;
 }
 void check(herr_t status, const std::string& what, int) {
-  if (status < 0) throw std::runtime_error("HDF5: cannot " + what);
+  if (status < 0) throw IoFailure("HDF5: cannot " + what);
 }
 
 template <class T>
@@ -52,7 +52,7 @@ Handle create_file(const std::filesystem::path& path) {
           H5Fclose};
 }
 Handle open_file(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error("no such file: " + path.string());
+  if (!std::filesystem::exists(path)) throw IoFailure("no such file: " + path.string());
   return {check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path.string()), H5Fclose};
 }
 Handle create_group(hid_t parent, const std::string& name) {
