@@ -4,6 +4,7 @@ set(SALTATION_CORE_SOURCES
   neighbour_list.cpp
   pair_tables.cpp
   simulation.cpp
+  blow_up.cpp
   bed.cpp
   random.cpp
   contact/time_step.cpp

@@ -7,8 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "blow_up.hpp"
 #include "contact/pair_forces.hpp"
 #include "contact/time_step.hpp"
+#include "exit_codes.hpp"
 #include "require.hpp"
 #include "thread_team.hpp"
 #include "threads.hpp"
@@ -29,6 +31,7 @@ void SimulationSetup::validate() const {
     require(e > 0.0 && e <= 1.0, key, e, "0 < e <= 1 (e = 0 would need an infinite dashpot)");
   require(neighbour_skin > 0 && neighbour_skin <= 1.0, "neighbour_skin_D", neighbour_skin, "0 < skin <= 1");
   require(gravity >= 0, "gravity", gravity, ">= 0");
+  require(max_overlap >= 0 && std::isfinite(max_overlap), "max_overlap_D", max_overlap, "> 0 (0: the default)");
   if (grain_mass == GrainMass::disk && box.dimension != 2)
     throw std::invalid_argument("grain_mass = \"disk\" is a 2D rule (a disk of thickness D_mean); a 3D grain is a sphere");
   // The stiffest class sets the bound (smallest e has the strongest dashpot).
@@ -58,6 +61,7 @@ Simulation::Simulation(SimulationSetup setup, Grains grains)
   midair_law_ = setup_.midair_law();
   wall_law_ = setup_.wall_law();
   dt_ = setup_.time_step();
+  overlap_bound_ = setup_.max_overlap > 0 ? setup_.max_overlap : default_overlap_bound(grains_);
   list_.build(grains_, setup_.box);
   // The first step's half kick needs forces; the dashpot sees the initial velocities here.
   compute_forces();
@@ -112,8 +116,8 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
   const double* pair = c.sums ? c.sums[0].v : nullptr;  // grain i's pair force at pair[4 i .. 4 i + 2]
   simd::Record* records = c.records;
   double deepest = 0.0, excess2 = -std::numeric_limits<double>::infinity();
-  std::uint64_t hits = 0;
-#pragma omp simd reduction(max : deepest, excess2) reduction(+ : hits)
+  std::uint64_t hits = 0, non_finite = 0;
+#pragma omp simd reduction(max : deepest, excess2) reduction(+ : hits, non_finite)
   for (std::size_t i = begin; i < end; ++i) {
     // Each grain's state in locals, loaded and stored once: the compiler cannot tell that the
     // arrays do not overlap, and would store and reload them between the two halves.
@@ -142,12 +146,17 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
       x_i += dt * v_x, y_i += dt * v_y, z_i += dt * v_z;
       hits += reflect_at_lid(y_i, v_y, r_i, lid);
       const double dx = x_i - x_ref[i], dy = y_i - y_ref[i], dz = z_i - z_ref[i];
-      excess2 = std::max(excess2, dx * dx + dy * dy + dz * dz - allowance2[i]);
+      const double excess = dx * dx + dy * dy + dz * dz - allowance2[i];
+      excess2 = std::max(excess2, excess);
+      // A position that is not finite (nor then its displacement) is counted in the same pass:
+      // std::max drops a NaN, and no pair list can be built from it (blow_up.hpp). One compare
+      // and one add per SIMD lane of grains, in a pass that loads and stores each grain anyway.
+      non_finite += !(excess < std::numeric_limits<double>::infinity());
       records[i] = simd::make_record(x_i, y_i, z_i, r_i, v_x, v_y, v_z, w_i);
     }
     if constexpr (!(close && drift)) x[i] = x_i, y[i] = y_i, z[i] = z_i, vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
   }
-  return {deepest, {excess2, hits}};
+  return {deepest, {excess2, hits, non_finite}};
 }
 
 GrainPassTally combine(const GrainPassTally& a, const GrainPassTally& b) {
@@ -203,6 +212,7 @@ DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
 // Writes only what no stage reads, so that the next step's stages may start alongside it.
 void Simulation::after_drift(const DriftTally& drift) {
   lid_hits_ += drift.lid_hits;
+  tally_.non_finite = drift.non_finite;
   time_ = static_cast<double>(steps_ + 1) * dt_;  // no accumulated round-off in t
 }
 
@@ -249,16 +259,22 @@ GrainPassTally Simulation::close_block(std::size_t block, const Closing& closing
                        : grain_pass<true, false>(grains_, setup, begin, end);
 }
 
+// The deepest overlap of a step: of a pair, or of a grain and its mirror image, 2 (R - y).
+double deepest_overlap(const ContactTally& pairs, const GrainPassTally& closed) {
+  return std::max(pairs.max_overlap, 2.0 * closed.deepest);
+}
+
 // After the grains' own forces: the force fields, the closing half kick if they delayed it, tallies.
-void Simulation::after_forces(const ContactTally& pairs, double wall_depth, double then_kick) {
+void Simulation::after_forces(const ContactTally& pairs, const GrainPassTally& closed, double then_kick) {
   StageClock clock(timing_ && !fields_.empty());
   for (auto& field : fields_) field->add_forces(grains_, setup_.box, time_);
   clock.lap(stage_seconds_.fields);
   if (!fields_.empty() && then_kick > 0.0)
     for_grains(grains_.size(), [&](std::size_t begin, std::size_t end) { half_kick(grains_, then_kick, begin, end); });
   clock.lap(stage_seconds_.integration);
-  tally_.max_overlap = std::max(pairs.max_overlap, 2.0 * wall_depth);  // a grain overlaps its image by 2(R - y)
+  tally_.max_overlap = deepest_overlap(pairs, closed);
   tally_.contacts = pairs.contacts;
+  tally_.non_finite = closed.drift.non_finite;  // the next step's drift, when fused with this close
   max_overlap_seen_ = std::max(max_overlap_seen_, tally_.max_overlap);
 }
 
@@ -279,7 +295,16 @@ void Simulation::compute_forces() {
 #pragma omp critical
     pairs = ContactTally::combine(pairs, my_pairs), closed = combine(closed, mine);
   });
-  after_forces(pairs, closed.deepest, 0.0);
+  after_forces(pairs, closed, 0.0);
+}
+
+// A step whose overlap went beyond the bound; every thread of a team asks with the same tallies.
+bool Simulation::too_deep(const ContactTally& pairs, const GrainPassTally& closed) const {
+  return deepest_overlap(pairs, closed) > overlap_bound_;
+}
+
+void Simulation::stop_if_failed() const {
+  if (failed()) throw NumericalFailure(blow_up_report(*this));
 }
 
 // After a drift (the opening half kick and drift of a step), on every thread of the team: the
@@ -289,13 +314,21 @@ void Simulation::compute_forces() {
 // rebuild the other threads go on at once (nowait): the next step's stages read nothing that
 // `first` and after_drift write, and write their tallies to the other set (grain_steps); the
 // team's meeting after the next pair stage waits for the single thread.
+// Returns false, with no rebuild, when a grain's new position is not finite: no list can be
+// built from it, and the steps stop there (grain_steps), with the grains' arrays brought up to
+// date for the diagnosis (blow_up.hpp).
 template <class First>
-void Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first) {
+bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first) {
   const DriftTally drift = fold(drifted, team.team(), &ThreadTallies::pass).drift;
+  if (drift.non_finite > 0) {
+#pragma omp single
+    first(), after_drift(drift), sync_grains();
+    return false;
+  }
   if (!NeighbourList::needs_rebuild(drift.largest_excess2)) {
 #pragma omp single nowait
     first(), after_drift(drift);
-    return;
+    return true;
   }
   const auto parts = static_cast<std::size_t>(team.team());
 #pragma omp single
@@ -315,6 +348,7 @@ void Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifte
     pack_records(grains_, pair_forces_.records, 0, grains_.size());
     after_drift(drift);
   }
+  return true;
 }
 
 // The grains' part of `steps` velocity-Verlet steps: half kick and drift, the pair list rebuilt
@@ -322,6 +356,8 @@ void Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifte
 // (close_block, in the pair stage for the blocks it completes, in the close stage for the rest);
 // `between` runs on one thread after each step's close, with its tallies. With `fuse`, the close
 // of each step but the last and the next step's half kick and drift are one pass (close_block).
+// A step that goes wrong, an overlap beyond the bound or a drift that leaves a position not
+// finite, is the last (blow_up.hpp): every thread folds the same tallies, so all stop together.
 // On several threads it is all one parallel region (on_grain_team), each thread a TeamMember
 // (thread_team.hpp) on its share of the blocks; the barrier and single directives bind to the
 // region, and on one thread, called outside any region, they are a no-op and a plain block.
@@ -345,9 +381,9 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
     set(0)[t].pass.drift = drift_stage(team.begin(), team.end());
     team.meet();  // once per call: every step of a run driven by step() (force fields)
     clock.lap(spent.integration);
-    rebuild_if_needed(team, set(0), [] {});
+    bool sound = rebuild_if_needed(team, set(0), [] {});
     clock.lap(spent.rebuild);
-    for (std::uint64_t s = 0; s < steps; ++s) {
+    for (std::uint64_t s = 0; sound && s < steps; ++s) {
       const bool last = s + 1 == steps;
       const Closing closing{kick, fuse && !last};
       ThreadTallies* mine = set((s + 1) % 2);
@@ -365,12 +401,16 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       const auto after_step = [&] {
         between(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass), last);
       };
-      if (closing.drift) {
-        rebuild_if_needed(team, mine, after_step);  // the next step's drift was fused with the close
+      sound = !too_deep(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass));
+      if (closing.drift && sound) {
+        sound = rebuild_if_needed(team, mine, after_step);  // the next step's drift was fused with the close
         clock.lap(spent.rebuild);
       } else {
 #pragma omp single
-        after_step();
+        {
+          after_step();
+          if (closing.drift) sync_grains();  // the fused pass left x and v in the records only
+        }
       }
     }
     team.leave();
@@ -386,12 +426,12 @@ void Simulation::step() {
   // The fields come after the grains' part and open their own parallel regions; the closing half
   // kick waits for their forces.
   ContactTally pairs;
-  double deepest = 0.0;
-  grain_steps(1, 0.0, false, [&](const ContactTally& p, const GrainPassTally& pass, bool) {
-    pairs = p, deepest = pass.deepest;
-  });
-  after_forces(pairs, deepest, 0.5 * dt_);
+  GrainPassTally closed;
+  grain_steps(1, 0.0, false, [&](const ContactTally& p, const GrainPassTally& pass, bool) { pairs = p, closed = pass; });
+  if (tally_.non_finite > 0) stop_if_failed();  // before the fields see a grain that is not finite
+  after_forces(pairs, closed, 0.5 * dt_);
   ++steps_;
+  stop_if_failed();
 }
 
 // Without force fields, the closing pass of each step and the drift of the next are one pass
@@ -406,9 +446,10 @@ void Simulation::run(std::uint64_t steps) {
   }
   const double kick = 0.5 * dt_;
   grain_steps(steps, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
-    after_forces(pairs, pass.deepest, kick);
+    after_forces(pairs, pass, kick);
     ++steps_;
   });
+  stop_if_failed();
 }
 
 Simulation::State Simulation::state() const {
@@ -435,6 +476,7 @@ void Simulation::restore(const State& s) {
     throw std::invalid_argument("checkpoint has the grain columns" + names(s.grains) + ", the scene has" + names(grains_));
   grains_ = s.grains;
   weigh(grains_, setup_.grain_mass);  // the same rule as at construction: the same bits
+  if (!(setup_.max_overlap > 0)) overlap_bound_ = default_overlap_bound(grains_);
   list_.x_ref = s.x_ref, list_.y_ref = s.y_ref, list_.z_ref = s.z_ref;
   list_.rebuild_from_reference(grains_, setup_.box);
   prepare_pair_forces(grains_, list_, pair_forces_);

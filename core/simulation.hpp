@@ -25,6 +25,9 @@ struct SimulationSetup {
   double steps_per_contact = 50.0;  // n_c = t_c / dt
   double gravity = 1.0;             // reduced: 1, or 1 - rho_a/rho_s with buoyancy; 0 switches it off
   double neighbour_skin = 0.1;      // D_mean
+  // An overlap deeper than this stops the run as failed (blow_up.hpp), D_mean; 0: the default,
+  // the largest grain's diameter.
+  double max_overlap = 0.0;
   GrainMass grain_mass = GrainMass::sphere;  // how a grain of diameter D_i weighs (grain_mass.hpp)
 
   // The contact laws of the classes for this time step (restitution calibrated to dt when asked).
@@ -39,13 +42,15 @@ struct SimulationSetup {
 
 // What a drift pass saw: the largest d_i^2 - a_i^2, a grain's squared displacement since the pair
 // list was built less its allowance squared (neighbour_list.hpp; > 0: the list must be rebuilt),
-// and the grains reflected at the lid.
+// the grains reflected at the lid, and the grains whose new position is not a finite number
+// (their velocity or force was not: x += dt (v + dt/2 F/m); blow_up.hpp).
 struct DriftTally {
   double largest_excess2 = -std::numeric_limits<double>::infinity();
   std::uint64_t lid_hits = 0;
+  std::uint64_t non_finite = 0;
 
   static DriftTally combine(const DriftTally& a, const DriftTally& b) {
-    return {std::max(a.largest_excess2, b.largest_excess2), a.lid_hits + b.lid_hits};
+    return {std::max(a.largest_excess2, b.largest_excess2), a.lid_hits + b.lid_hits, a.non_finite + b.non_finite};
   }
 };
 
@@ -87,6 +92,7 @@ struct StageSeconds {
 struct StepTally {
   double max_overlap = 0.0;    // largest grain-grain or grain-wall overlap, D_mean
   std::size_t contacts = 0;    // grain-grain pairs in contact
+  std::uint64_t non_finite = 0;  // grains whose last drift left a position that is not finite
 };
 
 class Simulation {
@@ -94,9 +100,12 @@ class Simulation {
   Simulation(SimulationSetup setup, Grains grains);
 
   // One velocity-Verlet step: half kick, drift, (re)list pairs if needed, forces, half kick.
+  // A step that goes wrong (failed()) throws NumericalFailure (exit_codes.hpp) with the
+  // diagnosis of blow_up.hpp, at the step where it went wrong.
   void step();
   // `steps` steps, the same as calling step() that often, bit for bit, but faster without force
-  // fields (one pass over the grains between two steps' pair forces, one parallel region).
+  // fields (one pass over the grains between two steps' pair forces, one parallel region). Stops
+  // and throws as step() does.
   void run(std::uint64_t steps);
   void add_field(std::unique_ptr<ForceField> field);
 
@@ -123,6 +132,10 @@ class Simulation {
   const StepTally& last_step() const { return tally_; }
   double max_overlap_seen() const { return max_overlap_seen_; }
   std::uint64_t lid_hits() const { return lid_hits_; }
+  // The overlap beyond which a step fails (SimulationSetup::max_overlap, or its default), and
+  // whether the last step did: a grain's position not finite, or an overlap beyond the bound.
+  double overlap_bound() const { return overlap_bound_; }
+  bool failed() const { return last_step().non_finite > 0 || last_step().max_overlap > overlap_bound_; }
 
   // The stages' wall times (StageSeconds), summed over the steps while on; off by default, when
   // no clock is read.
@@ -161,9 +174,11 @@ class Simulation {
   ContactTally pair_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   void close_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   GrainPassTally close_block(std::size_t block, const Closing& closing);
-  void after_forces(const ContactTally& pairs, double wall_depth, double then_kick);
+  void after_forces(const ContactTally& pairs, const GrainPassTally& closed, double then_kick);
+  bool too_deep(const ContactTally& pairs, const GrainPassTally& closed) const;
+  void stop_if_failed() const;
   template <class First>
-  void rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first);
+  bool rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first);
   template <class Between>
   void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);
 
@@ -181,6 +196,7 @@ class Simulation {
   std::uint64_t steps_ = 0;
   std::uint64_t lid_hits_ = 0;
   double max_overlap_seen_ = 0.0;
+  double overlap_bound_ = 0.0;
   StepTally tally_;
   bool timing_ = false;
   StageSeconds stage_seconds_;

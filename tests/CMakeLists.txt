@@ -31,6 +31,10 @@ add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
+# A run that goes wrong stops (core/blow_up.hpp): in the core and as the runner's exit code.
+saltation_test(blow_up_test stability stability/blow_up_test.cpp)
+target_compile_definitions(blow_up_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(blow_up_test saltation)
 
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)

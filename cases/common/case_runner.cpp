@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "blow_up.hpp"
 #include "checks.hpp"
 #include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
@@ -181,22 +182,29 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
   const auto save = [&] {
+    require_finite_state(steps.sim());  // never a broken state over the last good checkpoint
     const double wall = wall_before + std::chrono::duration<double>(clock::now() - start).count();
     Checkpoint c{steps.sim().state(), steps.random().state(), 0, 0, key, {flux.state(), profiles.state(), {wall}}};
     std::lock_guard<std::mutex> hold(hdf5_turn);
     write_checkpoint(checkpoint, c);
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
   };
-  while (steps.sim().steps() < total) {
-    std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
-    if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
-    if (steps.run(next, {&flux, &profiles})) break;
-    if (policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps && steps.sim().steps() < total) {
-      save();
-      return std::nullopt;
+  try {
+    while (steps.sim().steps() < total) {
+      std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
+      if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
+      if (steps.run(next, {&flux, &profiles})) break;
+      if (policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps && steps.sim().steps() < total) {
+        save();
+        return std::nullopt;
+      }
+      if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
+        save(), last_checkpoint = clock::now();
     }
-    if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
-      save(), last_checkpoint = clock::now();
+    require_finite_state(steps.sim());
+  } catch (const NumericalFailure& e) {
+    throw NumericalFailure(scene.source_name + ": " + e.what() + "\n  t = " + std::to_string(steps.time_s()) + " s" +
+                           (fs::exists(checkpoint) ? "; the last good checkpoint is kept: " + checkpoint.string() : ""));
   }
   RunRecord r;
   flux.record(r);

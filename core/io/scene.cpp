@@ -164,6 +164,11 @@ const std::vector<Key>& schema() {
        "true: each class's damping calibrated so that the integrated contact leaves with its e at any n_c; false: continuous eta",
        [](Scene& s, N n, W w) { s.setup.contact.calibrated_restitution = boolean(n, w); },
        [](S s) { return flag(s.setup.contact.calibrated_restitution); }},
+      {"contact", "max_overlap_D", "number", "the largest grain's diameter",
+       "a run whose overlap (of a pair, or of a grain with the wall's mirror image) passes this, D_mean, stops as "
+       "failed (exit 5), as one with a grain whose position, velocity or force is not finite; the default is the "
+       "deepest overlap the contact law can describe (core/blow_up.hpp)",
+       [](Scene& s, N n, W w) { s.setup.max_overlap = positive(n, w); }, none},
       {"contact", "neighbour_skin_D", "number", "0.1", "Verlet-list skin in D_mean (speed only, never results)",
        [](Scene& s, N n, W w) { s.setup.neighbour_skin = number_in(n, w, 1e-3, 1.0, "0.001 to 1"); },
        [](S s) { return num(s.setup.neighbour_skin); }},

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../blow_up.hpp"
+#include "../exit_codes.hpp"
 #include "../io/atomic_file.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/grain_file.hpp"
@@ -130,6 +132,7 @@ class Outputs : public Observer {
     if ((step & 1023) == 0) progress_.update(static_cast<double>(step), (step - start_steps_) * grains_);
   }
   void write_checkpoint(const SceneSteps& s) {
+    require_finite_state(s.sim());  // never a broken state over the last good checkpoint
     series_.flush();
     Checkpoint c{s.sim().state(), s.random().state(),
                  static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))), snapshots_.written(),
@@ -220,7 +223,23 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   RunSummary summary;
   summary.grains = sim.grains().size();
   const std::uint64_t stop = options.stop_after_steps ? std::min(total_steps, options.stop_after_steps) : total_steps;
-  const bool settled_early = steps.run(stop, observers);
+  bool settled_early = false;
+  try {
+    settled_early = steps.run(stop, observers);
+    require_finite_state(sim);  // the last step's velocities and forces, before any output is written
+  } catch (const NumericalFailure& e) {
+    // The series up to the failure stays beside the last good checkpoint (which a failed step
+    // never replaces), both under their partial names; nothing is committed.
+    series.keep_partial();
+    std::ostringstream msg;
+    msg << scene.source_name << ": " << e.what() << "\n  t = " << steps.time_s() << " s; ";
+    if (std::filesystem::exists(checkpoint_file))
+      msg << "the last good checkpoint is " << checkpoint_file.string() << " (step " << read_checkpoint(checkpoint_file).state.steps
+          << "); the series so far is " << partial_path(series_file).string();
+    else
+      msg << "no checkpoint was written; the series so far is " << partial_path(series_file).string();
+    throw NumericalFailure(msg.str());
+  }
   const std::uint64_t start_steps = outputs.start_steps();
   summary.steps = sim.steps();
   summary.completed = sim.steps() >= total_steps || settled_early;

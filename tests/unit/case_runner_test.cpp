@@ -5,15 +5,13 @@
 // (exit 2). The thesis targets never decide the exit status: they are reported in check.tsv.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 #include <string>
 
+#include "support/program.hpp"
 #include "support/temp_dir.hpp"
 
 #ifndef CASE_BINARY
@@ -28,11 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int run(const std::string& arguments, const fs::path& log) {
-  const std::string command = std::string(CASE_BINARY) + " " + arguments + " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run(const std::string& arguments, const fs::path& log) { return test::run_program(CASE_BINARY, arguments, log); }
 
 std::string text(const fs::path& file) {
   std::ifstream in(file);
