@@ -15,6 +15,7 @@ set(SALTATION_CORE_SOURCES
   io/checkpoint.cpp
   io/snapshots.cpp
   io/scene.cpp
+  io/scene_size.cpp
   run/progress.cpp
   run/scene_run.cpp
   run/scene_steps.cpp

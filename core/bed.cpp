@@ -17,7 +17,15 @@ namespace saltation {
 
 std::size_t BedRecipe::grains_for_layers(const Box& box, double layers) {
   const double per_layer = box.dimension == 3 ? box.length * box.width : box.length;
-  return static_cast<std::size_t>(std::llround(layers * per_layer));
+  const double grains = layers * per_layer;
+  // Checked before the conversion, which would overflow: grain indices are 32 bits (neighbour_list.hpp).
+  if (!(grains <= 4294967295.0)) {
+    std::ostringstream msg;
+    msg << "value " << layers << " on a bed of " << per_layer << " D_mean^" << (box.dimension == 3 ? 2 : 1) << " is "
+        << grains << " grains, more than the 4294967295 that 32-bit grain indices can count";
+    throw std::invalid_argument(msg.str());
+  }
+  return static_cast<std::size_t>(std::llround(grains));
 }
 
 std::string BedRecipe::key() const {

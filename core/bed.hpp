@@ -25,7 +25,8 @@ struct BedRecipe {
   double time_limit = 1000.0;     // give up (with an error) after this long
 
   // Number of grains of a bed `layers` grains thick: one grain per D_mean^2 of bed area and layer
-  // in 3D (12 layers on 50 x 7.5 = 4,500 grains), one per D_mean of length in 2D.
+  // in 3D (12 layers on 50 x 7.5 = 4,500 grains), one per D_mean of length in 2D. Throws
+  // std::invalid_argument for more grains than 32-bit indices count.
   static std::size_t grains_for_layers(const Box& box, double layers);
   // A canonical text of every parameter that shapes the bed; its hash names the stored file.
   std::string key() const;

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include "../fnv1a.hpp"
+#include "scene_size.hpp"
 
 #include <fstream>
 #include <functional>
@@ -135,8 +136,12 @@ const std::vector<Key>& schema() {
       {"contact", "tau_c", "number", "0.05", "contact time t_c / sqrt(D_mean/g): the stiffness",
        [](Scene& s, N n, W w) { s.setup.contact.contact_time = positive(n, w); },
        [](S s) { return num(s.setup.contact.contact_time); }},
-      {"contact", "steps_per_contact", "number", "50", "n_c = t_c / dt; too small is refused (stability bound)",
-       [](Scene& s, N n, W w) { s.setup.steps_per_contact = positive(n, w); },
+      // At most 1e5: velocity Verlet's error on a contact falls as 1/n_c^2 (below 1e-9 from n_c = 3e4
+      // on, where its round-off takes over), and the restitution calibration integrates each
+      // class's contact some 2,500 times (discrete_restitution.cpp): about a second at 1e5.
+      {"contact", "steps_per_contact", "number", "50",
+       "n_c = t_c / dt, at most 1e5; too small is refused (stability bound)",
+       [](Scene& s, N n, W w) { s.setup.steps_per_contact = number_in(n, w, 1e-300, 1e5, "> 0, at most 1e5"); },
        [](S s) { return num(s.setup.steps_per_contact); }},
       {"contact", "restitution", "number", "0.7", "e of grain-grain pairs (e_bed when mid-air differs), 0 < e <= 1",
        [](Scene& s, N n, W w) {
@@ -186,7 +191,12 @@ const std::vector<Key>& schema() {
        }},
       {"bed", "layers", "number", "", "generate: bed thickness in grain layers (N = layers x L_x L_z, or x L_x in 2D)",
        [](Scene& s, N n, W w) {
-         s.bed_grains = BedRecipe::grains_for_layers(s.setup.box, number_in(n, w, 0.01, 1e4, "0.01 to 10000"));
+         const double layers = number_in(n, w, 0.01, 1e4, "0.01 to 10000");
+         try {
+           s.bed_grains = BedRecipe::grains_for_layers(s.setup.box, layers);
+         } catch (const std::invalid_argument& e) {
+           fail(w, e.what());
+         }
        },
        none},
       {"bed", "grains", "integer", "", "generate: number of grains (instead of layers)",
@@ -440,6 +450,7 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     fail(source, e.what());
   }
+  check_scene_size(s);  // steps and memory, before a series interval is divided by the time step
   const double steps_per_series = s.series_interval_s / s.time_step_s();
   if (steps_per_series < 1.0) {
     std::ostringstream msg;

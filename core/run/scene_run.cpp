@@ -12,6 +12,7 @@
 #include "../io/atomic_file.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/grain_file.hpp"
+#include "../io/scene_size.hpp"
 #include "../io/snapshots.hpp"
 #include "../io/table_file.hpp"
 #include "../random.hpp"
@@ -82,7 +83,14 @@ Grains initial_grains(const Scene& scene, std::ostream& log) {
         << scene.bed_store.string() << (report.from_store ? "" : " in " + std::to_string(report.time) + " time units")
         << "\n";
   } else if (scene.bed_source == B::file) {
-    GrainFile file = read_grain_file(scene.bed_file);
+    GrainFile file;
+    try {
+      file = read_grain_file(scene.bed_file);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(scene.source_name + ": [bed] file: " + e.what());
+    }
+    check_grain_memory(scene, file.grains.size(), "[bed] file " + scene.bed_file.string() + " with " +
+                                                      std::to_string(file.grains.size()) + " grains");
     check_file_box(scene, file.box, scene.bed_file);
     g = std::move(file.grains);
   } else {
