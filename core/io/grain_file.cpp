@@ -1,17 +1,35 @@
 #include "grain_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
 
+#include "../exit_codes.hpp"
 #include "atomic_file.hpp"
 
 namespace saltation {
 
+namespace {
+// One number of the box header, finite, or an error naming the file, the line and the field.
+double header_number(const std::string& text, const char* field, const std::filesystem::path& path, int line) {
+  std::istringstream in(text);
+  double v = 0.0;
+  std::string rest;
+  if (!(in >> v) || (in >> rest) || !std::isfinite(v))
+    throw std::invalid_argument(path.string() + ":" + std::to_string(line) + ": the '# box:' header's " + field +
+                                " is '" + text + "', not a finite number");
+  return v;
+}
+}  // namespace
+
 GrainFile read_grain_file(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("grain file " + path.string() + ": no such file");
+  if (std::filesystem::is_directory(path))
+    throw std::invalid_argument("grain file " + path.string() + " is a directory, not a file");
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open grain file " + path.string());
+  if (!in) throw IoFailure("cannot read grain file " + path.string());
   const std::regex box_line(
       R"(#\s*box:\s*(\S+)\s+(\S+)\s+xlo\s+xhi\s*;\s*(\S+)\s+(\S+)\s+ylo\s+yhi\s*;\s*(\S+)\s+(\S+)\s+zlo\s+zhi)");
   bool have_box = false;
@@ -22,8 +40,9 @@ GrainFile read_grain_file(const std::filesystem::path& path) {
   for (int number = 1; std::getline(in, line); ++number) {
     std::smatch m;
     if (std::regex_search(line, m, box_line)) {
-      xlo = std::stod(m[1]), xhi = std::stod(m[2]), ylo = std::stod(m[3]);
-      yhi = std::stod(m[4]), zlo = std::stod(m[5]), zhi = std::stod(m[6]);
+      double* field[] = {&xlo, &xhi, &ylo, &yhi, &zlo, &zhi};
+      const char* names[] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+      for (int k = 0; k < 6; ++k) *field[k] = header_number(m[k + 1], names[k], path, number);
       have_box = true;
       continue;
     }
@@ -33,13 +52,15 @@ GrainFile read_grain_file(const std::filesystem::path& path) {
     Row r{};
     std::string extra;
     if (!(fields >> r.d >> r.x >> r.y >> r.z) || (fields >> extra) || !(r.d > 0))
-      throw std::runtime_error(path.string() + ":" + std::to_string(number) +
+      throw std::invalid_argument(path.string() + ":" + std::to_string(number) +
                                ": expected 'diameter x y z' with diameter > 0, got '" + line + "'");
     rows.push_back(r);
   }
-  if (!have_box) throw std::runtime_error(path.string() + ": no '# box: ...' header line");
-  if (rows.empty()) throw std::runtime_error(path.string() + ": no grains");
-  if (ylo != 0.0) throw std::runtime_error(path.string() + ": the bottom wall must be at ylo = 0");
+  if (!have_box) throw std::invalid_argument(path.string() + ": no '# box: ...' header line");
+  if (rows.empty()) throw std::invalid_argument(path.string() + ": no grains");
+  if (ylo != 0.0) throw std::invalid_argument(path.string() + ": the bottom wall must be at ylo = 0");
+  if (!(xhi > xlo) || !(yhi > 0))
+    throw std::invalid_argument(path.string() + ": the '# box:' header needs xhi > xlo and yhi > 0");
   bool planar = true;
   for (const Row& r : rows) planar = planar && r.z == 0.0;
   GrainFile f;

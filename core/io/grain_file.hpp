@@ -16,7 +16,8 @@ struct GrainFile {
   Grains grains;
 };
 
-// Throws std::runtime_error naming the file and line on any malformed content.
+// Throws std::invalid_argument naming the file, the line and the field on malformed content, on
+// a file that does not exist or is a directory; IoFailure (exit_codes.hpp) on one that cannot be read.
 GrainFile read_grain_file(const std::filesystem::path& path);
 void write_grain_file(const std::filesystem::path& path, const Box& box, const Grains& grains);
 

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include "../exit_codes.hpp"
 #include "../fnv1a.hpp"
 #include "scene_size.hpp"
 
@@ -29,9 +30,12 @@ struct Key {
   throw std::invalid_argument(where + ": " + why);
 }
 
+// TOML has nan and inf; no key takes them.
 double number(const toml::node& n, const std::string& where) {
-  if (auto v = n.value<double>()) return *v;
-  fail(where, "must be a number");
+  const auto v = n.value<double>();
+  if (!v) fail(where, "must be a number");
+  if (!std::isfinite(*v)) fail(where, "value " + std::string(std::isnan(*v) ? "nan" : *v > 0 ? "inf" : "-inf") + " is not a finite number");
+  return *v;
 }
 double number_in(const toml::node& n, const std::string& where, double lo, double hi, const std::string& range) {
   const double v = number(n, where);
@@ -44,7 +48,7 @@ double number_in(const toml::node& n, const std::string& where, double lo, doubl
 }
 double positive(const toml::node& n, const std::string& where) {
   const double v = number(n, where);
-  if (!(v > 0) || !std::isfinite(v)) {
+  if (!(v > 0)) {
     std::ostringstream msg;
     msg << "value " << v << " is out of range: must be > 0";
     fail(where, msg.str());
@@ -435,6 +439,14 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
 
   // Cross-key rules.
   if (s.setup.box.dimension == 2 && s.setup.box.periodic_z()) fail(source, "internal: 2D box with periodic z");
+  // Sand is denser than air: buoyancy (1 - rho_a/rho_s) and the Shields scale (s - 1) g D
+  // (units.hpp) turn negative otherwise, and the message would name gravity instead.
+  if (!(s.material.grain_density > s.material.air_density)) {
+    std::ostringstream msg;
+    msg << "value " << s.material.grain_density << " is out of range: must exceed [material] air_density = "
+        << s.material.air_density << " (grains denser than the air)";
+    fail(source + ": [material] grain_density", msg.str());
+  }
   s.setup.gravity = s.gravity_on ? s.material.reduced_gravity() : 0.0;
   using B = Scene::BedSource;
   if (s.bed_source == B::generate && s.bed_grains == 0)
@@ -512,8 +524,11 @@ std::string with_settings(const std::string& scene_text, const std::string& sour
 }
 
 Scene read_scene_file(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("scene file " + path.string() + ": no such file");
+  if (std::filesystem::is_directory(path))
+    throw std::invalid_argument("scene file " + path.string() + " is a directory, not a scene file");
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open scene file " + path.string());
+  if (!in) throw IoFailure("cannot read scene file " + path.string());
   std::stringstream buf;
   buf << in.rdbuf();
   return parse_scene(buf.str(), path.string());

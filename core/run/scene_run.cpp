@@ -196,7 +196,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   Simulation& sim = steps.sim();
   const WindField* wind = steps.wind();
   const std::uint64_t total_steps = steps.total_steps();
-  std::filesystem::create_directories(dir);
+  try {
+    std::filesystem::create_directories(dir);
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw IoFailure(scene.source_name + ": [output] directory = " + dir.string() + ": cannot create it (" +
+                    e.code().message() + ")");
+  }
   write_header(log, scene, sim.grains().size(), total_steps);
   if (wind)
     log << "  wind: theta = " << wind->shields() << ", u* = " << wind->shear_velocity_m_s() << " m/s ("
