@@ -29,6 +29,10 @@ saltation_test(scene_test unit unit/scene_test.cpp)
 target_compile_definitions(scene_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
+# Bad input to the `saltation` program: a table of mistakes, each with its exit code and message.
+saltation_test(bad_input_test unit unit/bad_input_test.cpp)
+target_compile_definitions(bad_input_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(bad_input_test saltation)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 # A run that goes wrong stops (core/blow_up.hpp): in the core and as the runner's exit code.
