@@ -31,7 +31,7 @@ void SimulationSetup::validate() const {
     require(e > 0.0 && e <= 1.0, key, e, "0 < e <= 1 (e = 0 would need an infinite dashpot)");
   require(neighbour_skin > 0 && neighbour_skin <= 1.0, "neighbour_skin_D", neighbour_skin, "0 < skin <= 1");
   require(gravity >= 0, "gravity", gravity, ">= 0");
-  require(max_overlap >= 0 && std::isfinite(max_overlap), "max_overlap_D", max_overlap, "> 0 (0: the default)");
+  require(max_overlap >= 0 && std::isfinite(max_overlap), "max_overlap_D", max_overlap, ">= 0 (0: the largest diameter)");
   if (grain_mass == GrainMass::disk && box.dimension != 2)
     throw std::invalid_argument("grain_mass = \"disk\" is a 2D rule (a disk of thickness D_mean); a 3D grain is a sphere");
   // The stiffest class sets the bound (smallest e has the strongest dashpot).

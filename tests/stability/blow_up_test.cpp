@@ -23,10 +23,6 @@
 #include "support/temp_dir.hpp"
 #include "support/threads.hpp"
 
-#ifndef SALTATION_BINARY
-#error "SALTATION_BINARY (the path of the saltation runner) must be defined by the build"
-#endif
-
 namespace saltation {
 namespace {
 
@@ -105,8 +101,6 @@ TEST(BlowUp, AGrainShotIntoASoftBedStopsAtTheStepItsOverlapPassesTheBound) {
   }
 }
 
-int run(const std::string& arguments, const fs::path& log) { return test::run_program(SALTATION_BINARY, arguments, log); }
-
 // A 2D scene of explicit grains, 0.01 s (2,215 steps), a checkpoint every `checkpoint_every` steps.
 std::string scene(const fs::path& out, const std::string& grains, const std::string& contact = "", int checkpoint_every = 1) {
   return "[scene]\ndimension = 2\nduration_s = 0.01\n[domain]\nlength_D = 10\nheight_D = 200\n[contact]\ntau_c = 0.05\n" +
@@ -122,7 +116,7 @@ std::string grain(double x, double y, double vy = 0.0) {
 TEST(BlowUp, TheRunnerExitsNumericalFailureWithTheDiagnosis) {
   test::TempDir dir("blow-up-nan");
   test::write_text(dir / "scene.toml", scene(dir / "out", grain(5, 2) + grain(5, 2) + grain(8, 0.5)));
-  EXPECT_EQ(run((dir / "scene.toml").string(), dir / "log"), exit_code::numerical_failure) << test::file_bytes(dir / "log");
+  EXPECT_EQ(test::run_saltation((dir / "scene.toml").string(), dir / "log"), exit_code::numerical_failure) << test::file_bytes(dir / "log");
   const std::string log = test::file_bytes(dir / "log");
   for (const char* part : {"saltation: error: ", "went wrong at step 1 ", "not finite", "grain 0 ", "grain 1 ", "listed neighbours",
                            "no checkpoint was written"})
@@ -141,7 +135,7 @@ TEST(BlowUp, AGrainShotIntoASoftBedStopsTheRunAndKeepsTheLastGoodCheckpoint) {
   for (int k = 0; k < 5; ++k) bed += grain(2.0 + k, 0.5);
   for (int k = 0; k < 4; ++k) bed += grain(2.5 + k, 1.36);
   test::write_text(dir / "scene.toml", scene(dir / "out", bed + grain(4.0, 100.0, -1e4)));
-  EXPECT_EQ(run((dir / "scene.toml").string(), dir / "log"), exit_code::numerical_failure) << test::file_bytes(dir / "log");
+  EXPECT_EQ(test::run_saltation((dir / "scene.toml").string(), dir / "log"), exit_code::numerical_failure) << test::file_bytes(dir / "log");
   const std::string log = test::file_bytes(dir / "log");
   for (const char* part : {"went wrong at step ", "largest overlap of the step", "the bound ([contact] max_overlap_D) is 1 (the default",
                            "grain 9 ", "listed neighbours", "the last good checkpoint is"})
@@ -163,10 +157,12 @@ TEST(BlowUp, AGrainShotIntoASoftBedStopsTheRunAndKeepsTheLastGoodCheckpoint) {
 TEST(BlowUp, TheBoundIsTheScenesKey) {
   test::TempDir dir("blow-up-key");
   test::write_text(dir / "tight.toml", scene(dir / "tight", grain(5, 2), "max_overlap_D = 0.001\n", 1000));
-  EXPECT_EQ(run((dir / "tight.toml").string(), dir / "tight.log"), exit_code::numerical_failure);
-  EXPECT_NE(test::file_bytes(dir / "tight.log").find("max_overlap_D) is 0.001"), std::string::npos) << test::file_bytes(dir / "tight.log");
+  EXPECT_EQ(test::run_saltation((dir / "tight.toml").string(), dir / "tight.log"), exit_code::numerical_failure);
+  const std::string tight = test::file_bytes(dir / "tight.log");
+  EXPECT_NE(tight.find("max_overlap_D) is 0.001"), std::string::npos) << tight;
   test::write_text(dir / "default.toml", scene(dir / "default", grain(5, 2), "", 1000));
-  EXPECT_EQ(run((dir / "default.toml").string(), dir / "default.log"), exit_code::ok) << test::file_bytes(dir / "default.log");
+  EXPECT_EQ(test::run_saltation((dir / "default.toml").string(), dir / "default.log"), exit_code::ok)
+      << test::file_bytes(dir / "default.log");
 }
 
 }  // namespace

@@ -16,4 +16,11 @@ inline int run_program(const std::string& program, const std::string& arguments,
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+#ifdef SALTATION_BINARY
+// The scene runner, whose path the build gives the tests that run it (tests/CMakeLists.txt).
+inline int run_saltation(const std::string& arguments, const std::filesystem::path& log) {
+  return run_program(SALTATION_BINARY, arguments, log);
+}
+#endif
+
 }  // namespace saltation::test

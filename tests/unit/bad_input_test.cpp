@@ -18,10 +18,6 @@
 #include "support/program.hpp"
 #include "support/temp_dir.hpp"
 
-#ifndef SALTATION_BINARY
-#error "SALTATION_BINARY (the path of the saltation runner) must be defined by the build"
-#endif
-
 namespace saltation {
 namespace {
 
@@ -98,8 +94,6 @@ std::set<std::string> files_under(const fs::path& dir) {
     if (f.is_regular_file()) found.insert(fs::relative(f.path(), dir).string());
   return found;
 }
-
-int run(const std::string& arguments, const fs::path& log) { return test::run_program(SALTATION_BINARY, arguments, log); }
 
 const int bad = exit_code::bad_input, io = exit_code::io_failure;
 
@@ -234,7 +228,7 @@ TEST(BadInput, EachIsRefusedWithItsExitCodeAMessageNamingItAndNoFileWritten) {
     const std::string arguments = row.arguments(dir.path());
     const std::set<std::string> before = files_under(dir.path());
     const fs::path log = dir.path().parent_path() / (dir.path().filename().string() + ".log");
-    const int code = run(arguments, log);
+    const int code = test::run_saltation(arguments, log);
     const std::string message = test::file_bytes(log);
     fs::remove(log);
     EXPECT_EQ(code, row.code) << row.what << ":\n" << message;
@@ -252,12 +246,13 @@ TEST(BadInput, EachIsRefusedWithItsExitCodeAMessageNamingItAndNoFileWritten) {
 TEST(BadInput, TheBaseSceneRunsAndAStoppedRunExitsInterrupted) {
   test::TempDir dir("bad-input-base");
   const std::string scene = set({})(dir.path());
-  EXPECT_EQ(run(scene, dir / "ok.log"), exit_code::ok) << test::file_bytes(dir / "ok.log");
+  EXPECT_EQ(test::run_saltation(scene, dir / "ok.log"), exit_code::ok) << test::file_bytes(dir / "ok.log");
   EXPECT_TRUE(fs::exists(dir / "out" / "final.h5"));
   fs::remove_all(dir / "out");
   test::write_text(dir / "scene.toml", with_settings(test::file_bytes(dir / "scene.toml"), "scene.toml",
                                                      {"output.checkpoint_interval_steps=10"}));
-  EXPECT_EQ(run(scene + " --stop-after-steps 10", dir / "stop.log"), exit_code::interrupted) << test::file_bytes(dir / "stop.log");
+  EXPECT_EQ(test::run_saltation(scene + " --stop-after-steps 10", dir / "stop.log"), exit_code::interrupted)
+      << test::file_bytes(dir / "stop.log");
   EXPECT_TRUE(fs::exists(dir / "out" / "checkpoint.h5"));
   EXPECT_FALSE(fs::exists(dir / "out" / "final.h5"));
 }
@@ -265,7 +260,7 @@ TEST(BadInput, TheBaseSceneRunsAndAStoppedRunExitsInterrupted) {
 // `saltation --help` lists the exit codes.
 TEST(BadInput, HelpListsTheExitCodes) {
   test::TempDir dir("bad-input-help");
-  ASSERT_EQ(run("--help", dir / "help.log"), exit_code::ok);
+  ASSERT_EQ(test::run_saltation("--help", dir / "help.log"), exit_code::ok);
   const std::string help = test::file_bytes(dir / "help.log");
   for (const char* line : {"Exit codes:", "  0  done", "  2  bad input", "  3  interrupted", "  4  I/O failure",
                            "  5  numerical failure", "  6  internal error", "max_overlap_D"})
