@@ -7,9 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../blow_up.hpp"
+#include "../exit_codes.hpp"
 #include "../io/atomic_file.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/grain_file.hpp"
+#include "../io/scene_size.hpp"
 #include "../io/snapshots.hpp"
 #include "../io/table_file.hpp"
 #include "../random.hpp"
@@ -80,7 +83,14 @@ Grains initial_grains(const Scene& scene, std::ostream& log) {
         << scene.bed_store.string() << (report.from_store ? "" : " in " + std::to_string(report.time) + " time units")
         << "\n";
   } else if (scene.bed_source == B::file) {
-    GrainFile file = read_grain_file(scene.bed_file);
+    GrainFile file;
+    try {
+      file = read_grain_file(scene.bed_file);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(scene.source_name + ": [bed] file: " + e.what());
+    }
+    check_grain_memory(scene, file.grains.size(), "[bed] file " + scene.bed_file.string() + " with " +
+                                                      std::to_string(file.grains.size()) + " grains");
     check_file_box(scene, file.box, scene.bed_file);
     g = std::move(file.grains);
   } else {
@@ -130,6 +140,7 @@ class Outputs : public Observer {
     if ((step & 1023) == 0) progress_.update(static_cast<double>(step), (step - start_steps_) * grains_);
   }
   void write_checkpoint(const SceneSteps& s) {
+    require_finite_state(s.sim());  // never a broken state over the last good checkpoint
     series_.flush();
     Checkpoint c{s.sim().state(), s.random().state(),
                  static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))), snapshots_.written(),
@@ -185,7 +196,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   Simulation& sim = steps.sim();
   const WindField* wind = steps.wind();
   const std::uint64_t total_steps = steps.total_steps();
-  std::filesystem::create_directories(dir);
+  try {
+    std::filesystem::create_directories(dir);
+  } catch (const std::filesystem::filesystem_error& e) {
+    throw IoFailure(scene.source_name + ": [output] directory = " + dir.string() + ": cannot create it (" +
+                    e.code().message() + ")");
+  }
   write_header(log, scene, sim.grains().size(), total_steps);
   if (wind)
     log << "  wind: theta = " << wind->shields() << ", u* = " << wind->shear_velocity_m_s() << " m/s ("
@@ -220,7 +236,23 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   RunSummary summary;
   summary.grains = sim.grains().size();
   const std::uint64_t stop = options.stop_after_steps ? std::min(total_steps, options.stop_after_steps) : total_steps;
-  const bool settled_early = steps.run(stop, observers);
+  bool settled_early = false;
+  try {
+    settled_early = steps.run(stop, observers);
+    require_finite_state(sim);  // the last step's velocities and forces, before any output is written
+  } catch (const NumericalFailure& e) {
+    // The series up to the failure stays beside the last good checkpoint (which a failed step
+    // never replaces), both under their partial names; nothing is committed.
+    series.keep_partial();
+    std::ostringstream msg;
+    msg << scene.source_name << ": " << e.what() << "\n  t = " << steps.time_s() << " s; ";
+    if (std::filesystem::exists(checkpoint_file))
+      msg << "the last good checkpoint is " << checkpoint_file.string() << " (step " << read_checkpoint(checkpoint_file).state.steps
+          << "); the series so far is " << partial_path(series_file).string();
+    else
+      msg << "no checkpoint was written; the series so far is " << partial_path(series_file).string();
+    throw NumericalFailure(msg.str());
+  }
   const std::uint64_t start_steps = outputs.start_steps();
   summary.steps = sim.steps();
   summary.completed = sim.steps() >= total_steps || settled_early;
