@@ -37,9 +37,18 @@ do for [term in "pngcairo svg"] {
   set output dir.'/jump.'.ext
   set title "the jump in 3D (thesis fig. 4.12: at theta = 0.0073); stopped runs at 1e-5"
   set xlabel "theta"; set ylabel "q~"; set logscale xy; set key top left
-  plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
-       '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
-       [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/(2650*sqrt(4.427*2e-4**2)) with lines dt 2 title "thesis' Owen fit"
+  q_scale = 2650*sqrt(4.427*2e-4**2)  # q~ = q / (rho_s sqrt((s - 1) g D) D)
+  if (system("test -f ".dir."/kept_alive.tsv && echo 1") eq "1") {
+    plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
+         '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
+         dir.'/kept_alive.tsv' using 1:($3 == 1 ? $5/q_scale : NaN) with points pt 5 lc rgb "dark-green" title "started at a stronger wind: sustained", \
+         '' using 1:($3 == 0 ? 1.5e-5 : NaN) with points pt 4 ps 1.5 lc rgb "dark-green" title "started at a stronger wind: died", \
+         [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/q_scale with lines dt 2 title "thesis' Owen fit"
+  } else {
+    plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
+         '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
+         [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/q_scale with lines dt 2 title "thesis' Owen fit"
+  }
   unset logscale xy
 
   # figs. 4.13, 4.14: concentration and <v_x> profiles against theta, 3D (lines) and 2D (points)

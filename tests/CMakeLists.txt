@@ -35,6 +35,7 @@ saltation_test(extremes_test stability stability/extremes_test.cpp)
 
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)
+saltation_test(wind_start_test unit unit/wind_start_test.cpp)
 # The drag pass's logarithm (core/simd_log.hpp) against the logarithm in extended precision.
 saltation_test(simd_log_test unit unit/simd_log_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)

@@ -7,7 +7,10 @@
 // and the same law in Shields form with A = 1.07 at theta_t = 0.0073; the flux jumps there, at
 // u* = 0.18 m/s (fig. 4.12); the concentration, <v_x> and the maximum height grow with theta, and
 // against 2D the grains fly lower and faster (figs. 4.13-4.14). The plan: a flux sweep over theta,
-// dense near the jump, and the 2D case's own sweep runs at the theta compared (shared runs).
+// dense near the jump, and the 2D case's own sweep runs at the theta compared (shared runs);
+// and runs below the jump whose layer was started by a stronger wind (`kept_alive`): whether the
+// wind that keeps saltation (an impact threshold) lies below the one that starts it from ten
+// trigger grains on a bed at rest.
 // `--help` lists the options (cases/common/case_runner.hpp).
 #include <iostream>
 #include <map>
@@ -34,6 +37,14 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
     runs.push_back(sweep_run(th, flat.scene.seed, flat.number("transient_s"), th < flat.number("may_die_below"), two_d));
     runs.back().kind = "sweep_2d", runs.back().label = "2d_" + runs.back().label;
   }
+  // Started at theta = kept_alive_from for kept_alive_start_s, then lowered to theta; they end
+  // once saltation has stopped, like the sweep's runs near the jump.
+  for (double th : c.numbers("kept_alive"))
+    runs.push_back(theta_run("kept_alive", th, c.scene.seed,
+                             {"wind.start_shields = " + exact(c.number("kept_alive_from")),
+                              "wind.start_s = " + exact(c.number("kept_alive_start_s")),
+                              "scene.duration_s = " + exact(c.number("kept_alive_duration_s")),
+                              "measure.stop_when_settled = true"}));
   return runs;
 }
 
@@ -79,6 +90,29 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   values["theta_lowest_sustained"] = jump.lowest_sustained, values["theta_highest_dead"] = jump.highest_dead;
   values["theta_c"] = jump.centre(), values["theta_c_bracket_halfwidth"] = 0.5 * (jump.lowest_sustained - jump.highest_dead);
   values["u_star_c_m_s"] = m.shear_velocity_from_shields(jump.centre());
+  // The layer started by a stronger wind: where it dies once the wind is lowered, and its flux
+  // from 1 s after the lowering on.
+  if (!c.numbers("kept_alive").empty()) {
+    AtomicTextFile kept(c.out / "kept_alive.tsv");
+    kept.stream() << "# runs started at theta = " << c.number("kept_alive_from") << " for " << c.number("kept_alive_start_s")
+                  << " s, then at theta; q from 1 s after the lowering on (10 block means), 0 once stopped
+"
+                  << "# theta	u_star_m_s	sustained	stopped_at_s	q_kg_m_s	error_kg_m_s
+";
+    for (const PlannedRun& r : runs) {
+      if (r.kind != "kept_alive") continue;
+      const double th = r.tag("theta");
+      const SaturatedFlux s = run_saturated_flux(r, c.number("kept_alive_start_s") + 1.0);
+      kept.stream() << th << '\t' << m.shear_velocity_from_shields(th) << '\t' << !r.stopped() << '\t'
+                    << (r.stopped() ? r.record.scalar("stopped_since_s") : NAN) << '\t' << kg_per_m_s(s.mean, m) << '\t'
+                    << kg_per_m_s(s.error, m) << '\n';
+      values["kept_alive_q_kg_m_s_theta_" + theta_tag(th)] = kg_per_m_s(s.mean, m);
+    }
+    kept.commit();
+    const JumpBracket held = bracket_jump(runs, "kept_alive");
+    values["kept_alive_theta_lowest_sustained"] = held.lowest_sustained;
+    values["kept_alive_theta_highest_dead"] = held.highest_dead;
+  }
 
   // 2. The fits, weighted by the flux errors (at least 5% of q: the spread between presets, README).
   // Owen's law with A0 and u_tau free; the Shields form is the same law with u_tau fixed by
@@ -110,7 +144,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
                   << "# dimension\ttheta\tload_kg_m2\tmean_vx_m_s\tflux_height_D\ttop_height_D\n";
   std::map<int, std::map<double, SaltationLayer>> layer;  // dimension -> theta -> layer
   for (const PlannedRun& r : runs) {
-    if (r.stopped() || !r.record.has_table("profiles")) continue;
+    if ((r.kind != "sweep" && r.kind != "sweep_2d") || r.stopped() || !r.record.has_table("profiles")) continue;
     const int dim = r.kind == "sweep_2d" ? 2 : 3;
     const double th = r.tag("theta");
     const SaltationLayer l = saltation_layer(r, m.diameter_mean_m);

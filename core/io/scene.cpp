@@ -220,6 +220,12 @@ const std::vector<Key>& schema() {
       {"wind", "shear_velocity_m_s", "number", "", "u*, m/s (instead of shields)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shear_velocity_m_s = number_in(n, w, 1e-3, 20.0, "0.001 to 20"); },
        [](S s) { return s.wind_on ? num(s.wind.shear_velocity_m_s) : std::string(); }},
+      {"wind", "start_shields", "number", "", "a stronger wind first: theta until start_s, then shields (a layer in flight, not a bed at rest, meets the wind of shields)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.start_shields = number_in(n, w, 1e-4, 10.0, "1e-4 to 10"); },
+       [](S s) { return s.wind_on && s.wind.starts_stronger() ? num(s.wind.start_shields) : std::string(); }},
+      {"wind", "start_s", "number", "", "how long the wind of start_shields blows, seconds",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.start_s = positive(n, w); },
+       [](S s) { return s.wind_on && !std::isnan(s.wind.start_s) ? num(s.wind.start_s) : std::string(); }},
       {"wind", "feedback", "bool", "true", "the grains' drag slows the wind (Ungar & Haff)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.feedback = boolean(n, w); },
        [](S s) { return s.wind_on ? flag(s.wind.feedback) : std::string(); }},
@@ -434,6 +440,12 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     if (s.wind_on) s.wind.validate();
   } catch (const std::invalid_argument& e) {
     fail(source, e.what());
+  }
+  if (s.wind_on && s.wind.starts_stronger() && !(s.wind.start_s < s.duration_s)) {
+    std::ostringstream msg;
+    msg << "value " << s.wind.start_s << " s is not below [scene] duration_s = " << s.duration_s
+        << " s: the wind of shields would never blow";
+    fail(source + ": [wind] start_s", msg.str());
   }
   const double steps_per_series = s.series_interval_s / s.time_step_s();
   if (steps_per_series < 1.0) {

@@ -46,17 +46,28 @@ void WindSetup::validate() const {
   require_wind(lift_ratio >= 0 && std::isfinite(lift_ratio), "lift_ratio", lift_ratio, ">= 0 (C_l / C_d; 0.425 in L2866)");
   require_wind(roughness_D > 0 && roughness_D < 1, "roughness_D", roughness_D, "0 < y0 < 1 D_mean (1/30 in L4501)");
   require_wind(grid_D >= 0.05 && grid_D <= 5.0, "grid_D", grid_D, "0.05 to 5 D_mean (1 in L2082)");
+  if (starts_stronger()) {
+    if (!has_theta) throw std::invalid_argument("[wind] start_shields needs shields (the wind after the start), not shear_velocity_m_s");
+    require_wind(start_shields > 0 && std::isfinite(start_shields), "start_shields", start_shields, "> 0");
+    require_wind(start_s > 0 && std::isfinite(start_s), "start_s", start_s, "> 0 s (how long the stronger wind blows)");
+  } else if (!std::isnan(start_s)) {
+    throw std::invalid_argument("[wind] start_s is set but start_shields is not (the stronger wind of the start)");
+  }
 }
 
 double WindSetup::shear_velocity(const Material& m) const {
   return std::isnan(shields) ? shear_velocity_m_s : m.shear_velocity_from_shields(shields);
 }
 
+void WindField::end_start() { profile_.set_shear_velocity(setup_.shear_velocity(material_) / material_.velocity_scale()); }
+
 WindField::WindField(const WindSetup& setup, const Material& material, const Box& box)
     : setup_(setup), material_(material), drag_(DragLaw::from(material)), area_(box.bed_area()),
       height_(box.height), dimension_(box.dimension) {
   setup_.validate();
-  const double u_star = setup_.shear_velocity(material) / material.velocity_scale();
+  const double u_star = (setup_.starts_stronger() ? material.shear_velocity_from_shields(setup_.start_shields)
+                                                  : setup_.shear_velocity(material)) /
+                        material.velocity_scale();
   profile_ = WindProfile(box.height, u_star, material.von_karman, setup_.roughness_D,
                          1.0 / material.density_ratio(), setup_.log_interpolation, setup_.grid_D);
   keep_per_step_ = std::pow(1.0 - setup_.relaxation, setup_.sweeps_per_step);

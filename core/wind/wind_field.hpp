@@ -51,10 +51,17 @@ struct WindSetup {
   // (L2082-2094); halving it shows what the answer owes to the grid (MODEL.md §3). The drag, the
   // grain volumes and the packing rule's slices are binned on it (wind_profile.hpp, bed_height.hpp).
   double grid_D = 1.0;
+  // A layer started by a stronger wind: theta = start_shields until t = start_s, then `shields`.
+  // Whether saltation lives at a theta is then asked of a layer already in flight (the wind that
+  // keeps it, an impact threshold) rather than of a bed at rest hit by a few trigger grains (the
+  // wind that starts it). NaN: the wind is `shields` throughout.
+  double start_shields = NAN;
+  double start_s = NAN;
 
   // Throws std::invalid_argument naming the key, its value and the valid range.
   void validate() const;
   double shear_velocity(const Material& m) const;  // u* in m/s from whichever was set
+  bool starts_stronger() const { return !std::isnan(start_shields); }
 };
 
 class WindField : public ForceField {
@@ -87,6 +94,9 @@ class WindField : public ForceField {
   double shear_velocity() const { return profile_.shear_velocity(); }  // u*, sqrt(g D_mean)
   double shear_velocity_m_s() const { return shear_velocity() * material_.velocity_scale(); }
   double shields() const { return material_.shields_from_shear_velocity(shear_velocity_m_s()); }
+  // The wind of `shields` after a stronger start (WindSetup::start_shields): from the next
+  // add_forces on, the profile relaxes under the new u* (eq. 2.35) from where it stands.
+  void end_start();
   // The drag x-force on grain i from the current profile (rho_s D_mean^3 g).
   double drag_x(const Grains& g, std::size_t i) const;
 

@@ -13,6 +13,7 @@ WindProfile::WindProfile(double height, double shear_velocity, double kappa, dou
       y0_(roughness),
       inv_y0_(1.0 / roughness),
       inv_stress_(1.0 / (stress_scale * shear_velocity * shear_velocity)),
+      stress_scale_(stress_scale),
       dy_(spacing),
       inv_dy_(1.0 / spacing),
       log_interpolation_(log_interpolation) {
@@ -23,6 +24,11 @@ WindProfile::WindProfile(double height, double shear_velocity, double kappa, dou
   drag_.assign(nodes - 1, 0.0);
   base_x_.assign(nodes - 1, 0.0), slope_.assign(nodes - 1, 0.0);
   set_log_law(0.0);
+}
+
+void WindProfile::set_shear_velocity(double shear_velocity) {
+  u_star_ = shear_velocity;
+  inv_stress_ = 1.0 / (stress_scale_ * shear_velocity * shear_velocity);
 }
 
 double WindProfile::log_law(double y, double h0) const {

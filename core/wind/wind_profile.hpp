@@ -84,6 +84,8 @@ class WindProfile {
   double node_height(std::size_t j) const { return static_cast<double>(j) * dy_; }
   double bed_height() const { return h0_; }
   double shear_velocity() const { return u_star_; }
+  // A new u* (the wind lowered or raised mid-run); the profile itself relaxes to it (eq. 2.35).
+  void set_shear_velocity(double shear_velocity);
   double kappa() const { return kappa_; }
   double roughness() const { return y0_; }
   const std::vector<double>& velocity() const { return u_; }       // u at the nodes
@@ -182,7 +184,7 @@ class WindProfile {
   void update_ell();  // l_j for the current h0 (only when h0 changed)
   void build_cells();
 
-  double u_star_ = 0.0, kappa_ = 0.4, y0_ = 1.0 / 30.0, inv_y0_ = 30.0, inv_stress_ = 0.0;
+  double u_star_ = 0.0, kappa_ = 0.4, y0_ = 1.0 / 30.0, inv_y0_ = 30.0, inv_stress_ = 0.0, stress_scale_ = 0.0;
   double dy_ = 1.0, inv_dy_ = 1.0;  // the node spacing Dy and 1/Dy, D_mean
   template <bool track_change>
   double relax_tracked(double h0, double area, double keep);

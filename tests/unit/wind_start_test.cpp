@@ -1,0 +1,107 @@
+// A stronger wind first ([wind] start_shields, start_s): the wind blows at start_shields until
+// start_s, then at shields; nothing else about the run changes, and a run continued from a
+// checkpoint past the start lowers its wind as the uninterrupted run did.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "io/scene.hpp"
+#include "run/scene_run.hpp"
+#include "run/scene_steps.hpp"
+#include "support/files.hpp"
+#include "support/same_grains.hpp"
+#include "support/temp_dir.hpp"
+
+namespace saltation {
+namespace {
+
+// A small 2D bed (3 layers, 20 D) in a wind, 0.02 s = ~4400 steps; `wind` adds lines to [wind].
+std::string wind_scene(const std::string& store, const std::string& wind) {
+  return "[scene]\ndimension = 2\nseed = 3\nduration_s = 0.02\n"
+         "[domain]\nlength_D = 20\nheight_D = 40\n"
+         "[contact]\ntau_c = 0.05\nrestitution = 0.7\n"
+         "[bed]\nsource = \"generate\"\nlayers = 3\nstore = \"" + store + "\"\n"
+         "[trigger]\ngrains = 3\n"
+         "[wind]\nshields = 0.05\n" + wind;
+}
+
+struct WindRun {
+  Grains grains;
+  double shields_at_start, shields_at_end;
+};
+
+// Steps the scene to its end, reading the wind's theta after the first step and at the end.
+WindRun run_steps(const Scene& scene) {
+  std::ostringstream log;
+  SceneSteps steps(scene, initial_grains(scene, log));
+  steps.step();
+  const double first = steps.wind()->shields();
+  while (steps.sim().steps() < steps.total_steps()) steps.step();
+  return {steps.sim().grains(), first, steps.wind()->shields()};
+}
+
+TEST(WindStart, BlowsAtStartShieldsThenAtShields) {
+  test::TempDir dir;
+  const Scene scene = parse_scene(wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.01\n"), "s.toml");
+  const WindRun r = run_steps(scene);
+  // theta from u* and back: equal to round-off (a few ulp of the square and the square root).
+  EXPECT_NEAR(r.shields_at_start, 0.2, 1e-12);
+  EXPECT_NEAR(r.shields_at_end, 0.05, 1e-12);
+}
+
+// A start as strong as the wind after it changes nothing: the mechanism itself (the profile's
+// new u*, set at the start's end) leaves every grain's state bit for bit where the plain wind
+// puts it; a start at a stronger wind does move the grains (so the comparison can tell).
+TEST(WindStart, AStartAtTheSameWindIsThePlainWind) {
+  test::TempDir dir;
+  const std::string store = dir.path().string();
+  const WindRun plain = run_steps(parse_scene(wind_scene(store, ""), "plain.toml"));
+  const WindRun same = run_steps(parse_scene(wind_scene(store, "start_shields = 0.05\nstart_s = 0.01\n"), "same.toml"));
+  test::expect_same_grains(plain.grains, same.grains);
+  const WindRun stronger = run_steps(parse_scene(wind_scene(store, "start_shields = 0.3\nstart_s = 0.01\n"), "strong.toml"));
+  double largest = 0.0;
+  for (std::size_t i = 0; i < plain.grains.size(); ++i) largest = std::max(largest, std::abs(plain.grains.vx[i] - stronger.grains.vx[i]));
+  EXPECT_GT(largest, 1e-6);
+}
+
+// Interrupted after the start's end and continued from the checkpoint: the same run.
+TEST(WindStart, AResumedRunPastTheStartIsTheSameRun) {
+  test::TempDir dir;
+  const auto text = [&](const std::string& out) {
+    return wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\n") + "[output]\ndirectory = \"" +
+           (dir.path() / out).string() + "\"\nprogress = false\n";
+  };
+  std::ostringstream log;
+  RunOptions options;
+  options.log = &log;
+  run_scene(parse_scene(text("whole"), "whole.toml"), options);
+  options.stop_after_steps = 3000;  // of ~4400; the start ends at ~1100
+  run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
+  options.stop_after_steps = 0, options.resume = true;
+  run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
+  EXPECT_EQ(test::file_bytes(dir.path() / "whole" / "series.tsv"), test::file_bytes(dir.path() / "pieces" / "series.tsv"));
+  test::expect_same_grains(test::read_grains_file(dir.path() / "whole" / "final.h5"),
+                           test::read_grains_file(dir.path() / "pieces" / "final.h5"));
+}
+
+TEST(WindStart, BadKeysAreNamed) {
+  struct Case {
+    std::string wind, key;
+  };
+  for (const Case& c : {Case{"start_s = 0.01\n", "start_s"}, Case{"start_shields = 0.2\n", "start_s"},
+                        Case{"start_shields = 0.2\nstart_s = 0.05\n", "start_s"},
+                        Case{"start_shields = -1\nstart_s = 0.01\n", "start_shields"}}) {
+    try {
+      parse_scene(wind_scene("/nonexistent", c.wind), "s.toml");
+      ADD_FAILURE() << c.wind << ": no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace saltation
