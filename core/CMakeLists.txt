@@ -12,6 +12,7 @@ set(SALTATION_CORE_SOURCES
   io/grain_file.cpp
   io/hdf5.cpp
   io/checkpoint.cpp
+  io/provenance.cpp
   io/snapshots.cpp
   io/scene.cpp
   run/progress.cpp
@@ -40,9 +41,23 @@ target_compile_definitions(saltation_core_bare PUBLIC SALTATION_OPTIONAL_PHYSICS
 target_link_libraries(saltation_core_bare PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus)
 
+# The programs' version and commit (app/build_info.hpp), generated at every build into a source of
+# its own (cmake/build_info.cmake): a new commit recompiles that file and relinks the programs,
+# never the core.
+find_package(Git QUIET)
+set(build_info_source ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(build_info
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${build_info_source} -DVERSION=${PROJECT_VERSION}
+          -DGIT=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${build_info_source}
+  COMMENT "build info (version, commit)")
+add_library(saltation_build_info STATIC ${build_info_source})
+add_dependencies(saltation_build_info build_info)
+target_link_libraries(saltation_build_info PUBLIC saltation_core)
+
 # The scene runner, placed at the top of the build tree: build/saltation scene.toml
 add_executable(saltation app/saltation.cpp)
-target_link_libraries(saltation PRIVATE saltation_core CLI11::CLI11)
+target_link_libraries(saltation PRIVATE saltation_core saltation_build_info CLI11::CLI11)
 set_target_properties(saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # `cmake --install`: the core as a CMake package, for find_package(saltation) in a user's program

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/build_info.hpp"
 #include "checks.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -293,6 +294,7 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--write-reference", write_reference,
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
+  app.set_version_flag("--version", version_line(c.name, this_build()) + ", physics " + physics_fingerprint());
   CLI11_PARSE(app, argc, argv);
   policy.every_s = 60.0 * checkpoint_minutes;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;

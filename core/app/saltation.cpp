@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "app/build_info.hpp"
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
 
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"saltation: DEM of wind-blown sand. Runs one scene file (TOML) and writes its outputs."};
   std::string scene_file;
   saltation::RunOptions options;
+  app.set_version_flag("--version", saltation::version_line("saltation", saltation::this_build()));
   app.add_option("scene", scene_file, "scene file (TOML); the keys are listed below")->required();
   app.add_flag("--resume", options.resume, "continue from <output>/checkpoint.h5, bit for bit");
   app.add_option("--stop-after-steps", options.stop_after_steps,

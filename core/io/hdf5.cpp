@@ -81,6 +81,14 @@ void write_attribute(hid_t object, const std::string& name, double value) {
   check(H5Awrite(attr.id(), H5T_NATIVE_DOUBLE, &value), "write attribute " + name, 0);
 }
 
+void write_attribute(hid_t object, const std::string& name, std::uint64_t value) {
+  Handle space(check(H5Screate(H5S_SCALAR), "make a dataspace"), H5Sclose);
+  Handle attr(check(H5Acreate2(object, name.c_str(), H5T_NATIVE_UINT64, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+                    "create attribute " + name),
+              H5Aclose);
+  check(H5Awrite(attr.id(), H5T_NATIVE_UINT64, &value), "write attribute " + name, 0);
+}
+
 void write_attribute(hid_t object, const std::string& name, const std::string& value) {
   Handle type(check(H5Tcopy(H5T_C_S1), "copy a string type"), H5Tclose);
   H5Tset_size(type.id(), value.size() + 1);
@@ -98,6 +106,15 @@ double read_attribute_double(hid_t object, const std::string& name) {
   return v;
 }
 
+bool attribute_exists(hid_t object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
+
+std::uint64_t read_attribute_u64(hid_t object, const std::string& name) {
+  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
+  std::uint64_t v = 0;
+  check(H5Aread(attr.id(), H5T_NATIVE_UINT64, &v), "read attribute " + name, 0);
+  return v;
+}
+
 std::string read_attribute_string(hid_t object, const std::string& name) {
   Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
   Handle type(check(H5Aget_type(attr.id()), "read the type of " + name), H5Tclose);
@@ -106,5 +123,11 @@ std::string read_attribute_string(hid_t object, const std::string& name) {
   while (!v.empty() && v.back() == '\0') v.pop_back();
   return v;
 }
+
+QuietErrors::QuietErrors() {
+  H5Eget_auto2(H5E_DEFAULT, &function_, &data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, function_, data_); }
 
 }  // namespace saltation::h5

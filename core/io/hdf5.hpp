@@ -43,8 +43,25 @@ std::vector<std::uint64_t> read_u64(hid_t parent, const std::string& name);
 std::vector<unsigned char> read_bytes(hid_t parent, const std::string& name);
 
 void write_attribute(hid_t object, const std::string& name, double value);
+void write_attribute(hid_t object, const std::string& name, std::uint64_t value);
 void write_attribute(hid_t object, const std::string& name, const std::string& value);
+bool attribute_exists(hid_t object, const std::string& name);
 double read_attribute_double(hid_t object, const std::string& name);
+std::uint64_t read_attribute_u64(hid_t object, const std::string& name);
 std::string read_attribute_string(hid_t object, const std::string& name);
+
+// While one exists, HDF5 prints nothing of its own on a failure (the callers throw a message of
+// theirs): for reading files that may be damaged.
+class QuietErrors {
+ public:
+  QuietErrors();
+  ~QuietErrors();
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t function_ = nullptr;
+  void* data_ = nullptr;
+};
 
 }  // namespace saltation::h5
