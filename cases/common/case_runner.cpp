@@ -16,6 +16,7 @@
 
 #include "app/build_info.hpp"
 #include "checks.hpp"
+#include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "run/observers.hpp"
@@ -182,7 +183,10 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   auto last_checkpoint = clock::now();
   const auto save = [&] {
     const double wall = wall_before + std::chrono::duration<double>(clock::now() - start).count();
-    Checkpoint c{steps.sim().state(), steps.random().state(), 0, 0, key, {flux.state(), profiles.state(), {wall}}};
+    const Checkpoint c{.state = steps.sim().state(),
+                       .random_state = steps.random().state(),
+                       .scene_fingerprint = key,
+                       .observer_states = {flux.state(), profiles.state(), {wall}}};
     std::lock_guard<std::mutex> hold(hdf5_turn);
     write_checkpoint(checkpoint, c);
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
@@ -418,6 +422,9 @@ int run_case(const Case& c, int argc, char** argv) {
     }
     std::cout << "outputs in " << ctx.out.string() << "\n";
     return status;
+  } catch (const CorruptCheckpoint& e) {
+    std::cerr << c.name << ": error: " << e.what() << "; remove it to run that run again from its start, or pass --fresh\n";
+    return exit_code::io_failure;
   } catch (const std::exception& e) {
     std::cerr << c.name << ": error: " << e.what() << "\n";
     return 2;

@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "app/build_info.hpp"
+#include "exit_codes.hpp"
+#include "io/checkpoint.hpp"
 #include "io/scene.hpp"
 #include "run/scene_run.hpp"
 
@@ -18,12 +20,16 @@ int main(int argc, char** argv) {
                  "stop with a checkpoint once this many steps are done (for tests of --resume)");
   app.footer("\nScene keys (section, key, type, default, meaning):\n" + saltation::scene_reference());
   CLI11_PARSE(app, argc, argv);
+  namespace exit_code = saltation::exit_code;
   try {
     const saltation::Scene scene = saltation::read_scene_file(scene_file);
     saltation::run_scene(scene, options);
+  } catch (const saltation::CorruptCheckpoint& e) {
+    std::cerr << "saltation: error: " << e.what() << "\n";
+    return exit_code::io_failure;
   } catch (const std::exception& e) {
     std::cerr << "saltation: error: " << e.what() << "\n";
-    return 2;
+    return exit_code::bad_input;
   }
-  return 0;
+  return exit_code::ok;
 }

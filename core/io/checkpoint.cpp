@@ -1,8 +1,10 @@
 #include "checkpoint.hpp"
 
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
+#include "../fnv1a.hpp"
 #include "atomic_file.hpp"
 
 namespace saltation {
@@ -93,7 +95,37 @@ Grains read_grains(hid_t group) {
   return g;
 }
 
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
+std::uint64_t checksum(const Checkpoint& c) {
+  Fnv1a h;
+  const auto add = [&](const auto& v) {  // its length too, so that no two layouts hash alike
+    const std::uint64_t n = v.size();
+    h.add(&n, sizeof n);
+    h.add(v.data(), v.size() * sizeof v[0]);
+  };
+  const Simulation::State& s = c.state;
+  const Grains& g = s.grains;
+  for (const auto* a : {&g.radius, &g.mass, &g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.fx, &g.fy, &g.fz}) add(*a);
+  add(g.id);
+  for (const GrainColumn& column : g.columns()) h.add(column.name), h.add(column.initial), add(column.values);
+  add(s.x_ref), add(s.y_ref), add(s.z_ref);
+  add(std::vector<std::uint64_t>{s.steps, s.lid_hits, c.series_bytes, c.series_checksum, c.snapshots_written});
+  add(std::vector<double>{s.time, s.bed_height, s.max_overlap_seen});
+  add(c.random_state);
+  for (const auto& f : s.field_states) add(f);
+  for (const auto& o : c.observer_states) add(o);
+  h.add(c.scene_fingerprint);
+  return h.value();
+}
+
+namespace {
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << v;
+  return s.str();
+}
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, const Provenance* provenance) {
   {
     auto file = h5::create_file(partial_path(path));
     const hid_t f = file.id();
@@ -101,7 +133,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     auto grains = h5::create_group(f, "grains");
     write_grains(grains.id(), s.grains, /*memory_order=*/true);
     h5::write(f, "x_ref", s.x_ref), h5::write(f, "y_ref", s.y_ref), h5::write(f, "z_ref", s.z_ref);
-    h5::write(f, "counters", std::vector<std::uint64_t>{s.steps, s.lid_hits, c.series_bytes, c.snapshots_written});
+    h5::write(f, "counters",
+              std::vector<std::uint64_t>{s.steps, s.lid_hits, c.series_bytes, c.snapshots_written, c.series_checksum});
     h5::write(f, "scalars", std::vector<double>{s.time, s.bed_height, s.max_overlap_seen});
     h5::write(f, "random_state", c.random_state);
     auto fields = h5::create_group(f, "fields");
@@ -110,11 +143,14 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     for (std::size_t k = 0; k < c.observer_states.size(); ++k)
       h5::write(observers.id(), std::to_string(k), c.observer_states[k]);
     h5::write_attribute(f, "scene_fingerprint", c.scene_fingerprint);
+    h5::write_attribute(f, "checksum", hex(checksum(c)));
+    if (provenance) write_provenance(f, *provenance);
   }
   commit_partial(path);
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& path) {
+namespace {
+Checkpoint read_checkpoint_file(const std::filesystem::path& path) {
   auto file = h5::open_file(path);
   const hid_t f = file.id();
   Checkpoint c;
@@ -126,8 +162,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   s.x_ref = h5::read_doubles(f, "x_ref"), s.y_ref = h5::read_doubles(f, "y_ref"), s.z_ref = h5::read_doubles(f, "z_ref");
   const auto counters = h5::read_u64(f, "counters");
   const auto scalars = h5::read_doubles(f, "scalars");
-  if (counters.size() != 4 || scalars.size() != 3) throw std::runtime_error(path.string() + ": not a saltation checkpoint");
+  if (counters.size() != 5 || scalars.size() != 3) throw std::runtime_error("not a checkpoint of this version");
   s.steps = counters[0], s.lid_hits = counters[1], c.series_bytes = counters[2], c.snapshots_written = counters[3];
+  c.series_checksum = counters[4];
   s.time = scalars[0], s.bed_height = scalars[1], s.max_overlap_seen = scalars[2];
   c.random_state = h5::read_bytes(f, "random_state");
   auto fields = h5::open_group(f, "fields");
@@ -139,7 +176,23 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
       c.observer_states.push_back(h5::read_doubles(observers.id(), std::to_string(k)));
   }
   c.scene_fingerprint = h5::read_attribute_string(f, "scene_fingerprint");
+  if (!h5::attribute_exists(f, "checksum")) throw std::runtime_error("it has no checksum (written by an older saltation)");
+  const std::string stored = h5::read_attribute_string(f, "checksum"), computed = hex(checksum(c));
+  if (stored != computed)
+    throw std::runtime_error("its contents do not match its checksum (" + computed + ", written " + stored + ")");
   return c;
+}
+}  // namespace
+
+Checkpoint read_checkpoint(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error("no such file: " + path.string());
+  try {
+    const h5::QuietErrors quiet;  // a damaged file is reported once, below
+    return read_checkpoint_file(path);
+  } catch (const std::exception& e) {
+    throw CorruptCheckpoint("checkpoint " + path.string() + " is corrupted or not a checkpoint of this saltation (" +
+                            e.what() + "): it is not resumed");
+  }
 }
 
 }  // namespace saltation

@@ -4,11 +4,13 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "../simulation.hpp"
 #include "hdf5.hpp"
+#include "provenance.hpp"
 
 namespace saltation {
 
@@ -26,14 +28,28 @@ struct Checkpoint {
   Simulation::State state;
   std::vector<unsigned char> random_state;
   std::uint64_t series_bytes = 0;       // length of the time-series file at the checkpoint
+  std::uint64_t series_checksum = 0;    // FNV-1a of those bytes: the series this run continues
   std::uint64_t snapshots_written = 0;
   std::string scene_fingerprint;        // the scene this run belongs to
   // The measurements' states (Observer::state, scene_steps.hpp), in the order of the observers.
   std::vector<std::vector<double>> observer_states;
 };
 
-// Written to <path>.partial and renamed, so a crash mid-write keeps the previous checkpoint.
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c);
+// A checkpoint that cannot be read, or whose contents do not match its checksum: resuming it
+// would continue another state than the one written (a NaN, a torn block), so it is refused.
+class CorruptCheckpoint : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// FNV-1a of everything a checkpoint restores, bit for bit (not its provenance): written with it,
+// compared when it is read.
+std::uint64_t checksum(const Checkpoint& c);
+
+// Written to <path>.partial and renamed, so a crash mid-write keeps the previous checkpoint;
+// `provenance` (provenance.hpp), when given, goes into its attributes.
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, const Provenance* provenance = nullptr);
+// Throws CorruptCheckpoint for a file that is not a readable checkpoint or fails its checksum.
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
 }  // namespace saltation

@@ -131,9 +131,11 @@ class Outputs : public Observer {
   }
   void write_checkpoint(const SceneSteps& s) {
     series_.flush();
-    Checkpoint c{s.sim().state(), s.random().state(),
-                 static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))), snapshots_.written(),
-                 scene_.fingerprint(), {}};
+    Checkpoint c{.state = s.sim().state(),
+                 .random_state = s.random().state(),
+                 .series_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))),
+                 .snapshots_written = snapshots_.written(),
+                 .scene_fingerprint = scene_.fingerprint()};
     saltation::write_checkpoint(checkpoint_, c);
   }
   Progress& progress() { return progress_; }
