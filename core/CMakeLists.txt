@@ -15,6 +15,7 @@ set(SALTATION_CORE_SOURCES
   io/provenance.cpp
   io/snapshots.cpp
   io/scene.cpp
+  run/interrupt.cpp
   run/progress.cpp
   run/scene_run.cpp
   run/scene_steps.cpp
