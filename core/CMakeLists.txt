@@ -16,6 +16,7 @@ set(SALTATION_CORE_SOURCES
   io/snapshots.cpp
   io/scene.cpp
   run/interrupt.cpp
+  run/output_directory.cpp
   run/progress.cpp
   run/scene_run.cpp
   run/scene_steps.cpp

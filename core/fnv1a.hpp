@@ -11,6 +11,9 @@ namespace saltation {
 
 class Fnv1a {
  public:
+  Fnv1a() = default;
+  // Continues a hash from its value (a file's checksum carried through a checkpoint).
+  explicit Fnv1a(std::uint64_t value) : hash_(value) {}
   void add(const void* data, std::size_t bytes) {
     const auto* p = static_cast<const unsigned char*>(data);
     for (std::size_t k = 0; k < bytes; ++k) hash_ = (hash_ ^ p[k]) * 1099511628211ull;

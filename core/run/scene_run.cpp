@@ -1,12 +1,14 @@
 #include "scene_run.hpp"
 
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "../fnv1a.hpp"
 #include "../io/atomic_file.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/grain_file.hpp"
@@ -14,7 +16,9 @@
 #include "../io/table_file.hpp"
 #include "../random.hpp"
 #include "../wind/flux.hpp"
+#include "interrupt.hpp"
 #include "observers.hpp"
+#include "output_directory.hpp"
 #include "progress.hpp"
 #include "scene_steps.hpp"
 #include "steps.hpp"
@@ -103,14 +107,51 @@ Grains initial_grains(const Scene& scene, std::ostream& log) {
 }
 
 namespace {
+// series.tsv as it grows (series.tsv.partial until the run completes), with the FNV-1a checksum
+// of the bytes it holds: a checkpoint records both, so that a resume can tell the series it
+// continues from another run's (output_directory.hpp, prepare_resume).
+class Series {
+ public:
+  Series(const std::filesystem::path& file, bool resume, std::uint64_t checksum)
+      : file_(file, /*append=*/resume), checksum_(checksum) {
+    row_.precision(10);
+  }
+  void put(const std::string& text) {
+    checksum_.add(text);
+    file_.stream() << text;
+  }
+  std::ostringstream& row() { return row_.str(""), row_; }  // formatted as the rows always were
+  void put_row() { put(row_.str()); }
+  std::uint64_t bytes() {
+    file_.flush();
+    return std::filesystem::file_size(partial_path(file_.path()));
+  }
+  std::uint64_t checksum() const { return checksum_.value(); }
+  AtomicTextFile& file() { return file_; }
+
+ private:
+  AtomicTextFile file_;
+  Fnv1a checksum_;
+  std::ostringstream row_;
+};
+
+std::string series_header(bool wind, const Provenance& provenance) {
+  return std::string("# t_s\tsteps\tkinetic_energy_per_grain\tmax_overlap_D\tcontacts\tlid_hits") +
+         (wind ? "\tflux_kg_m_s\tflux_dimensionless\tbed_height_D" : "") + "\n" +
+         "# kinetic energy in m_mean g D_mean; overlap in D_mean; contacts: grain-grain pairs" +
+         (wind ? "; flux q = sum m v_x / A with A = bed_area (MODEL.md §5)" : "") + "\n" +
+         provenance_comments(provenance);
+}
+
 // The runner's outputs as one observer: a row of series.tsv, a snapshot, a checkpoint, the
 // progress line, each when due.
 class Outputs : public Observer {
  public:
-  Outputs(const Scene& scene, AtomicTextFile& series, SnapshotWriter& snapshots, const std::filesystem::path& checkpoint,
-          std::uint64_t total_steps)
-      : scene_(scene), series_(series), snapshots_(snapshots), checkpoint_(checkpoint),
-        progress_("run", static_cast<double>(total_steps), scene.progress) {}
+  using Measurements = std::function<std::vector<std::vector<double>>()>;
+  Outputs(const Scene& scene, Series& series, SnapshotWriter& snapshots, const std::filesystem::path& checkpoint,
+          std::uint64_t total_steps, const Provenance& provenance, Measurements measurements)
+      : scene_(scene), series_(series), snapshots_(snapshots), checkpoint_(checkpoint), provenance_(provenance),
+        measurements_(std::move(measurements)), progress_("run", static_cast<double>(total_steps), scene.progress) {}
 
   void start(const SceneSteps& s) override {
     series_every_ = s.steps_in(scene_.series_interval_s);
@@ -126,17 +167,21 @@ class Outputs : public Observer {
     const std::uint64_t step = s.sim().steps();
     if (step % series_every_ == 0) write_row(s);
     if (snapshot_every_ && step % snapshot_every_ == 0) snapshots_.write(s.sim().grains(), s.sim().box(), s.sim().time());
-    if (scene_.checkpoint_interval_steps && step % scene_.checkpoint_interval_steps == 0) write_checkpoint(s);
     if ((step & 1023) == 0) progress_.update(static_cast<double>(step), (step - start_steps_) * grains_);
   }
+  // Once every observer has seen the step (CheckpointsWhenDue), so that a resume starts each
+  // at the next one.
   void write_checkpoint(const SceneSteps& s) {
-    series_.flush();
+    if (s.sim().steps() == checkpointed_at_) return;  // this step's is written
     Checkpoint c{.state = s.sim().state(),
                  .random_state = s.random().state(),
-                 .series_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(partial_path(series_.path()))),
+                 .series_bytes = series_.bytes(),
+                 .series_checksum = series_.checksum(),
                  .snapshots_written = snapshots_.written(),
-                 .scene_fingerprint = scene_.fingerprint()};
-    saltation::write_checkpoint(checkpoint_, c);
+                 .scene_fingerprint = scene_.fingerprint(),
+                 .observer_states = measurements_()};
+    saltation::write_checkpoint(checkpoint_, c, &provenance_);
+    checkpointed_at_ = s.sim().steps();
   }
   Progress& progress() { return progress_; }
   std::uint64_t start_steps() const { return start_steps_; }
@@ -146,83 +191,132 @@ class Outputs : public Observer {
     const Simulation& sim = s.sim();
     const double mean_mass = grain_mass(scene_.setup.grain_mass, 1.0);
     const double n = static_cast<double>(sim.grains().size());
-    series_.stream() << sim.time() * scene_.material.time_scale() << '\t' << sim.steps() << '\t'
-                     << sim.grains().kinetic_energy() / (mean_mass * n) << '\t' << sim.last_step().max_overlap << '\t'
-                     << sim.last_step().contacts << '\t' << sim.lid_hits();
+    std::ostringstream& row = series_.row();
+    row << sim.time() * scene_.material.time_scale() << '\t' << sim.steps() << '\t'
+        << sim.grains().kinetic_energy() / (mean_mass * n) << '\t' << sim.last_step().max_overlap << '\t'
+        << sim.last_step().contacts << '\t' << sim.lid_hits();
     if (s.wind()) {
       const double q = flux(sim.grains(), scene_.setup.box, scene_.material);
-      series_.stream() << '\t' << q << '\t' << dimensionless_flux(q, scene_.material) << '\t' << s.wind()->bed_height();
+      row << '\t' << q << '\t' << dimensionless_flux(q, scene_.material) << '\t' << s.wind()->bed_height();
     }
-    series_.stream() << '\n';
+    row << '\n';
+    series_.put_row();
   }
   const Scene& scene_;
-  AtomicTextFile& series_;
+  Series& series_;
   SnapshotWriter& snapshots_;
   std::filesystem::path checkpoint_;
+  const Provenance& provenance_;
+  Measurements measurements_;
   Progress progress_;
-  std::uint64_t series_every_ = 1, snapshot_every_ = 0, start_steps_ = 0;
+  std::uint64_t series_every_ = 1, snapshot_every_ = 0, start_steps_ = 0, checkpointed_at_ = UINT64_MAX;
   std::size_t grains_ = 0;
 };
+
+// The periodic checkpoints ([output] checkpoint_interval_steps), after the measurements among
+// the observers: the runner's Outputs go first, so that the step an observer ends the run at
+// still has its row, and a checkpoint then holds the measurements of its step too.
+class CheckpointsWhenDue : public Observer {
+ public:
+  CheckpointsWhenDue(Outputs& outputs, std::uint64_t every) : outputs_(outputs), every_(every) {}
+  void after_step(const SceneSteps& s) override {
+    if (every_ && s.sim().steps() % every_ == 0) outputs_.write_checkpoint(s);
+  }
+
+ private:
+  Outputs& outputs_;
+  std::uint64_t every_;
+};
+
+// final.h5: the last state in id order, with what a reader needs to use it on its own: the box,
+// the units and the provenance.
+void write_final(const std::filesystem::path& file, const Scene& scene, const Simulation& sim, const Provenance& p) {
+  {
+    auto f = h5::create_file(partial_path(file));
+    write_grains(f.id(), sim.grains(), /*memory_order=*/false, &sim.box());
+    const Box& b = sim.box();
+    const Material& m = scene.material;
+    h5::write_attribute(f.id(), "time_reduced", sim.time());
+    h5::write_attribute(f.id(), "time_s", sim.time() * m.time_scale());
+    h5::write_attribute(f.id(), "grains", static_cast<double>(sim.grains().size()));
+    h5::write_attribute(f.id(), "dimension", static_cast<double>(b.dimension));
+    h5::write_attribute(f.id(), "box_length_D", b.length);
+    h5::write_attribute(f.id(), "box_height_D", b.height);
+    h5::write_attribute(f.id(), "box_width_D", b.width);
+    h5::write_attribute(f.id(), "length_unit_m", m.length_scale());
+    h5::write_attribute(f.id(), "time_unit_s", m.time_scale());
+    h5::write_attribute(f.id(), "velocity_unit_m_s", m.velocity_scale());
+    h5::write_attribute(f.id(), "units",
+                        "lengths in D_mean, velocities in sqrt(g D_mean), times in sqrt(D_mean/g), masses in the "
+                        "reduced units of the scene (grain_mass); x periodic in [0, box_length_D)" +
+                            std::string(b.dimension == 3 ? ", z periodic in [0, box_width_D)" : ", z = 0 (2D)"));
+    write_provenance(f.id(), p);
+  }
+  commit_partial(file);
+}
 }  // namespace
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   std::ostream& log = options.log ? *options.log : std::cerr;
   if (scene.output_directory.empty()) throw std::invalid_argument(scene.source_name + ": [output] directory is required");
+  if (options.resume && options.overwrite)
+    throw std::invalid_argument("--resume continues the outputs that --overwrite would remove: give one of them");
   const std::filesystem::path dir = scene.output_directory;
   const std::filesystem::path checkpoint_file = dir / "checkpoint.h5";
+  const Provenance provenance = provenance_of(scene, options.program, options.build);
 
-  Checkpoint resumed;
-  if (options.resume) {
-    if (!std::filesystem::exists(checkpoint_file))
-      throw std::invalid_argument("--resume: no checkpoint at " + checkpoint_file.string() +
-                                  " (set [output] checkpoint_interval_steps and run without --resume first)");
-    resumed = read_checkpoint(checkpoint_file);
-    if (resumed.scene_fingerprint != scene.fingerprint())
-      throw std::invalid_argument("--resume: " + checkpoint_file.string() + " belongs to a different scene than " +
-                                  scene.source_name + " (the scene file changed since the checkpoint)");
-  }
+  // Refused before anything is built or written: a directory of another run, a resume of
+  // nothing, of another scene's or a corrupted checkpoint, or of a series that is not its own.
+  if (!options.resume) check_output_directory(scene, options.overwrite);
+  const Checkpoint resumed = options.resume ? prepare_resume(scene) : Checkpoint{};
 
   // The grains of a resumed run come from the checkpoint; a bed is only built for a fresh run.
   SceneSteps steps(scene, options.resume ? resumed.state.grains : initial_grains(scene, log), !options.resume);
   Simulation& sim = steps.sim();
   const WindField* wind = steps.wind();
   const std::uint64_t total_steps = steps.total_steps();
-  std::filesystem::create_directories(dir);
+  if (!options.resume) claim_output_directory(scene, provenance, options.overwrite);
   write_header(log, scene, sim.grains().size(), total_steps);
+  log << "  " << provenance.program << ", commit " << provenance.commit << ", " << provenance.threads
+      << (provenance.threads == 1 ? " thread" : " threads") << "\n";
   if (wind)
     log << "  wind: theta = " << wind->shields() << ", u* = " << wind->shear_velocity_m_s() << " m/s ("
         << wind->shear_velocity() << " reduced), feedback " << (scene.wind.feedback ? "on" : "off") << ", h0 = "
         << wind->bed_height() << " D\n";
 
-  // series.tsv grows as <dir>/series.tsv.partial and is renamed when the run completes.
-  const std::filesystem::path series_file = dir / "series.tsv";
+  FluxSeries settled;  // the stop test, when the scene asks for it
+  ProfileMean profiles;
   if (options.resume) {
     sim.restore(resumed.state);
     steps.random().restore(resumed.random_state);
-    std::filesystem::resize_file(partial_path(series_file), resumed.series_bytes);
+    if (resumed.observer_states.size() != 2)
+      throw CorruptCheckpoint(checkpoint_file.string() + ": not a checkpoint of the scene runner (" +
+                              std::to_string(resumed.observer_states.size()) + " measurements' states, not 2)");
+    settled.restore(resumed.observer_states[0]), profiles.restore(resumed.observer_states[1]);
     log << "  resumed at step " << sim.steps() << " from " << checkpoint_file.string() << "\n";
   }
-  AtomicTextFile series(series_file, /*append=*/options.resume);
-  series.stream() << std::setprecision(10);
-  if (!options.resume)
-    series.stream() << "# t_s\tsteps\tkinetic_energy_per_grain\tmax_overlap_D\tcontacts\tlid_hits"
-                    << (wind ? "\tflux_kg_m_s\tflux_dimensionless\tbed_height_D" : "") << "\n"
-                    << "# kinetic energy in m_mean g D_mean; overlap in D_mean; contacts: grain-grain pairs"
-                    << (wind ? "; flux q = sum m v_x / A with A = bed_area (MODEL.md §5)" : "") << "\n";
-  SnapshotWriter snapshots(dir, scene.material.length_scale(), scene.material.time_scale(),
+  // series.tsv grows as <dir>/series.tsv.partial and is renamed when the run completes.
+  const std::filesystem::path series_file = dir / "series.tsv";
+  Series series(series_file, options.resume, options.resume ? resumed.series_checksum : Fnv1a().value());
+  if (!options.resume) series.put(series_header(wind, provenance));
+  SnapshotWriter snapshots(dir, scene.material.length_scale(), scene.material.time_scale(), provenance,
                            options.resume ? resumed.snapshots_written : 0);
 
-  Outputs outputs(scene, series, snapshots, checkpoint_file, total_steps);
+  Outputs outputs(scene, series, snapshots, checkpoint_file, total_steps, provenance,
+                  [&] { return std::vector<std::vector<double>>{settled.state(), profiles.state()}; });
+  CheckpointsWhenDue checkpoints(outputs, scene.checkpoint_interval_steps);
+  StopOnSignal stop_on_signal;
   std::vector<Observer*> observers = {&outputs};
-  FluxSeries settled;  // the stop test, when the scene asks for it
-  ProfileMean profiles;
   if (wind && scene.measure.stop_when_settled) observers.push_back(&settled);
   if (scene.measure.profiles_from_s >= 0) observers.push_back(&profiles);
+  observers.push_back(&checkpoints);
+  observers.push_back(&stop_on_signal);  // last: every other observer has seen the step it stops at
 
   RunSummary summary;
   summary.grains = sim.grains().size();
   const std::uint64_t stop = options.stop_after_steps ? std::min(total_steps, options.stop_after_steps) : total_steps;
-  const bool settled_early = steps.run(stop, observers);
+  steps.run(stop, observers);
+  const bool settled_early = settled.done();
   const std::uint64_t start_steps = outputs.start_steps();
   summary.steps = sim.steps();
   summary.completed = sim.steps() >= total_steps || settled_early;
@@ -231,8 +325,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
 
   if (!summary.completed) {
     outputs.write_checkpoint(steps);
-    series.keep_partial();
-    log << "  stopped at step " << sim.steps() << " of " << total_steps << "; continue with --resume\n";
+    series.file().keep_partial();
+    summary.signal = stop_requested();
+    log << "  " << (summary.signal ? std::string("interrupted by ") + signal_name(summary.signal) + ": " : std::string())
+        << "stopped at step " << sim.steps() << " of " << total_steps << " with a checkpoint; continue with --resume\n";
     return summary;
   }
   if (settled_early) log << "  saltation stopped at t = " << steps.time_s() << " s ([measure] stop_when_settled)\n";
@@ -241,16 +337,13 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     profiles.record(record);
     write_table(dir / "profiles.tsv", record.table("profiles"),
                 "# slice profiles averaged from [measure] profiles_from_s on; h0 = " +
-                    std::to_string(record.scalar("bed_height_D")) + " D\n");
+                    std::to_string(record.scalar("bed_height_D")) + " D\n" + provenance_comments(provenance));
   }
-  // final.h5: the last state in id order, for cases and tools to pick up.
-  {
-    auto f = h5::create_file(partial_path(dir / "final.h5"));
-    write_grains(f.id(), sim.grains(), /*memory_order=*/false, &sim.box());
-    h5::write_attribute(f.id(), "time_reduced", sim.time());
-  }
-  commit_partial(dir / "final.h5");
-  series.commit();
+  series.file().commit();
+  // final.h5 last: its presence says that the run completed (prepare_resume); the checkpoint
+  // would only be a stale one now.
+  write_final(dir / "final.h5", scene, sim, provenance);
+  std::filesystem::remove(checkpoint_file);
   log << "  done: " << summary.steps << " steps in " << format_duration(summary.wall_seconds) << " ("
       << std::setprecision(3) << static_cast<double>((summary.steps - start_steps) * summary.grains) /
              std::max(summary.wall_seconds, 1e-9)

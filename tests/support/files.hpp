@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,20 @@ inline void write_text(const std::filesystem::path& path, const std::string& tex
 inline Grains read_grains_file(const std::filesystem::path& path) {
   auto f = h5::open_file(path);
   return read_grains(f.id());
+}
+
+// A text output without its provenance lines (`# provenance: ...`, `# scene: ...`: the date and
+// the program differ from run to run), for comparing two runs' series row for row.
+inline std::string without_provenance(const std::string& text) {
+  std::string kept;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t end = std::min(text.find('\n', at), text.size() - 1) + 1;
+    const std::string line = text.substr(at, end - at);
+    if (line.rfind("# provenance: ", 0) != 0 && line.rfind("# scene: ", 0) != 0) kept += line;
+    at = end;
+  }
+  return kept;
 }
 
 inline bool empty_or_absent(const std::filesystem::path& dir) {

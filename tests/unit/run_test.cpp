@@ -63,10 +63,12 @@ TEST(Run, SameSeedSameOutput) {
   run(generated_scene(tmp / "a", store, 5));
   run(generated_scene(tmp / "b", store, 5));
   run(generated_scene(tmp / "c", store, 6));
-  const std::string a = test::file_bytes(tmp / "a/series.tsv"), b = test::file_bytes(tmp / "b/series.tsv");
+  // (without the provenance lines: the date of each run)
+  const std::string a = test::without_provenance(test::file_bytes(tmp / "a/series.tsv"));
+  const std::string b = test::without_provenance(test::file_bytes(tmp / "b/series.tsv"));
   ASSERT_GT(std::count(a.begin(), a.end(), '\n'), 100);
   EXPECT_EQ(a, b) << "series.tsv differs between two runs of the same scene";
-  EXPECT_NE(a, test::file_bytes(tmp / "c/series.tsv")) << "another seed gave the same series";
+  EXPECT_NE(a, test::without_provenance(test::file_bytes(tmp / "c/series.tsv"))) << "another seed gave the same series";
   expect_same_grains(test::read_grains_file(tmp / "a/final.h5"), test::read_grains_file(tmp / "b/final.h5"), "final.h5");
   EXPECT_NE(test::read_grains_file(tmp / "a/final.h5").x, test::read_grains_file(tmp / "c/final.h5").x);
 }
@@ -129,7 +131,8 @@ TEST(Run, OutputsHoldEveryGrainInsideThePeriodicBox) {
 }
 
 // Stopped at step 1000 (between two checkpoints), resumed, stopped again at 1500, resumed to the
-// end: series.tsv, the final grains and the snapshots are those of the run that never stopped.
+// end: series.tsv (but for its provenance lines, which hold the date), the final grains and the
+// snapshots are those of the run that never stopped.
 // The scene `scene_of(dir)` run whole into `whole`, and into `pieces` stopped at step 1000
 // (between two checkpoints), resumed and stopped at 1500, resumed to the end (2215 steps).
 template <class SceneOf>
@@ -157,9 +160,9 @@ TEST(Run, ResumedRunIsBitForBitTheUninterruptedRun) {
   const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
   run_whole_and_in_pieces(colliding_scene, whole, pieces);
 
-  const std::string series = test::file_bytes(whole / "series.tsv");
+  const std::string series = test::without_provenance(test::file_bytes(whole / "series.tsv"));
   ASSERT_GT(std::count(series.begin(), series.end(), '\n'), 100);
-  EXPECT_EQ(series, test::file_bytes(pieces / "series.tsv"));
+  EXPECT_EQ(series, test::without_provenance(test::file_bytes(pieces / "series.tsv")));
   expect_same_grains(test::read_grains_file(whole / "final.h5"), test::read_grains_file(pieces / "final.h5"), "final.h5");
   const auto names = snapshot_files(whole);
   ASSERT_EQ(names.size(), 6u);  // t = 0, 0.002, ..., 0.01 s
@@ -193,7 +196,7 @@ TEST(Run, ResumedWindyDiskRunIsBitForBitTheUninterruptedRun) {
   const fs::path whole = tmp / "whole", pieces = tmp / "pieces";
   run_whole_and_in_pieces(windy_disk_scene, whole, pieces);
 
-  const std::string series = test::file_bytes(whole / "series.tsv");
+  const std::string series = test::without_provenance(test::file_bytes(whole / "series.tsv"));
   ASSERT_NE(series.find("bed_height_D"), std::string::npos) << "the wind's columns are missing: is the wind on?";
   {  // h0 (the last column) moves during the run: the classes' boundary is part of the state
     std::istringstream rows(series);
@@ -206,7 +209,7 @@ TEST(Run, ResumedWindyDiskRunIsBitForBitTheUninterruptedRun) {
         << "h0 stayed at " << heights.front() << ": the test would not reach the classes";
   }
   ASSERT_GT(std::count(series.begin(), series.end(), '\n'), 100);
-  EXPECT_EQ(series, test::file_bytes(pieces / "series.tsv"));
+  EXPECT_EQ(series, test::without_provenance(test::file_bytes(pieces / "series.tsv")));
   const Grains a = test::read_grains_file(whole / "final.h5"), b = test::read_grains_file(pieces / "final.h5");
   expect_same_grains(a, b, "final.h5");
   const auto names = snapshot_files(whole);
