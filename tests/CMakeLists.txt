@@ -30,16 +30,17 @@ saltation_test(scene_test unit unit/scene_test.cpp)
 target_compile_definitions(scene_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
-# The scene runner as a child process: reused directories, resumes, corrupted checkpoints,
-# provenance; SIGKILL and SIGTERM mid-run. SALTATION_TEST_BINARY, when set, names another build of
-# it to test (one from before a change).
+# The scene runner and a case program as child processes: reused directories, resumes, corrupted
+# checkpoints, provenance; SIGKILL, SIGTERM and SIGINT mid-run. SALTATION_TEST_BINARY and
+# SALTATION_TEST_CASE_BINARY, when set, name other builds of them to test (one from before a change).
 saltation_test(snapshots_test unit unit/snapshots_test.cpp)
 saltation_test(outputs_test unit unit/outputs_test.cpp)
 target_compile_definitions(outputs_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(outputs_test saltation)
 saltation_test(kill_test unit unit/kill_test.cpp)
-target_compile_definitions(kill_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
-add_dependencies(kill_test saltation)
+target_compile_definitions(kill_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>"
+                           CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>")
+add_dependencies(kill_test saltation jump_metastability_2d)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 

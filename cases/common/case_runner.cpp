@@ -19,6 +19,8 @@
 #include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/provenance.hpp"
+#include "run/interrupt.hpp"
 #include "run/observers.hpp"
 #include "run/scene_run.hpp"
 #include "run/scene_steps.hpp"
@@ -153,10 +155,11 @@ std::mutex hdf5_turn;
 
 // One run: the scene's steps with the flux and profile observers, then the core's tallies. It
 // continues from its checkpoint when one of this run exists (the same key; with any_build, from
-// another build too: the user vouches that the physics did not change); nothing when it
-// stopped at stop_after_steps.
+// another build too: the user vouches that the physics did not change), and refuses a corrupted
+// one (CorruptCheckpoint); nothing when it stopped with a checkpoint, at stop_after_steps or on
+// SIGTERM or SIGINT (interrupt.hpp).
 std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs::path& checkpoint, const std::string& key,
-                                 const CheckpointPolicy& policy, bool any_build) {
+                                 const CheckpointPolicy& policy, bool any_build, const Provenance& provenance) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   std::optional<Checkpoint> resumed;
@@ -188,14 +191,17 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
                        .scene_fingerprint = key,
                        .observer_states = {flux.state(), profiles.state(), {wall}}};
     std::lock_guard<std::mutex> hold(hdf5_turn);
-    write_checkpoint(checkpoint, c);
+    write_checkpoint(checkpoint, c, &provenance);
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
   };
+  StopOnSignal stop_on_signal;  // last: the measurements have seen the step it stops at
   while (steps.sim().steps() < total) {
     std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
     if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
-    if (steps.run(next, {&flux, &profiles})) break;
-    if (policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps && steps.sim().steps() < total) {
+    steps.run(next, {&flux, &profiles, &stop_on_signal});
+    if (flux.done()) break;  // saltation has stopped: the run is complete
+    const bool stop_here = policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps;
+    if ((stop_here || stop_requested()) && steps.sim().steps() < total) {
       save();
       return std::nullopt;
     }
@@ -230,10 +236,11 @@ class Beds {
   std::map<std::string, Grains> beds_;
 };
 
-void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs, const std::vector<fs::path>& kept_as) {
+void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs, const std::vector<fs::path>& kept_as,
+                 const std::string& provenance) {
   AtomicTextFile out(file);
   out.stream() << "# what each run cost: particle-steps and wall time on one thread; kept_as: its file in the run store\n"
-               << "# label\tkind\tparticle_steps\twall_seconds\tstopped\tkept_as\n";
+               << provenance << "# label\tkind\tparticle_steps\twall_seconds\tstopped\tkept_as\n";
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const PlannedRun& r = runs[k];
     out.stream() << r.label << '\t' << r.kind << '\t' << r.record.scalar("particle_steps") << '\t'
@@ -298,11 +305,19 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--write-reference", write_reference,
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
-  app.set_version_flag("--version", version_line(c.name, this_build()) + ", physics " + physics_fingerprint());
+  const BuildInfo build = this_build();
+  app.set_version_flag("--version", version_line(c.name, build) + ", physics " + physics_fingerprint());
   CLI11_PARSE(app, argc, argv);
+  stop_on_signals();
   policy.every_s = 60.0 * checkpoint_minutes;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
   const bool custom = !settings_cli.empty() || !parameters_cli.empty();
+  // The provenance line of the case's tables (each kept run carries its own, with its scene).
+  std::string provenance = "# provenance: " + version_line(c.name, build) + ", physics " + physics_fingerprint() + "; started " +
+                           utc_now() + "; " + std::to_string(workers) + " workers of one thread; preset " + preset;
+  for (const std::string& s : settings_cli) provenance += "; --set " + s;
+  for (const std::string& p : parameters_cli) provenance += "; --param " + p;
+  provenance += "\n";
   try {
     CaseContext ctx = load_context(root, c.name, c.scene_from, preset, settings_cli, parameters_cli);
     ctx.out = out_dir;
@@ -347,25 +362,32 @@ int run_case(const Case& c, int argc, char** argv) {
                     << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
         std::vector<const Grains*> bed(batch.size(), nullptr);
         for (std::size_t k : pending) bed[k] = &beds.of(scenes[k]);
-        std::atomic<std::size_t> interrupted{0};
+        std::atomic<std::size_t> interrupted{0}, not_started{0};
         run_all(pending.size(), workers, [&](std::size_t q) {
+          if (stop_requested()) {  // SIGTERM or SIGINT: the runs in progress checkpoint, no new one starts
+            ++not_started;
+            return;
+          }
           const std::size_t k = pending[q];
           const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
           const fs::path checkpoint = fs::path(kept).replace_extension(".checkpoint.h5");
           if (fresh) fs::remove(checkpoint);
-          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build);
+          const Provenance run_provenance = provenance_of(scenes[k], c.name, build);  // on the worker's one thread
+          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build, run_provenance);
           if (!record) {
             ++interrupted;
             return;
           }
           batch[k].record = *record;
-          save_run(kept, keys[k], batch[k].record);
+          save_run(kept, keys[k], batch[k].record, provenance_comments(run_provenance, /*with_scene=*/false));
           fs::remove(checkpoint);
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
-        if (interrupted) {
-          std::cout << "interrupted: " << interrupted << " run(s) stopped with a checkpoint in " << run_store
-                    << "; run the same command again to continue them\n";
-          return 3;
+        if (interrupted || not_started) {
+          const int signal = stop_requested();
+          std::cout << "interrupted" << (signal ? std::string(" by ") + signal_name(signal) : std::string()) << ": "
+                    << interrupted << " run(s) stopped with a checkpoint in " << run_store << ", " << not_started
+                    << " not started; run the same command again to continue them\n";
+          return exit_code::interrupted;
         }
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
       }
@@ -380,8 +402,9 @@ int run_case(const Case& c, int argc, char** argv) {
       values["max_overlap_D"] = overlap;
       values["lid_hits"] = lid;
       write_values(ctx.out / "results.tsv", values,
-                   "# " + c.name + " results, preset " + preset + (custom ? " (custom)" : "") + " (key, value)\n");
-      write_costs(ctx.out / "runs.tsv", runs, kept_as);
+                   "# " + c.name + " results, preset " + preset + (custom ? " (custom)" : "") + " (key, value)\n" +
+                       provenance);
+      write_costs(ctx.out / "runs.tsv", runs, kept_as, provenance);
     }
 
     // Thesis targets: reported, loudly when missed. Regression reference: the gate.

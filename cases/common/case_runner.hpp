@@ -78,7 +78,8 @@ struct Case {
 
 // The case's program: parses the command line (--help lists it) and returns the exit status:
 // 0 when every run ran and the regression gate passed, 1 when the gate failed, 2 on an error,
-// 3 when runs were interrupted with a checkpoint (--stop-after-steps) and the case did not finish.
+// 3 when runs were interrupted with a checkpoint (--stop-after-steps, SIGTERM, SIGINT) and the
+// case did not finish, 4 when a run's checkpoint is corrupted (exit_codes.hpp).
 int run_case(const Case& c, int argc, char** argv);
 
 }  // namespace saltation::cases

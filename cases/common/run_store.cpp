@@ -30,11 +30,11 @@ std::filesystem::path kept_run_file(const std::filesystem::path& store, const st
   return store / s.str();
 }
 
-void save_run(const std::filesystem::path& file, const std::string& key, const RunRecord& r) {
+void save_run(const std::filesystem::path& file, const std::string& key, const RunRecord& r, const std::string& comments) {
   std::filesystem::create_directories(file.parent_path());
   AtomicTextFile out(file);
   std::ostream& o = out.stream();
-  o << std::setprecision(17) << format_line << "\n";
+  o << std::setprecision(17) << format_line << "\n" << comments;
   std::istringstream lines(key);
   for (std::string line; std::getline(lines, line);) o << "key\t" << line << "\n";
   for (const auto& [name, value] : r.scalars) o << "scalar\t" << name << '\t' << value << '\n';
@@ -85,7 +85,9 @@ std::optional<RunRecord> load_run(const std::filesystem::path& file, const std::
     bad(file, n, "not a saltation run file (first line '" + line + "')");
   }
   std::string stored_key;
-  for (next("the key"); !fields.empty() && fields[0] == "key"; next("the record"))
+  next("the key");
+  while (!line.empty() && line[0] == '#') next("the key");  // the run's provenance
+  for (; !fields.empty() && fields[0] == "key"; next("the record"))
     stored_key += line.substr(4) + "\n";
   const std::string wanted = key.empty() || key.back() != '\n' ? key + "\n" : key;  // as save_run wrote it
   const bool same_key = any_build ? key_without_build(stored_key) == key_without_build(wanted) : stored_key == wanted;

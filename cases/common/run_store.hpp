@@ -28,8 +28,10 @@ std::string physics_fingerprint();
 std::filesystem::path kept_run_file(const std::filesystem::path& store, const std::string& key);
 
 // Writes the record (to a partial file, then renamed: an interrupted write leaves nothing).
-// The key may span several lines.
-void save_run(const std::filesystem::path& file, const std::string& key, const RunRecord& r);
+// The key may span several lines; `comments` (`#` lines: the run's provenance) follow the format
+// line, and load_run skips them.
+void save_run(const std::filesystem::path& file, const std::string& key, const RunRecord& r,
+              const std::string& comments = "");
 // The stored record, or nothing when the file is absent or was written under another key.
 // A file that exists but cannot be read is an error naming the file and the line.
 // `any_build`: keys are compared without their build=<fingerprint> token, so that runs kept by

@@ -77,7 +77,8 @@ TEST(CaseRunner, TheRegressionGateFailsWithoutAReferenceAndPassesOrFailsOnOne) {
 }
 
 // A run stopped with a checkpoint (exit 3) and started again continues from it, and what it keeps
-// is the run an uninterrupted invocation keeps, number for number (only its wall time differs):
+// is the run an uninterrupted invocation keeps, number for number (only its wall time and its
+// provenance line, which holds the date, differ):
 // the flux series, the stop test's state and the profile sums go through the checkpoint with the
 // grains and the random stream. One short 2D run at theta = 0.1, stopped at about a third.
 TEST(CaseRunner, AnInterruptedRunContinuesFromItsCheckpointToTheSameRun) {
@@ -104,7 +105,7 @@ TEST(CaseRunner, AnInterruptedRunContinuesFromItsCheckpointToTheSameRun) {
     std::istringstream in(runs.empty() ? "" : text(runs[0]));
     std::string without_wall;
     for (std::string line; std::getline(in, line);)
-      if (line.rfind("scalar\twall_seconds", 0) != 0) without_wall += line + "\n";
+      if (line.rfind("scalar\twall_seconds", 0) != 0 && line.rfind("# provenance: ", 0) != 0) without_wall += line + "\n";
     return without_wall;
   };
   const std::string whole = kept("whole"), pieces = kept("pieces");

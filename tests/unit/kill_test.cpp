@@ -1,13 +1,14 @@
 // Runs killed as a cluster or a user kills them, then resumed, are the run that was never
 // stopped: SIGKILL (nothing written at the kill: the resume continues from the last periodic
 // checkpoint, and cuts the series back to it) and SIGTERM (the run writes a checkpoint at the end
-// of its step and exits with exit_code::interrupted), for the scene runner. Compared are the
-// datasets and the series rows, not the files' bytes: HDF5 files and the provenance lines hold
-// dates.
+// of its step and exits with exit_code::interrupted), for the scene runner and for a case
+// program, whose runs by workers each checkpoint. Compared are the datasets and the series
+// rows, not the files' bytes: HDF5 files and the provenance lines hold dates.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@
 #ifndef SALTATION_BINARY
 #error "SALTATION_BINARY (the path of the saltation runner) must be defined by the build"
 #endif
+#ifndef CASE_BINARY
+#error "CASE_BINARY (the path of a case program) must be defined by the build"
+#endif
 
 namespace saltation {
 namespace {
@@ -28,6 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string saltation_program = test::program(SALTATION_BINARY, "SALTATION_TEST_BINARY");
+const std::string case_program = test::program(CASE_BINARY, "SALTATION_TEST_CASE_BINARY");
 
 // A 2D bed of four layers in the wind at theta = 0.1 with feedback and five grains dropped on it:
 // saltation starts, so that grains, the wind's profile, h0 and the random stream all carry state
@@ -127,6 +132,67 @@ TEST(Kill, ASigtermedRunCheckpointsExitsAsInterruptedAndResumesToTheUninterrupte
   ASSERT_EQ(test::run_program(saltation_program, {scene.string(), "--resume"}, tmp / "resumed.log"), exit_code::ok)
       << test::text_of(tmp / "resumed.log");
   expect_same_run(tmp / "whole", pieces);
+}
+
+// A case program's workers: SIGINT (Ctrl-C) while two runs are in progress on two workers. Each
+// writes a checkpoint and the program exits as interrupted; started again, it continues both and
+// keeps the runs an uninterrupted invocation keeps, number for number (only the wall time and the
+// provenance lines differ).
+TEST(Kill, ACaseProgramInterruptedCheckpointsEveryRunInProgressAndContinuesThem) {
+  test::TempDir dir("kill-case");
+  const auto arguments = [&](const char* store) {
+    std::vector<std::string> a = {"--preset", "ci", "--workers", "2", "--no-figures", "--bed-store", (dir / "beds").string(),
+                                  "--run-store", (dir / store).string(), "--out", (dir / store / "out").string(), "--param",
+                                  "sweep=[0.1,0.2]", "series=[]", "grain_check=[]", "bed_height_check=[]",
+                                  "perturbed_of_theta_c=[]", "settling_of_theta_c=[]", "transient_s=0.1", "--set",
+                                  "scene.duration_s=0.6"};
+    return a;
+  };
+  ASSERT_EQ(test::run_program(case_program, arguments("whole"), dir / "whole.log"), 0) << test::text_of(dir / "whole.log");
+  const auto checkpoints = [&] {
+    std::vector<fs::path> found;
+    for (const auto& f : fs::directory_iterator(dir / "pieces"))
+      if (f.path().string().ends_with(".checkpoint.h5")) found.push_back(f.path());
+    return found;
+  };
+  {
+    // Both runs are in progress once their first periodic checkpoint (every 0.6 s) is written.
+    std::vector<std::string> a = arguments("pieces");
+    a.insert(a.end(), {"--checkpoint-minutes", "0.01"});
+    test::Child run(case_program, a, dir / "interrupted.log");
+    ASSERT_TRUE(test::wait_until([&] { return fs::exists(dir / "pieces") && checkpoints().size() == 2; }, run))
+        << test::text_of(dir / "interrupted.log");
+    const std::string before = test::text_of(dir / "interrupted.log");
+    run.signal(SIGINT);
+    ASSERT_EQ(run.wait(), exit_code::interrupted) << test::text_of(dir / "interrupted.log");
+    const std::string after = test::text_of(dir / "interrupted.log").substr(before.size());
+    const std::regex written("checkpoint written");
+    // (a periodic one may fall between the look at the log and the signal)
+    EXPECT_GE(std::distance(std::sregex_iterator(after.begin(), after.end(), written), std::sregex_iterator()), 2)
+        << "each run in progress writes its checkpoint at the signal:\n" << after;
+    EXPECT_NE(after.find("interrupted by SIGINT: 2 run(s) stopped with a checkpoint"), std::string::npos) << after;
+  }
+  ASSERT_EQ(checkpoints().size(), 2u);
+  ASSERT_EQ(test::run_program(case_program, arguments("pieces"), dir / "continued.log"), 0)
+      << test::text_of(dir / "continued.log");
+  EXPECT_TRUE(checkpoints().empty()) << "finished runs remove their checkpoints";
+  const auto kept = [&](const char* store) {
+    std::vector<std::string> runs;
+    for (const auto& f : fs::directory_iterator(dir / store))
+      if (f.path().extension() == ".tsv") {
+        std::istringstream in(test::text_of(f.path()));
+        std::string without;
+        for (std::string line; std::getline(in, line);)
+          if (line.rfind("scalar\twall_seconds", 0) != 0 && line.rfind("# provenance: ", 0) != 0) without += line + "\n";
+        runs.push_back(without);
+      }
+    std::sort(runs.begin(), runs.end());
+    return runs;
+  };
+  const auto whole = kept("whole"), pieces = kept("pieces");
+  ASSERT_EQ(whole.size(), 2u);
+  EXPECT_GT(whole[0].size(), 1000u);
+  EXPECT_EQ(whole, pieces);
 }
 
 }  // namespace
