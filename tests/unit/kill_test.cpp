@@ -90,10 +90,24 @@ std::uintmax_t series_bytes(const fs::path& dir) {
   return e ? 0 : n;
 }
 
+// The run never stopped, into `whole`, for the interrupted one to be compared with.
+void run_whole(const test::TempDir& tmp, int checkpoint_every) {
+  ASSERT_EQ(test::run_program(saltation_program, {windy_scene(tmp, "whole", checkpoint_every).string()}, tmp / "whole.log"),
+            exit_code::ok)
+      << test::text_of(tmp / "whole.log");
+}
+
+// The interrupted run of `scene` in `pieces` resumed to its end is the run in `whole`.
+void resume_to_the_whole_run(const test::TempDir& tmp, const fs::path& scene) {
+  ASSERT_FALSE(fs::exists(tmp / "pieces/final.h5"));
+  ASSERT_EQ(test::run_program(saltation_program, {scene.string(), "--resume"}, tmp / "resumed.log"), exit_code::ok)
+      << test::text_of(tmp / "resumed.log");
+  expect_same_run(tmp / "whole", tmp / "pieces");
+}
+
 TEST(Kill, ASigkilledRunResumesToTheUninterruptedRun) {
   test::TempDir tmp("kill-9");
-  ASSERT_EQ(test::run_program(saltation_program, {windy_scene(tmp, "whole", 2000).string()}, tmp / "whole.log"), 0)
-      << test::text_of(tmp / "whole.log");
+  ASSERT_NO_FATAL_FAILURE(run_whole(tmp, 2000));
   const fs::path scene = windy_scene(tmp, "pieces", 2000), pieces = tmp / "pieces";
   {
     test::Child run(saltation_program, {scene.string()}, tmp / "killed.log");
@@ -106,17 +120,13 @@ TEST(Kill, ASigkilledRunResumesToTheUninterruptedRun) {
     run.signal(SIGKILL);
     ASSERT_EQ(run.wait(), 128 + SIGKILL) << "the run ended before the kill: " << test::text_of(tmp / "killed.log");
   }
-  ASSERT_FALSE(fs::exists(pieces / "final.h5"));
-  ASSERT_EQ(test::run_program(saltation_program, {scene.string(), "--resume"}, tmp / "resumed.log"), exit_code::ok)
-      << test::text_of(tmp / "resumed.log");
-  expect_same_run(tmp / "whole", pieces);
+  resume_to_the_whole_run(tmp, scene);
 }
 
 // Without periodic checkpoints: the one the resume continues from is the one SIGTERM made.
 TEST(Kill, ASigtermedRunCheckpointsExitsAsInterruptedAndResumesToTheUninterruptedRun) {
   test::TempDir tmp("kill-term");
-  ASSERT_EQ(test::run_program(saltation_program, {windy_scene(tmp, "whole", 0).string()}, tmp / "whole.log"), 0)
-      << test::text_of(tmp / "whole.log");
+  ASSERT_NO_FATAL_FAILURE(run_whole(tmp, 0));
   const fs::path scene = windy_scene(tmp, "pieces", 0), pieces = tmp / "pieces";
   {
     test::Child run(saltation_program, {scene.string()}, tmp / "terminated.log");
@@ -127,11 +137,8 @@ TEST(Kill, ASigtermedRunCheckpointsExitsAsInterruptedAndResumesToTheUninterrupte
   EXPECT_NE(test::text_of(tmp / "terminated.log").find("interrupted by SIGTERM"), std::string::npos)
       << test::text_of(tmp / "terminated.log");
   ASSERT_TRUE(fs::exists(pieces / "checkpoint.h5"));
-  EXPECT_FALSE(fs::exists(pieces / "final.h5"));
   EXPECT_FALSE(fs::exists(pieces / "series.tsv")) << "an interrupted run leaves no series under its final name";
-  ASSERT_EQ(test::run_program(saltation_program, {scene.string(), "--resume"}, tmp / "resumed.log"), exit_code::ok)
-      << test::text_of(tmp / "resumed.log");
-  expect_same_run(tmp / "whole", pieces);
+  resume_to_the_whole_run(tmp, scene);
 }
 
 // A case program's workers: SIGINT (Ctrl-C) while two runs are in progress on two workers. Each
