@@ -111,8 +111,12 @@ Checkpoint prepare_resume(const Scene& scene) {
                                 " has completed (final.h5, series.tsv): there is nothing to continue (run it again "
                                 "without --resume)");
   if (!fs::exists(checkpoint_file))
-    throw std::invalid_argument("--resume: no checkpoint at " + checkpoint_file.string() +
-                                " (set [output] checkpoint_interval_steps and run without --resume first)");
+    throw std::invalid_argument(
+        "--resume: no checkpoint at " + checkpoint_file.string() +
+        (scene.checkpoint_interval_steps ? ": the run stopped before its first one, or never ran here; run it again without "
+                                           "--resume"
+                                         : " (set [output] checkpoint_interval_steps, or stop the run with SIGTERM, and run "
+                                           "without --resume first)"));
   Checkpoint checkpoint;
   try {
     checkpoint = read_checkpoint(checkpoint_file);
