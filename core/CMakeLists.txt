@@ -4,6 +4,7 @@ set(SALTATION_CORE_SOURCES
   neighbour_list.cpp
   pair_tables.cpp
   simulation.cpp
+  blow_up.cpp
   bed.cpp
   random.cpp
   contact/time_step.cpp
@@ -15,6 +16,7 @@ set(SALTATION_CORE_SOURCES
   io/provenance.cpp
   io/snapshots.cpp
   io/scene.cpp
+  io/scene_size.cpp
   run/interrupt.cpp
   run/output_directory.cpp
   run/progress.cpp

@@ -41,8 +41,16 @@ saltation_test(kill_test unit unit/kill_test.cpp)
 target_compile_definitions(kill_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>"
                            CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>")
 add_dependencies(kill_test saltation jump_metastability_2d)
+# Bad input to the `saltation` program: a table of mistakes, each with its exit code and message.
+saltation_test(bad_input_test unit unit/bad_input_test.cpp)
+target_compile_definitions(bad_input_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(bad_input_test saltation)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
+# A run that goes wrong stops (core/blow_up.hpp): in the core and as the runner's exit code.
+saltation_test(blow_up_test stability stability/blow_up_test.cpp)
+target_compile_definitions(blow_up_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(blow_up_test saltation)
 
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "app/build_info.hpp"
+#include "blow_up.hpp"
 #include "checks.hpp"
 #include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
@@ -185,6 +186,7 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
   const auto save = [&] {
+    require_finite_state(steps.sim());  // never a broken state over the last good checkpoint
     const double wall = wall_before + std::chrono::duration<double>(clock::now() - start).count();
     const Checkpoint c{.state = steps.sim().state(),
                        .random_state = steps.random().state(),
@@ -195,18 +197,24 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
   };
   StopOnSignal stop_on_signal;  // last: the measurements have seen the step it stops at
-  while (steps.sim().steps() < total) {
-    std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
-    if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
-    steps.run(next, {&flux, &profiles, &stop_on_signal});
-    if (flux.done()) break;  // saltation has stopped: the run is complete
-    const bool stop_here = policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps;
-    if ((stop_here || stop_requested()) && steps.sim().steps() < total) {
-      save();
-      return std::nullopt;
+  try {
+    while (steps.sim().steps() < total) {
+      std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
+      if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
+      steps.run(next, {&flux, &profiles, &stop_on_signal});
+      if (flux.done()) break;  // saltation has stopped: the run is complete
+      const bool stop_here = policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps;
+      if ((stop_here || stop_requested()) && steps.sim().steps() < total) {
+        save();
+        return std::nullopt;
+      }
+      if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
+        save(), last_checkpoint = clock::now();
     }
-    if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
-      save(), last_checkpoint = clock::now();
+    require_finite_state(steps.sim());
+  } catch (const NumericalFailure& e) {
+    throw NumericalFailure(scene.source_name + ": " + e.what() + "\n  t = " + std::to_string(steps.time_s()) + " s" +
+                           (fs::exists(checkpoint) ? "; the last good checkpoint is kept: " + checkpoint.string() : ""));
   }
   RunRecord r;
   flux.record(r);
@@ -307,7 +315,12 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
   const BuildInfo build = this_build();
   app.set_version_flag("--version", version_line(c.name, build) + ", physics " + physics_fingerprint());
-  CLI11_PARSE(app, argc, argv);
+  app.footer(exit_codes_help(true));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::ok : exit_code::bad_input;  // --help and --version are ParseErrors too
+  }
   stop_on_signals();
   policy.every_s = 60.0 * checkpoint_minutes;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
@@ -418,7 +431,7 @@ int run_case(const Case& c, int argc, char** argv) {
     } else if (!fs::exists(regression)) {
       std::cout << "FAIL: no regression reference " << regression.string() << " for preset " << preset
                 << " (write one with --write-reference and review it)\n";
-      status = 1;
+      status = exit_code::check_failed;
       if (write_reference) {  // every value, with no tolerance yet: a person sets them
         std::vector<Reference> rows;
         for (const auto& [quantity, value] : values)
@@ -430,7 +443,8 @@ int run_case(const Case& c, int argc, char** argv) {
       const auto checks = compare(rows, values);
       write_check_table(ctx.out / "regression_check.tsv", checks);
       print_check_table(std::cout, c.name + " [" + preset + "] against its regression reference", checks);
-      for (const Check& check : checks) status |= !check.pass();
+      for (const Check& check : checks)
+        if (!check.pass()) status = exit_code::check_failed;
       if (write_reference)
         write_received(regression, rows, values, "preset " + preset + ", physics " + physics_fingerprint());
     }
@@ -439,7 +453,7 @@ int run_case(const Case& c, int argc, char** argv) {
       const std::string command = "gnuplot -e \"dir='" + ctx.out.string() + "'\" " + plot.string();
       if (std::system(command.c_str()) != 0) {
         std::cerr << c.name << ": error: the figures failed (" << command << ")\n";
-        return 2;
+        return exit_code::io_failure;  // the figures could not be written
       }
       std::cout << "figures (PNG, SVG): " << ctx.out.string() << "/*.png *.svg\n";
     }
@@ -448,9 +462,12 @@ int run_case(const Case& c, int argc, char** argv) {
   } catch (const CorruptCheckpoint& e) {
     std::cerr << c.name << ": error: " << e.what() << "; remove it to run that run again from its start, or pass --fresh\n";
     return exit_code::io_failure;
+  } catch (const std::bad_alloc&) {
+    std::cerr << c.name << ": error: out of memory\n";
+    return exit_code::internal_error;
   } catch (const std::exception& e) {
     std::cerr << c.name << ": error: " << e.what() << "\n";
-    return 2;
+    return exit_code_for(e);
   }
 }
 

@@ -4,10 +4,10 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "../exit_codes.hpp"
 #include "../simulation.hpp"
 #include "hdf5.hpp"
 #include "provenance.hpp"
@@ -37,9 +37,9 @@ struct Checkpoint {
 
 // A checkpoint that cannot be read, or whose contents do not match its checksum: resuming it
 // would continue another state than the one written (a NaN, a torn block), so it is refused.
-class CorruptCheckpoint : public std::runtime_error {
+class CorruptCheckpoint : public IoFailure {
  public:
-  using std::runtime_error::runtime_error;
+  using IoFailure::IoFailure;
 };
 
 // FNV-1a of everything a checkpoint restores, bit for bit (not its provenance): written with it,

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../exit_codes.hpp"
 #include "../fnv1a.hpp"
 #include "../io/atomic_file.hpp"
 
@@ -75,7 +76,6 @@ std::vector<fs::path> run_outputs(const fs::path& dir) {
 
 void check_output_directory(const Scene& scene, bool overwrite) {
   const fs::path& dir = scene.output_directory;
-  if (fs::exists(dir) && !fs::is_directory(dir)) throw std::invalid_argument(where(scene) + ": exists and is not a directory");
   const std::vector<fs::path> old = run_outputs(dir);
   if (!old.empty() && !overwrite) {
     auto owner = read_owner(dir);
@@ -99,7 +99,11 @@ void claim_output_directory(const Scene& scene, const Provenance& provenance, bo
   const fs::path& dir = scene.output_directory;
   for (const fs::path& f : run_outputs(dir)) fs::remove(f);
   if (fs::is_directory(dir / "snapshots") && fs::is_empty(dir / "snapshots")) fs::remove(dir / "snapshots");
-  fs::create_directories(dir);
+  try {
+    fs::create_directories(dir);
+  } catch (const fs::filesystem_error& e) {
+    throw IoFailure(where(scene) + ": cannot create it (" + e.code().message() + ")");
+  }
   write_owner(scene, provenance);
 }
 

@@ -21,7 +21,7 @@ void check_output_directory(const Scene& scene, bool overwrite);
 
 // The fresh run's claim, once its input has been accepted: checks again, removes the old outputs
 // (this scene's after a completed run, or any with `overwrite`) and writes provenance.txt, so
-// that the directory holds this run's outputs only.
+// that the directory holds this run's outputs only. IoFailure when it cannot be created.
 void claim_output_directory(const Scene& scene, const Provenance& provenance, bool overwrite);
 
 // The checkpoint a --resume continues: refused (std::invalid_argument) when the run completed,

@@ -8,10 +8,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../blow_up.hpp"
+#include "../exit_codes.hpp"
 #include "../fnv1a.hpp"
 #include "../io/atomic_file.hpp"
 #include "../io/checkpoint.hpp"
 #include "../io/grain_file.hpp"
+#include "../io/scene_size.hpp"
 #include "../io/snapshots.hpp"
 #include "../io/table_file.hpp"
 #include "../random.hpp"
@@ -84,7 +87,14 @@ Grains initial_grains(const Scene& scene, std::ostream& log) {
         << scene.bed_store.string() << (report.from_store ? "" : " in " + std::to_string(report.time) + " time units")
         << "\n";
   } else if (scene.bed_source == B::file) {
-    GrainFile file = read_grain_file(scene.bed_file);
+    GrainFile file;
+    try {
+      file = read_grain_file(scene.bed_file);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(scene.source_name + ": [bed] file: " + e.what());
+    }
+    check_grain_memory(scene, file.grains.size(), "[bed] file " + scene.bed_file.string() + " with " +
+                                                      std::to_string(file.grains.size()) + " grains");
     check_file_box(scene, file.box, scene.bed_file);
     g = std::move(file.grains);
   } else {
@@ -172,6 +182,7 @@ class Outputs : public Observer {
   // Once every observer has seen the step (CheckpointsWhenDue), so that a resume starts each
   // at the next one.
   void write_checkpoint(const SceneSteps& s) {
+    require_finite_state(s.sim());  // never a broken state over the last good checkpoint
     if (s.sim().steps() == checkpointed_at_) return;  // this step's is written
     Checkpoint c{.state = s.sim().state(),
                  .random_state = s.random().state(),
@@ -315,7 +326,22 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   RunSummary summary;
   summary.grains = sim.grains().size();
   const std::uint64_t stop = options.stop_after_steps ? std::min(total_steps, options.stop_after_steps) : total_steps;
-  steps.run(stop, observers);
+  try {
+    steps.run(stop, observers);
+    require_finite_state(sim);  // the last step's velocities and forces, before any output is written
+  } catch (const NumericalFailure& e) {
+    // The series up to the failure stays beside the last good checkpoint (which a failed step
+    // never replaces), both under their partial names; nothing is committed.
+    series.file().keep_partial();
+    std::ostringstream msg;
+    msg << scene.source_name << ": " << e.what() << "\n  t = " << steps.time_s() << " s; ";
+    if (std::filesystem::exists(checkpoint_file))
+      msg << "the last good checkpoint is " << checkpoint_file.string() << " (step " << read_checkpoint(checkpoint_file).state.steps
+          << "); the series so far is " << partial_path(series_file).string();
+    else
+      msg << "no checkpoint was written; the series so far is " << partial_path(series_file).string();
+    throw NumericalFailure(msg.str());
+  }
   const bool settled_early = settled.done();
   const std::uint64_t start_steps = outputs.start_steps();
   summary.steps = sim.steps();

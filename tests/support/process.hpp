@@ -87,8 +87,9 @@ inline bool wait_until(const std::function<bool()>& condition, Child& child, dou
   return false;
 }
 
-// Runs `program` with `arguments` to its end: the exit status (128 + signal), its output in `log`.
-inline int run_program(const std::string& program, const std::vector<std::string>& arguments,
+// Runs `program` with `arguments` to its end: the exit status (128 + signal), its output in `log`
+// (as program.hpp's run_program, without a shell: the arguments as they are).
+inline int run_child(const std::string& program, const std::vector<std::string>& arguments,
                        const std::filesystem::path& log) {
   Child child(program, arguments, log);
   return child.wait();

@@ -92,7 +92,7 @@ std::uintmax_t series_bytes(const fs::path& dir) {
 
 // The run never stopped, into `whole`, for the interrupted one to be compared with.
 void run_whole(const test::TempDir& tmp, int checkpoint_every) {
-  ASSERT_EQ(test::run_program(saltation_program, {windy_scene(tmp, "whole", checkpoint_every).string()}, tmp / "whole.log"),
+  ASSERT_EQ(test::run_child(saltation_program, {windy_scene(tmp, "whole", checkpoint_every).string()}, tmp / "whole.log"),
             exit_code::ok)
       << test::text_of(tmp / "whole.log");
 }
@@ -100,7 +100,7 @@ void run_whole(const test::TempDir& tmp, int checkpoint_every) {
 // The interrupted run of `scene` in `pieces` resumed to its end is the run in `whole`.
 void resume_to_the_whole_run(const test::TempDir& tmp, const fs::path& scene) {
   ASSERT_FALSE(fs::exists(tmp / "pieces/final.h5"));
-  ASSERT_EQ(test::run_program(saltation_program, {scene.string(), "--resume"}, tmp / "resumed.log"), exit_code::ok)
+  ASSERT_EQ(test::run_child(saltation_program, {scene.string(), "--resume"}, tmp / "resumed.log"), exit_code::ok)
       << test::text_of(tmp / "resumed.log");
   expect_same_run(tmp / "whole", tmp / "pieces");
 }
@@ -155,7 +155,7 @@ TEST(Kill, ACaseProgramInterruptedCheckpointsEveryRunInProgressAndContinuesThem)
                                   "scene.duration_s=0.6"};
     return a;
   };
-  ASSERT_EQ(test::run_program(case_program, arguments("whole"), dir / "whole.log"), 0) << test::text_of(dir / "whole.log");
+  ASSERT_EQ(test::run_child(case_program, arguments("whole"), dir / "whole.log"), 0) << test::text_of(dir / "whole.log");
   const auto checkpoints = [&] {
     std::vector<fs::path> found;
     for (const auto& f : fs::directory_iterator(dir / "pieces"))
@@ -180,7 +180,7 @@ TEST(Kill, ACaseProgramInterruptedCheckpointsEveryRunInProgressAndContinuesThem)
     EXPECT_NE(after.find("interrupted by SIGINT: 2 run(s) stopped with a checkpoint"), std::string::npos) << after;
   }
   ASSERT_EQ(checkpoints().size(), 2u);
-  ASSERT_EQ(test::run_program(case_program, arguments("pieces"), dir / "continued.log"), 0)
+  ASSERT_EQ(test::run_child(case_program, arguments("pieces"), dir / "continued.log"), 0)
       << test::text_of(dir / "continued.log");
   EXPECT_TRUE(checkpoints().empty()) << "finished runs remove their checkpoints";
   const auto kept = [&](const char* store) {

@@ -70,7 +70,7 @@ struct Ran {
 Ran saltation(const test::TempDir& tmp, std::vector<std::string> arguments) {
   static int n = 0;
   const fs::path log = tmp / ("run" + std::to_string(n++) + ".log");
-  return {test::run_program(saltation_program, arguments, log), test::text_of(log)};
+  return {test::run_child(saltation_program, arguments, log), test::text_of(log)};
 }
 
 std::set<std::string> snapshot_files(const fs::path& dir) {
@@ -145,7 +145,7 @@ TEST(Outputs, ADirectoryHoldingAnotherScenesOutputsIsRefusedUnlessOverwrite) {
 TEST(Outputs, AFreshRunDoesNotStartOverAnUnfinishedOne) {
   test::TempDir tmp("outputs-unfinished");
   const fs::path out = tmp / "out", a = colliding_scene(tmp, "a", out);
-  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1000"}).status, exit_code::ok);
+  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1000"}).status, exit_code::interrupted);
   const Ran refused = saltation(tmp, {a.string()});
   EXPECT_EQ(refused.status, exit_code::bad_input);
   EXPECT_NE(refused.log.find("holds an unfinished run of this scene"), std::string::npos) << refused.log;
@@ -168,9 +168,9 @@ TEST(Outputs, AResumeContinuesOnlyTheSeriesOfItsOwnRun) {
   EXPECT_EQ(test::file_bytes(out / "series.tsv"), series);
   EXPECT_EQ(series.find('\0'), std::string::npos);
 
-  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1500"}).status, exit_code::ok);
+  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1500"}).status, exit_code::interrupted);
   fs::copy_file(out / "checkpoint.h5", tmp / "stale.h5");
-  ASSERT_EQ(saltation(tmp, {a.string(), "--overwrite", "--stop-after-steps", "600"}).status, exit_code::ok);
+  ASSERT_EQ(saltation(tmp, {a.string(), "--overwrite", "--stop-after-steps", "600"}).status, exit_code::interrupted);
   const std::string later = test::file_bytes(out / "series.tsv.partial");
   fs::copy_file(tmp / "stale.h5", out / "checkpoint.h5", fs::copy_options::overwrite_existing);
   const Ran stale = saltation(tmp, {a.string(), "--resume"});
@@ -208,7 +208,7 @@ void overwrite_bytes(const fs::path& file, std::uintmax_t offset, std::size_t by
 TEST(Outputs, ACorruptedCheckpointIsRefused) {
   test::TempDir tmp("outputs-corrupt");
   const fs::path out = tmp / "out", a = colliding_scene(tmp, "a", out);
-  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1000"}).status, exit_code::ok);
+  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1000"}).status, exit_code::interrupted);
   fs::copy_file(out / "checkpoint.h5", tmp / "good.h5");
   const std::string series = test::file_bytes(out / "series.tsv.partial");
   const auto corrupted = [&](const std::string& how, const auto& corrupt) {
@@ -248,7 +248,7 @@ TEST(Outputs, EveryOutputCarriesItsProvenance) {
                                                                                        version.log.find("(commit ") - 8);
 
   const fs::path out = tmp / "out", a = colliding_scene(tmp, "a", out);
-  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1000"}).status, exit_code::ok);
+  ASSERT_EQ(saltation(tmp, {a.string(), "--stop-after-steps", "1000"}).status, exit_code::interrupted);
   fs::copy_file(out / "checkpoint.h5", tmp / "checkpoint.h5");
   ASSERT_EQ(saltation(tmp, {a.string(), "--resume"}).status, exit_code::ok);
 
