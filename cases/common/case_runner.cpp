@@ -166,11 +166,13 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   std::optional<Checkpoint> resumed;
   {
     std::lock_guard<std::mutex> hold(hdf5_turn);
+    // Another run's checkpoint (another build's, say) is started over, as it always was, and only
+    // this run's is read whole, so that a damaged one is refused rather than resumed.
     if (fs::exists(checkpoint)) {
-      resumed = read_checkpoint(checkpoint);
-      const bool same = any_build ? key_without_build(resumed->scene_fingerprint) == key_without_build(key)
-                                  : resumed->scene_fingerprint == key;
-      if (!same || resumed->observer_states.size() != 3) resumed.reset();  // another run's
+      const std::string owner = read_checkpoint_fingerprint(checkpoint);
+      const bool same = any_build ? key_without_build(owner) == key_without_build(key) : owner == key;
+      if (same) resumed = read_checkpoint(checkpoint);
+      if (resumed && resumed->observer_states.size() != 3) resumed.reset();  // not the case runner's
     }
   }
   SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
@@ -341,6 +343,7 @@ int run_case(const Case& c, int argc, char** argv) {
       return it->second;
     };
     fs::create_directories(ctx.out);
+    fs::create_directories(run_store);  // the runs' checkpoints go there before any run is kept
 
     std::map<std::string, double> values;
     if (check_only) {

@@ -195,4 +195,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   }
 }
 
+std::string read_checkpoint_fingerprint(const std::filesystem::path& path) {
+  try {
+    const h5::QuietErrors quiet;
+    auto file = h5::open_file(path);
+    return h5::read_attribute_string(file.id(), "scene_fingerprint");
+  } catch (const std::exception& e) {
+    throw CorruptCheckpoint("checkpoint " + path.string() + " is corrupted or not a checkpoint of this saltation (" +
+                            e.what() + "): it is not resumed");
+  }
+}
+
 }  // namespace saltation

@@ -51,5 +51,8 @@ std::uint64_t checksum(const Checkpoint& c);
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, const Provenance* provenance = nullptr);
 // Throws CorruptCheckpoint for a file that is not a readable checkpoint or fails its checksum.
 Checkpoint read_checkpoint(const std::filesystem::path& path);
+// Only whose it is (its scene_fingerprint), for a caller that ignores another run's checkpoint
+// rather than refuse it; CorruptCheckpoint when even that cannot be read.
+std::string read_checkpoint_fingerprint(const std::filesystem::path& path);
 
 }  // namespace saltation

@@ -5,12 +5,14 @@
 // (exit 2). The thesis targets never decide the exit status: they are reported in check.tsv.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 #include <string>
 
+#include "support/damage.hpp"
 #include "support/program.hpp"
 #include "support/temp_dir.hpp"
 
@@ -105,6 +107,41 @@ TEST(CaseRunner, AnInterruptedRunContinuesFromItsCheckpointToTheSameRun) {
   const std::string whole = kept("whole"), pieces = kept("pieces");
   EXPECT_GT(whole.size(), 1000u);
   EXPECT_EQ(whole, pieces);
+}
+
+// A run's checkpoint damaged (one NaN in grains/y) is refused, exit 4, not resumed into NaN; a
+// checkpoint another build wrote beside the run's file (its key's build token another; its
+// checksum, which covers the key, does not match either) is no checkpoint of this run: the run
+// starts over, as before checkpoints had checksums, and completes.
+TEST(CaseRunner, ADamagedCheckpointIsRefusedAndAnotherBuildsIsStartedOver) {
+  test::TempDir dir("case-runner-damaged");
+  const std::string custom =
+      "--preset ci --workers 1 --no-figures --bed-store " + (dir.path() / "beds").string() + " --run-store " +
+      (dir.path() / "runs").string() + " --out " + (dir.path() / "out").string() +
+      " --param sweep=[0.1] series=[] grain_check=[] bed_height_check=[] perturbed_of_theta_c=[] settling_of_theta_c=[]"
+      " transient_s=0.1 --set scene.duration_s=0.3";
+  ASSERT_EQ(run(custom + " --stop-after-steps 2000", dir.path() / "first.log"), 3) << text(dir.path() / "first.log");
+  fs::path checkpoint;
+  for (const auto& f : fs::directory_iterator(dir.path() / "runs"))
+    if (f.path().string().ends_with(".checkpoint.h5")) checkpoint = f.path();
+  ASSERT_FALSE(checkpoint.empty());
+  fs::copy_file(checkpoint, dir.path() / "good.h5");
+
+  test::set_value(checkpoint, "grains/y", 3, NAN);
+  EXPECT_EQ(run(custom, dir.path() / "nan.log"), 4) << text(dir.path() / "nan.log");
+  EXPECT_NE(text(dir.path() / "nan.log").find("do not match its checksum"), std::string::npos) << text(dir.path() / "nan.log");
+  EXPECT_NE(text(dir.path() / "nan.log").find("--fresh"), std::string::npos) << text(dir.path() / "nan.log");
+
+  fs::copy_file(dir.path() / "good.h5", checkpoint, fs::copy_options::overwrite_existing);
+  std::string key;
+  {
+    auto f = h5::open_file(checkpoint);
+    key = h5::read_attribute_string(f.id(), "scene_fingerprint");
+  }
+  ASSERT_EQ(key.rfind("build=", 0), 0u) << key;
+  test::set_attribute(checkpoint, "scene_fingerprint", "build=0000000000000000" + key.substr(key.find('\n')));
+  EXPECT_EQ(run(custom, dir.path() / "other.log"), 0) << text(dir.path() / "other.log");
+  EXPECT_FALSE(fs::exists(checkpoint)) << "the completed run removes the checkpoint beside its file";
 }
 
 }  // namespace

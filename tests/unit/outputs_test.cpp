@@ -7,7 +7,6 @@
 // runs the scene runner as a user does (the exit status and the message are part of it).
 #include <gtest/gtest.h>
 
-#include <hdf5.h>
 #include <stdlib.h>
 
 #include <algorithm>
@@ -23,6 +22,7 @@
 
 #include "exit_codes.hpp"
 #include "io/hdf5.hpp"
+#include "support/damage.hpp"
 #include "support/files.hpp"
 #include "support/process.hpp"
 #include "support/same_grains.hpp"
@@ -180,28 +180,6 @@ TEST(Outputs, AResumeContinuesOnlyTheSeriesOfItsOwnRun) {
   EXPECT_FALSE(fs::exists(out / "final.h5"));
 }
 
-// One value of a dataset of an HDF5 file changed in place, as a flipped bit or a bad write would.
-void set_value(const fs::path& file, const char* dataset, std::size_t k, double value) {
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  ASSERT_GE(f, 0);
-  const hid_t d = H5Dopen2(f, dataset, H5P_DEFAULT);
-  ASSERT_GE(d, 0);
-  const hid_t space = H5Dget_space(d);
-  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-  ASSERT_GT(v.size(), k);
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  v[k] = value;
-  H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Sclose(space), H5Dclose(d), H5Fclose(f);
-}
-
-void overwrite_bytes(const fs::path& file, std::uintmax_t offset, std::size_t bytes) {
-  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
-  f.seekp(static_cast<std::streamoff>(offset));
-  std::mt19937 rng(5);
-  for (std::size_t k = 0; k < bytes; ++k) f.put(static_cast<char>(rng()));
-}
-
 // A checkpoint with one NaN in grains/y (a valid HDF5 file: only its checksum can tell), with
 // 4 KiB of garbage inside it, or replaced by 4 KiB of garbage, is refused with an I/O failure;
 // the run's files stay as they were, and the intact checkpoint still resumes.
@@ -222,12 +200,12 @@ TEST(Outputs, ACorruptedCheckpointIsRefused) {
     EXPECT_EQ(test::file_bytes(out / "series.tsv.partial"), series) << how;
     return r.log;
   };
-  const std::string nan = corrupted("a NaN in grains/y", [](const fs::path& f) { set_value(f, "grains/y", 7, NAN); });
+  const std::string nan = corrupted("a NaN in grains/y", [](const fs::path& f) { test::set_value(f, "grains/y", 7, NAN); });
   EXPECT_NE(nan.find("do not match its checksum"), std::string::npos) << nan;
-  corrupted("4 KiB of garbage at 4 KiB", [](const fs::path& f) { overwrite_bytes(f, 4096, 4096); });
+  corrupted("4 KiB of garbage at 4 KiB", [](const fs::path& f) { test::overwrite_bytes(f, 4096, 4096); });
   corrupted("4 KiB of garbage for a file", [](const fs::path& f) {
     fs::resize_file(f, 0);
-    overwrite_bytes(f, 0, 4096);
+    test::overwrite_bytes(f, 0, 4096);
   });
   fs::copy_file(tmp / "good.h5", out / "checkpoint.h5", fs::copy_options::overwrite_existing);
   EXPECT_EQ(saltation(tmp, {a.string(), "--resume"}).status, exit_code::ok);
