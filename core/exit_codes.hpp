@@ -14,8 +14,8 @@ namespace exit_code {
 inline constexpr int ok = 0;
 inline constexpr int check_failed = 1;       // a case's regression gate failed (cases only)
 inline constexpr int bad_input = 2;          // the scene, a file it names or the command line: nothing ran
-inline constexpr int interrupted = 3;        // stopped with a checkpoint (--stop-after-steps): continue it
-inline constexpr int io_failure = 4;         // a file could not be read or written (disk, permissions)
+inline constexpr int interrupted = 3;        // stopped with a checkpoint (--stop-after-steps, SIGTERM, SIGINT)
+inline constexpr int io_failure = 4;         // a file could not be read or written, or a checkpoint is corrupted
 inline constexpr int numerical_failure = 5;  // the run went wrong (blow_up.hpp); the last good checkpoint is kept
 inline constexpr int internal_error = 6;     // anything else: out of memory, or a bug
 }  // namespace exit_code
@@ -48,8 +48,8 @@ inline std::string exit_codes_help(bool with_gate) {
   return std::string("\nExit codes:\n  0  done\n") +
          (with_gate ? "  1  the regression gate failed (the runs are fine: results.tsv missed the reference)\n" : "") +
          "  2  bad input: the scene, a file it names or the command line (the message names the key); nothing ran\n"
-         "  3  interrupted: stopped with a checkpoint (--stop-after-steps); run again to continue\n"
-         "  4  I/O failure: a file could not be read or written\n"
+         "  3  interrupted: stopped with a checkpoint (--stop-after-steps, SIGTERM, SIGINT); run again to continue\n"
+         "  4  I/O failure: a file could not be read or written, or a checkpoint is corrupted\n"
          "  5  numerical failure: a grain's position, velocity or force not finite, or an overlap beyond\n"
          "     [contact] max_overlap_D; the message gives the step, the grains and their neighbours, and the\n"
          "     last good checkpoint is kept\n"
