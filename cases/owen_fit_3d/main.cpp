@@ -95,10 +95,8 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   if (!c.numbers("kept_alive").empty()) {
     AtomicTextFile kept(c.out / "kept_alive.tsv");
     kept.stream() << "# runs started at theta = " << c.number("kept_alive_from") << " for " << c.number("kept_alive_start_s")
-                  << " s, then at theta; q from 1 s after the lowering on (10 block means), 0 once stopped
-"
-                  << "# theta	u_star_m_s	sustained	stopped_at_s	q_kg_m_s	error_kg_m_s
-";
+                  << " s, then at theta; q from 1 s after the lowering on (10 block means), 0 once stopped\n"
+                  << "# theta\tu_star_m_s\tsustained\tstopped_at_s\tq_kg_m_s\terror_kg_m_s\n";
     for (const PlannedRun& r : runs) {
       if (r.kind != "kept_alive") continue;
       const double th = r.tag("theta");
