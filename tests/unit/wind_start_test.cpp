@@ -82,7 +82,9 @@ TEST(WindStart, AResumedRunPastTheStartIsTheSameRun) {
   run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
   options.stop_after_steps = 0, options.resume = true;
   run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
-  EXPECT_EQ(test::file_bytes(dir.path() / "whole" / "series.tsv"), test::file_bytes(dir.path() / "pieces" / "series.tsv"));
+  // The series without its provenance lines (each run's date and scene file name).
+  EXPECT_EQ(test::without_provenance(test::file_bytes(dir.path() / "whole" / "series.tsv")),
+            test::without_provenance(test::file_bytes(dir.path() / "pieces" / "series.tsv")));
   test::expect_same_grains(test::read_grains_file(dir.path() / "whole" / "final.h5"),
                            test::read_grains_file(dir.path() / "pieces" / "final.h5"));
 }
