@@ -1,8 +1,9 @@
 # saltation front door. On a fresh Debian machine:
 #   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
 #   make test                           # unit, stability and short reference tests (ctest)
-# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), test-sanitize,
-# clean.
+#   make report                         # build/report/index.html: every case's results on one page
+# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), install,
+# test-sanitize, clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 SCENE ?= scenes/bed_3d.toml
@@ -10,10 +11,10 @@ SCENE ?= scenes/bed_3d.toml
 # The Debian packages the project needs (checked one by one; only the missing ones are installed).
 # The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-            libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
+            libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test test-sanitize bench bench-run run clean
+.PHONY: all deps configure build test test-sanitize bench bench-run run report install clean
 all: build
 
 deps:
@@ -52,6 +53,16 @@ bench-run: bench
 run: build
 	$(BUILD)/saltation $(SCENE)
 
+# One static page of every case's results, fresh (build/cases/) and committed (cases/*/results/),
+# with its figures copied beside it: open $(BUILD)/report/index.html in a browser.
+report:
+	python3 tools/report.py --out $(BUILD)/report --fresh $(BUILD)/cases
+
+# The core library, its headers and its CMake package (find_package(saltation)) into PREFIX.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
 clean:
 	rm -rf $(BUILD)
 
@@ -62,14 +73,16 @@ clean:
 PRESET ?= ci
 ARGS ?=
 CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
-.PHONY: $(CASES) $(addsuffix -check,$(CASES)) jump_metastability_2d-trade
+TRADES := $(patsubst cases/%/trade.conf,%,$(wildcard cases/*/trade.conf))
+.PHONY: $(CASES) $(addsuffix -check,$(CASES)) $(addsuffix -trade,$(TRADES))
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
 	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
-# The speed-accuracy trade of the 2D case (resumable; the table goes to cases/.../results/trade/).
-jump_metastability_2d-trade: deps configure
-	cmake --build $(BUILD) -j $(JOBS) --target jump_metastability_2d
-	bash cases/jump_metastability_2d/trade.sh $(BUILD)
+# A case's speed-accuracy trade (cases/<case>/trade.conf; resumable; the table goes to
+# cases/<case>/results/trade/trade.tsv).
+$(addsuffix -trade,$(TRADES)): deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target $(@:-trade=)
+	bash cases/common/trade.sh $(@:-trade=) $(BUILD)
 $(addsuffix -check,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
 	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \

@@ -4,6 +4,7 @@ set(SALTATION_CORE_SOURCES
   neighbour_list.cpp
   pair_tables.cpp
   simulation.cpp
+  blow_up.cpp
   thread_count.cpp
   bed.cpp
   random.cpp
@@ -13,8 +14,12 @@ set(SALTATION_CORE_SOURCES
   io/grain_file.cpp
   io/hdf5.cpp
   io/checkpoint.cpp
+  io/provenance.cpp
   io/snapshots.cpp
   io/scene.cpp
+  io/scene_size.cpp
+  run/interrupt.cpp
+  run/output_directory.cpp
   run/progress.cpp
   run/scene_run.cpp
   run/scene_steps.cpp
@@ -26,7 +31,7 @@ set(SALTATION_CORE_SOURCES
 
 )
 add_library(saltation_core ${SALTATION_CORE_SOURCES})
-target_include_directories(saltation_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(saltation_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus)
 # GCC 12 reports a false -Wmaybe-uninitialized inside avx512fintrin.h for Eigen (time_step.cpp)
@@ -41,7 +46,39 @@ target_compile_definitions(saltation_core_bare PUBLIC SALTATION_OPTIONAL_PHYSICS
 target_link_libraries(saltation_core_bare PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus)
 
+# The programs' version and commit (app/build_info.hpp), generated at every build into a source of
+# its own (cmake/build_info.cmake): a new commit recompiles that file and relinks the programs,
+# never the core.
+find_package(Git QUIET)
+set(build_info_source ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(build_info
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${build_info_source} -DVERSION=${PROJECT_VERSION}
+          -DGIT=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${build_info_source}
+  COMMENT "build info (version, commit)")
+add_library(saltation_build_info STATIC ${build_info_source})
+add_dependencies(saltation_build_info build_info)
+target_link_libraries(saltation_build_info PUBLIC saltation_core)
+
 # The scene runner, placed at the top of the build tree: build/saltation scene.toml
 add_executable(saltation app/saltation.cpp)
-target_link_libraries(saltation PRIVATE saltation_core CLI11::CLI11)
+target_link_libraries(saltation PRIVATE saltation_core saltation_build_info CLI11::CLI11)
 set_target_properties(saltation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# `cmake --install`: the core as a CMake package, for find_package(saltation) in a user's program
+# (examples/): the target saltation::core, its headers under include/saltation/ in their tree
+# (#include <saltation/simulation.hpp>), cmake/saltationConfig.cmake; and the scene runner.
+include(GNUInstallDirs)
+set_target_properties(saltation_core PROPERTIES EXPORT_NAME core)
+target_include_directories(saltation_core INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The headers choose their SIMD width from the instruction set (simd.hpp): a program compiled
+# against them must use the core's.
+if(SALTATION_NATIVE)
+  target_compile_options(saltation_core INTERFACE $<INSTALL_INTERFACE:-march=native>)
+endif()
+install(TARGETS saltation_core EXPORT saltation_targets)
+install(TARGETS saltation)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/saltation
+        FILES_MATCHING PATTERN "*.hpp" PATTERN app EXCLUDE)
+install(EXPORT saltation_targets NAMESPACE saltation:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saltation)
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/saltationConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/saltation)

@@ -1,5 +1,6 @@
 # Test tiers (ctest labels): unit (physics and behaviour of the core), stability (the extremes),
-# refcheck (short reference cases). `make test` runs them all.
+# refcheck (short reference cases), report (the report page), install (the installed package).
+# `make test` runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -29,6 +30,21 @@ saltation_test(scene_test unit unit/scene_test.cpp)
 target_compile_definitions(scene_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(scene_test saltation)
 saltation_test(run_test unit unit/run_test.cpp)
+# The scene runner and a case program as child processes: reused directories, resumes, corrupted
+# checkpoints, provenance; SIGKILL, SIGTERM and SIGINT mid-run. SALTATION_TEST_BINARY and
+# SALTATION_TEST_CASE_BINARY, when set, name other builds of them to test (one from before a change).
+saltation_test(snapshots_test unit unit/snapshots_test.cpp)
+saltation_test(outputs_test unit unit/outputs_test.cpp)
+target_compile_definitions(outputs_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(outputs_test saltation)
+saltation_test(kill_test unit unit/kill_test.cpp)
+target_compile_definitions(kill_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>"
+                           CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>")
+add_dependencies(kill_test saltation jump_metastability_2d)
+# Bad input to the `saltation` program: a table of mistakes, each with its exit code and message.
+saltation_test(bad_input_test unit unit/bad_input_test.cpp)
+target_compile_definitions(bad_input_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(bad_input_test saltation)
 # The default thread count: the CPUs the process may use (core/thread_count.hpp).
 saltation_test(thread_count_test unit unit/thread_count_test.cpp)
 # The steps' barrier: nobody passes early, in any of its phases.
@@ -37,9 +53,14 @@ saltation_test(backoff_barrier_test unit unit/backoff_barrier_test.cpp)
 saltation_test(team_size_test unit unit/team_size_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
+# A run that goes wrong stops (core/blow_up.hpp): in the core and as the runner's exit code.
+saltation_test(blow_up_test stability stability/blow_up_test.cpp)
+target_compile_definitions(blow_up_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
+add_dependencies(blow_up_test saltation)
 
 # The wind (core/wind/): drag, feedback, bed height, checkpoints; the flux measurements.
 saltation_test(wind_test unit unit/wind_test.cpp)
+saltation_test(wind_start_test unit unit/wind_start_test.cpp)
 # The drag pass's logarithm (core/simd_log.hpp) against the logarithm in extended precision.
 saltation_test(simd_log_test unit unit/simd_log_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
@@ -64,3 +85,22 @@ target_link_libraries(run_store_test PRIVATE saltation_cases)
 
 # Reference cases, short presets (label refcheck): registered with each case (cases/CMakeLists.txt,
 # saltation_case), since SALTATION_TESTS is on.
+
+# The report page (tools/report.py) built from the committed results and loaded in headless
+# Chromium (label report): every figure loads, every case and committed result set appears; and
+# a figure overwritten with garbage is the one failure the page's check finds.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME report.figures_and_cases
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py --root ${CMAKE_SOURCE_DIR}
+                 --out ${CMAKE_BINARY_DIR}/report_test/page)
+add_test(NAME report.broken_figure_found
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py --root ${CMAKE_SOURCE_DIR}
+                 --out ${CMAKE_BINARY_DIR}/report_test/broken --break-one-figure)
+set_tests_properties(report.figures_and_cases report.broken_figure_found PROPERTIES LABELS report TIMEOUT 300)
+
+# The core as a package (label install): `cmake --install` into a scratch prefix, then
+# examples/grain_drop configured, built against it alone and run.
+add_test(NAME install.example_builds_against_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/install_test)
+set_tests_properties(install.example_builds_against_package PROPERTIES LABELS install TIMEOUT 600)

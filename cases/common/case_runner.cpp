@@ -13,9 +13,14 @@
 #include <set>
 #include <sstream>
 
+#include "app/build_info.hpp"
+#include "blow_up.hpp"
 #include "checks.hpp"
+#include "exit_codes.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/provenance.hpp"
+#include "run/interrupt.hpp"
 #include "run/observers.hpp"
 #include "run/scene_run.hpp"
 #include "run/scene_steps.hpp"
@@ -151,20 +156,23 @@ std::mutex hdf5_turn;
 
 // One run: the scene's steps with the flux and profile observers, then the core's tallies. It
 // continues from its checkpoint when one of this run exists (the same key; with any_build, from
-// another build too: the user vouches that the physics did not change); nothing when it
-// stopped at stop_after_steps.
+// another build too: the user vouches that the physics did not change), and refuses a corrupted
+// one (CorruptCheckpoint); nothing when it stopped with a checkpoint, at stop_after_steps or on
+// SIGTERM or SIGINT (interrupt.hpp).
 std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs::path& checkpoint, const std::string& key,
-                                 const CheckpointPolicy& policy, bool any_build) {
+                                 const CheckpointPolicy& policy, bool any_build, const Provenance& provenance) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   std::optional<Checkpoint> resumed;
   {
     std::lock_guard<std::mutex> hold(hdf5_turn);
+    // Another run's checkpoint (another build's, say) is started over, as it always was, and only
+    // this run's is read whole, so that a damaged one is refused rather than resumed.
     if (fs::exists(checkpoint)) {
-      resumed = read_checkpoint(checkpoint);
-      const bool same = any_build ? key_without_build(resumed->scene_fingerprint) == key_without_build(key)
-                                  : resumed->scene_fingerprint == key;
-      if (!same || resumed->observer_states.size() != 3) resumed.reset();  // another run's
+      const std::string owner = read_checkpoint_fingerprint(checkpoint);
+      const bool same = any_build ? key_without_build(owner) == key_without_build(key) : owner == key;
+      if (same) resumed = read_checkpoint(checkpoint);
+      if (resumed && resumed->observer_states.size() != 3) resumed.reset();  // not the case runner's
     }
   }
   SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
@@ -180,22 +188,35 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
   const auto save = [&] {
+    require_finite_state(steps.sim());  // never a broken state over the last good checkpoint
     const double wall = wall_before + std::chrono::duration<double>(clock::now() - start).count();
-    Checkpoint c{steps.sim().state(), steps.random().state(), 0, 0, key, {flux.state(), profiles.state(), {wall}}};
+    const Checkpoint c{.state = steps.sim().state(),
+                       .random_state = steps.random().state(),
+                       .scene_fingerprint = key,
+                       .observer_states = {flux.state(), profiles.state(), {wall}}};
     std::lock_guard<std::mutex> hold(hdf5_turn);
-    write_checkpoint(checkpoint, c);
+    write_checkpoint(checkpoint, c, &provenance);
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
   };
-  while (steps.sim().steps() < total) {
-    std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
-    if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
-    if (steps.run(next, {&flux, &profiles})) break;
-    if (policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps && steps.sim().steps() < total) {
-      save();
-      return std::nullopt;
+  StopOnSignal stop_on_signal;  // last: the measurements have seen the step it stops at
+  try {
+    while (steps.sim().steps() < total) {
+      std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
+      if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
+      steps.run(next, {&flux, &profiles, &stop_on_signal});
+      if (flux.done()) break;  // saltation has stopped: the run is complete
+      const bool stop_here = policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps;
+      if ((stop_here || stop_requested()) && steps.sim().steps() < total) {
+        save();
+        return std::nullopt;
+      }
+      if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
+        save(), last_checkpoint = clock::now();
     }
-    if (std::chrono::duration<double>(clock::now() - last_checkpoint).count() >= policy.every_s)
-      save(), last_checkpoint = clock::now();
+    require_finite_state(steps.sim());
+  } catch (const NumericalFailure& e) {
+    throw NumericalFailure(scene.source_name + ": " + e.what() + "\n  t = " + std::to_string(steps.time_s()) + " s" +
+                           (fs::exists(checkpoint) ? "; the last good checkpoint is kept: " + checkpoint.string() : ""));
   }
   RunRecord r;
   flux.record(r);
@@ -225,10 +246,11 @@ class Beds {
   std::map<std::string, Grains> beds_;
 };
 
-void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs, const std::vector<fs::path>& kept_as) {
+void write_costs(const fs::path& file, const std::vector<PlannedRun>& runs, const std::vector<fs::path>& kept_as,
+                 const std::string& provenance) {
   AtomicTextFile out(file);
   out.stream() << "# what each run cost: particle-steps and wall time on one thread; kept_as: its file in the run store\n"
-               << "# label\tkind\tparticle_steps\twall_seconds\tstopped\tkept_as\n";
+               << provenance << "# label\tkind\tparticle_steps\twall_seconds\tstopped\tkept_as\n";
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const PlannedRun& r = runs[k];
     out.stream() << r.label << '\t' << r.kind << '\t' << r.record.scalar("particle_steps") << '\t'
@@ -294,10 +316,24 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--write-reference", write_reference,
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
-  CLI11_PARSE(app, argc, argv);
+  const BuildInfo build = this_build();
+  app.set_version_flag("--version", version_line(c.name, build) + ", physics " + physics_fingerprint());
+  app.footer(exit_codes_help(true));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::ok : exit_code::bad_input;  // --help and --version are ParseErrors too
+  }
+  stop_on_signals();
   policy.every_s = 60.0 * checkpoint_minutes;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
   const bool custom = !settings_cli.empty() || !parameters_cli.empty();
+  // The provenance line of the case's tables (each kept run carries its own, with its scene).
+  std::string provenance = "# provenance: " + version_line(c.name, build) + ", physics " + physics_fingerprint() + "; started " +
+                           utc_now() + "; " + std::to_string(workers) + " workers of one thread; preset " + preset;
+  for (const std::string& s : settings_cli) provenance += "; --set " + s;
+  for (const std::string& p : parameters_cli) provenance += "; --param " + p;
+  provenance += "\n";
   try {
     CaseContext ctx = load_context(root, c.name, c.scene_from, preset, settings_cli, parameters_cli);
     ctx.out = out_dir;
@@ -308,6 +344,7 @@ int run_case(const Case& c, int argc, char** argv) {
       return it->second;
     };
     fs::create_directories(ctx.out);
+    fs::create_directories(run_store);  // the runs' checkpoints go there before any run is kept
 
     std::map<std::string, double> values;
     if (check_only) {
@@ -342,25 +379,32 @@ int run_case(const Case& c, int argc, char** argv) {
                     << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
         std::vector<const Grains*> bed(batch.size(), nullptr);
         for (std::size_t k : pending) bed[k] = &beds.of(scenes[k]);
-        std::atomic<std::size_t> interrupted{0};
+        std::atomic<std::size_t> interrupted{0}, not_started{0};
         run_all(pending.size(), workers, [&](std::size_t q) {
+          if (stop_requested()) {  // SIGTERM or SIGINT: the runs in progress checkpoint, no new one starts
+            ++not_started;
+            return;
+          }
           const std::size_t k = pending[q];
           const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
           const fs::path checkpoint = fs::path(kept).replace_extension(".checkpoint.h5");
           if (fresh) fs::remove(checkpoint);
-          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build);
+          const Provenance run_provenance = provenance_of(scenes[k], c.name, build);  // on the worker's one thread
+          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build, run_provenance);
           if (!record) {
             ++interrupted;
             return;
           }
           batch[k].record = *record;
-          save_run(kept, keys[k], batch[k].record);
+          save_run(kept, keys[k], batch[k].record, provenance_comments(run_provenance, /*with_scene=*/false));
           fs::remove(checkpoint);
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
-        if (interrupted) {
-          std::cout << "interrupted: " << interrupted << " run(s) stopped with a checkpoint in " << run_store
-                    << "; run the same command again to continue them\n";
-          return 3;
+        if (interrupted || not_started) {
+          const int signal = stop_requested();
+          std::cout << "interrupted" << (signal ? std::string(" by ") + signal_name(signal) : std::string()) << ": "
+                    << interrupted << " run(s) stopped with a checkpoint in " << run_store << ", " << not_started
+                    << " not started; run the same command again to continue them\n";
+          return exit_code::interrupted;
         }
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
       }
@@ -375,8 +419,9 @@ int run_case(const Case& c, int argc, char** argv) {
       values["max_overlap_D"] = overlap;
       values["lid_hits"] = lid;
       write_values(ctx.out / "results.tsv", values,
-                   "# " + c.name + " results, preset " + preset + (custom ? " (custom)" : "") + " (key, value)\n");
-      write_costs(ctx.out / "runs.tsv", runs, kept_as);
+                   "# " + c.name + " results, preset " + preset + (custom ? " (custom)" : "") + " (key, value)\n" +
+                       provenance);
+      write_costs(ctx.out / "runs.tsv", runs, kept_as, provenance);
     }
 
     // Thesis targets: reported, loudly when missed. Regression reference: the gate.
@@ -390,7 +435,7 @@ int run_case(const Case& c, int argc, char** argv) {
     } else if (!fs::exists(regression)) {
       std::cout << "FAIL: no regression reference " << regression.string() << " for preset " << preset
                 << " (write one with --write-reference and review it)\n";
-      status = 1;
+      status = exit_code::check_failed;
       if (write_reference) {  // every value, with no tolerance yet: a person sets them
         std::vector<Reference> rows;
         for (const auto& [quantity, value] : values)
@@ -402,7 +447,8 @@ int run_case(const Case& c, int argc, char** argv) {
       const auto checks = compare(rows, values);
       write_check_table(ctx.out / "regression_check.tsv", checks);
       print_check_table(std::cout, c.name + " [" + preset + "] against its regression reference", checks);
-      for (const Check& check : checks) status |= !check.pass();
+      for (const Check& check : checks)
+        if (!check.pass()) status = exit_code::check_failed;
       if (write_reference)
         write_received(regression, rows, values, "preset " + preset + ", physics " + physics_fingerprint());
     }
@@ -411,15 +457,21 @@ int run_case(const Case& c, int argc, char** argv) {
       const std::string command = "gnuplot -e \"dir='" + ctx.out.string() + "'\" " + plot.string();
       if (std::system(command.c_str()) != 0) {
         std::cerr << c.name << ": error: the figures failed (" << command << ")\n";
-        return 2;
+        return exit_code::io_failure;  // the figures could not be written
       }
       std::cout << "figures (PNG, SVG): " << ctx.out.string() << "/*.png *.svg\n";
     }
     std::cout << "outputs in " << ctx.out.string() << "\n";
     return status;
+  } catch (const CorruptCheckpoint& e) {
+    std::cerr << c.name << ": error: " << e.what() << "; remove it to run that run again from its start, or pass --fresh\n";
+    return exit_code::io_failure;
+  } catch (const std::bad_alloc&) {
+    std::cerr << c.name << ": error: out of memory\n";
+    return exit_code::internal_error;
   } catch (const std::exception& e) {
     std::cerr << c.name << ": error: " << e.what() << "\n";
-    return 2;
+    return exit_code_for(e);
   }
 }
 

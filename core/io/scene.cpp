@@ -2,7 +2,9 @@
 
 #include <toml++/toml.h>
 
+#include "../exit_codes.hpp"
 #include "../fnv1a.hpp"
+#include "scene_size.hpp"
 
 #include <fstream>
 #include <functional>
@@ -28,9 +30,12 @@ struct Key {
   throw std::invalid_argument(where + ": " + why);
 }
 
+// TOML has nan and inf; no key takes them.
 double number(const toml::node& n, const std::string& where) {
-  if (auto v = n.value<double>()) return *v;
-  fail(where, "must be a number");
+  const auto v = n.value<double>();
+  if (!v) fail(where, "must be a number");
+  if (!std::isfinite(*v)) fail(where, "value " + std::string(std::isnan(*v) ? "nan" : *v > 0 ? "inf" : "-inf") + " is not a finite number");
+  return *v;
 }
 double number_in(const toml::node& n, const std::string& where, double lo, double hi, const std::string& range) {
   const double v = number(n, where);
@@ -43,7 +48,7 @@ double number_in(const toml::node& n, const std::string& where, double lo, doubl
 }
 double positive(const toml::node& n, const std::string& where) {
   const double v = number(n, where);
-  if (!(v > 0) || !std::isfinite(v)) {
+  if (!(v > 0)) {
     std::ostringstream msg;
     msg << "value " << v << " is out of range: must be > 0";
     fail(where, msg.str());
@@ -135,8 +140,12 @@ const std::vector<Key>& schema() {
       {"contact", "tau_c", "number", "0.05", "contact time t_c / sqrt(D_mean/g): the stiffness",
        [](Scene& s, N n, W w) { s.setup.contact.contact_time = positive(n, w); },
        [](S s) { return num(s.setup.contact.contact_time); }},
-      {"contact", "steps_per_contact", "number", "50", "n_c = t_c / dt; too small is refused (stability bound)",
-       [](Scene& s, N n, W w) { s.setup.steps_per_contact = positive(n, w); },
+      // At most 1e5: velocity Verlet's error on a contact falls as 1/n_c^2 (below 1e-9 from n_c = 3e4
+      // on, where its round-off takes over), and the restitution calibration integrates each
+      // class's contact some 2,500 times (discrete_restitution.cpp): about a second at 1e5.
+      {"contact", "steps_per_contact", "number", "50",
+       "n_c = t_c / dt, at most 1e5; too small is refused (stability bound)",
+       [](Scene& s, N n, W w) { s.setup.steps_per_contact = number_in(n, w, 1e-300, 1e5, "> 0, at most 1e5"); },
        [](S s) { return num(s.setup.steps_per_contact); }},
       {"contact", "restitution", "number", "0.7", "e of grain-grain pairs (e_bed when mid-air differs), 0 < e <= 1",
        [](Scene& s, N n, W w) {
@@ -164,6 +173,11 @@ const std::vector<Key>& schema() {
        "true: each class's damping calibrated so that the integrated contact leaves with its e at any n_c; false: continuous eta",
        [](Scene& s, N n, W w) { s.setup.contact.calibrated_restitution = boolean(n, w); },
        [](S s) { return flag(s.setup.contact.calibrated_restitution); }},
+      {"contact", "max_overlap_D", "number", "the largest grain's diameter",
+       "a run whose overlap (of a pair, or of a grain with the wall's mirror image) passes this, D_mean, stops as "
+       "failed (exit 5), as one with a grain whose position, velocity or force is not finite; the default is the "
+       "deepest overlap the contact law can describe (core/blow_up.hpp)",
+       [](Scene& s, N n, W w) { s.setup.max_overlap = positive(n, w); }, none},
       {"contact", "neighbour_skin_D", "number", "0.1", "Verlet-list skin in D_mean (speed only, never results)",
        [](Scene& s, N n, W w) { s.setup.neighbour_skin = number_in(n, w, 1e-3, 1.0, "0.001 to 1"); },
        [](S s) { return num(s.setup.neighbour_skin); }},
@@ -181,7 +195,12 @@ const std::vector<Key>& schema() {
        }},
       {"bed", "layers", "number", "", "generate: bed thickness in grain layers (N = layers x L_x L_z, or x L_x in 2D)",
        [](Scene& s, N n, W w) {
-         s.bed_grains = BedRecipe::grains_for_layers(s.setup.box, number_in(n, w, 0.01, 1e4, "0.01 to 10000"));
+         const double layers = number_in(n, w, 0.01, 1e4, "0.01 to 10000");
+         try {
+           s.bed_grains = BedRecipe::grains_for_layers(s.setup.box, layers);
+         } catch (const std::invalid_argument& e) {
+           fail(w, e.what());
+         }
        },
        none},
       {"bed", "grains", "integer", "", "generate: number of grains (instead of layers)",
@@ -220,6 +239,12 @@ const std::vector<Key>& schema() {
       {"wind", "shear_velocity_m_s", "number", "", "u*, m/s (instead of shields)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.shear_velocity_m_s = number_in(n, w, 1e-3, 20.0, "0.001 to 20"); },
        [](S s) { return s.wind_on ? num(s.wind.shear_velocity_m_s) : std::string(); }},
+      {"wind", "start_shields", "number", "", "a stronger wind first: theta until start_s, then shields (a layer in flight, not a bed at rest, meets the wind of shields)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.start_shields = number_in(n, w, 1e-4, 10.0, "1e-4 to 10"); },
+       [](S s) { return s.wind_on && s.wind.starts_stronger() ? num(s.wind.start_shields) : std::string(); }},
+      {"wind", "start_s", "number", "", "how long the wind of start_shields blows, seconds",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.start_s = positive(n, w); },
+       [](S s) { return s.wind_on && !std::isnan(s.wind.start_s) ? num(s.wind.start_s) : std::string(); }},
       {"wind", "feedback", "bool", "true", "the grains' drag slows the wind (Ungar & Haff)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.feedback = boolean(n, w); },
        [](S s) { return s.wind_on ? flag(s.wind.feedback) : std::string(); }},
@@ -420,6 +445,14 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
 
   // Cross-key rules.
   if (s.setup.box.dimension == 2 && s.setup.box.periodic_z()) fail(source, "internal: 2D box with periodic z");
+  // Sand is denser than air: buoyancy (1 - rho_a/rho_s) and the Shields scale (s - 1) g D
+  // (units.hpp) turn negative otherwise, and the message would name gravity instead.
+  if (!(s.material.grain_density > s.material.air_density)) {
+    std::ostringstream msg;
+    msg << "value " << s.material.grain_density << " is out of range: must exceed [material] air_density = "
+        << s.material.air_density << " (grains denser than the air)";
+    fail(source + ": [material] grain_density", msg.str());
+  }
   s.setup.gravity = s.gravity_on ? s.material.reduced_gravity() : 0.0;
   using B = Scene::BedSource;
   if (s.bed_source == B::generate && s.bed_grains == 0)
@@ -434,6 +467,13 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
     if (s.wind_on) s.wind.validate();
   } catch (const std::invalid_argument& e) {
     fail(source, e.what());
+  }
+  check_scene_size(s);  // steps and memory, before a series interval is divided by the time step
+  if (s.wind_on && s.wind.starts_stronger() && !(s.wind.start_s < s.duration_s)) {
+    std::ostringstream msg;
+    msg << "value " << s.wind.start_s << " s is not below [scene] duration_s = " << s.duration_s
+        << " s: the wind of shields would never blow";
+    fail(source + ": [wind] start_s", msg.str());
   }
   const double steps_per_series = s.series_interval_s / s.time_step_s();
   if (steps_per_series < 1.0) {
@@ -506,8 +546,11 @@ std::string with_settings(const std::string& scene_text, const std::string& sour
 }
 
 Scene read_scene_file(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("scene file " + path.string() + ": no such file");
+  if (std::filesystem::is_directory(path))
+    throw std::invalid_argument("scene file " + path.string() + " is a directory, not a scene file");
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open scene file " + path.string());
+  if (!in) throw IoFailure("cannot read scene file " + path.string());
   std::stringstream buf;
   buf << in.rdbuf();
   return parse_scene(buf.str(), path.string());
