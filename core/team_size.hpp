@@ -20,12 +20,16 @@ namespace saltation {
 // unmeasured when the team has just changed. A window on the team that is not the current choice
 // is a probe: after the first window on the whole team, one window on one thread, and the faster
 // per step is kept; then a probe after every `hold` windows, the hold doubling from 8 (~0.16 s)
-// to 64 (~1.3 s) while the choice stands, and back to 8 when a probe wins; a window of the chosen
-// team at less than half the rate of its last one calls a probe at once (another process has
-// taken a core: two threads have been seen to fall from 5e7 to 3e5 particle-steps/s from one
-// window to the next, and a hold of 64 such windows would lose 1.3 s). On a quiet machine the
-// probes cost ~0.9% (30 ms in 1.3 s at 0.6x the speed of two threads; a run's first ~1.3 s, four
-// probes, ~4%), and on a busy one as much of one thread's rate.
+// to 64 (~1.3 s) while the choice stands, straight to 64 when the probe is more than 1.25x
+// slower (two threads on a quiet machine are 1.4-1.7x faster than one, one thread on a busy one
+// up to 10x). A probe that wins is repeated after one more window of the chosen team, and the
+// choice changes when it wins again (two threads on a quiet machine dip to 0.6x their rate for a
+// window now and then, below one thread's), then is checked again after 8; a window of the
+// chosen team at less than half the rate
+// of its last one calls a probe at once (another process has taken a core: two threads have been
+// seen to fall from 5e7 to 3e5 particle-steps/s from one window to the next, and a hold of 64
+// such windows would lose 1.3 s). On a quiet machine the probes cost ~0.8% (30 ms in 1.3 s at
+// 0.6-0.7x the speed of two threads), and on a busy one as much of one thread's rate.
 class TeamSize {
  public:
   // The team for the next steps: `most` (omp_get_max_threads()) or 1.
@@ -63,8 +67,15 @@ class TeamSize {
     steps_ = 0, seconds_ = 0.0;
     if (probing_) {
       probing_ = false;
-      if (seconds_per_step_[on_one] < seconds_per_step_[!on_one]) one_chosen_ = on_one, hold_ = min_hold;
-      else hold_ = std::clamp(2 * hold_, min_hold, max_hold);
+      const double probe = seconds_per_step_[on_one], chosen = seconds_per_step_[!on_one];
+      if (probe >= chosen) {
+        won_once_ = false;
+        hold_ = probe > 1.25 * chosen ? max_hold : std::clamp(2 * hold_, min_hold, max_hold);
+      } else if (won_once_) {
+        one_chosen_ = on_one, won_once_ = false, hold_ = min_hold;  // a change: checked again soon
+      } else {
+        won_once_ = true, hold_ = 1;  // a win counts when the next probe, one window on, wins too
+      }
       held_ = 0;
     } else if (++held_ >= hold_ || seconds_per_step_[on_one] > 2 * before) {
       probing_ = true;  // due, or the chosen team at half its last rate: the machine has changed
@@ -85,7 +96,7 @@ class TeamSize {
  private:
   static constexpr unsigned min_hold = 8, max_hold = 64;
   int most_ = 0;
-  bool one_chosen_ = false, probing_ = false;
+  bool one_chosen_ = false, probing_ = false, won_once_ = false;
   unsigned hold_ = 1, held_ = 0;  // the first probe after the first window
   std::uint64_t steps_ = 0;  // in this window
   double seconds_ = 0.0;

@@ -65,16 +65,52 @@ TEST(TeamSize, ProbesAtOnceWhenTheChosenTeamFallsToLessThanHalfItsRate) {
 
 // After two threads, libgomp's idle thread spins on for a few milliseconds beside the one thread:
 // the first half window on one thread is not measured. Counted, its 5 slow steps would make the
-// probe's 155 steps in 30 ms slower than the team's 125 in 20 ms; left out, 150 in 20 ms win.
+// probe's 155 steps in 30 ms slower than the team's 125 in 20 ms; left out, 150 in 20 ms win (twice:
+// a win is confirmed by the next probe, one window of the team later).
 TEST(TeamSize, TheStartOfAWindowOnAnotherTeamIsNotMeasured) {
   TeamSize size;
   ASSERT_EQ(size.threads(2), 2);
   size.took(125, 0.02);
-  ASSERT_EQ(size.threads(2), 1);  // the probe
-  size.took(5, 0.01);             // beside the spinning thread
-  size.took(150, 0.02);
+  for (int probe = 0; probe < 2; ++probe) {
+    ASSERT_EQ(size.threads(2), 1);  // the probe
+    size.took(5, 0.01);             // beside the spinning thread
+    size.took(150, 0.02);
+    if (probe == 0) {
+      ASSERT_EQ(size.threads(2), 2);  // one more window of the team
+      size.took(125, 0.01), size.took(125, 0.02);  // its unmeasured start, then the window
+    }
+  }
   EXPECT_EQ(size.threads(2), 1);  // one thread chosen
-  EXPECT_EQ(size.windows_on_one(), 1u);
+  EXPECT_EQ(size.windows_on_one(), 2u);
+}
+
+// One window of the team that dips below one thread's rate (a moment's hiccup of the machine) does
+// not change the choice: the probe that wins against it is repeated, and loses.
+TEST(TeamSize, AMomentsDipOfTheTeamDoesNotChangeTheChoice) {
+  TeamSize size;
+  run_windows(size, 200, fast, slow);
+  while (size.threads(2) == 1) size.took(100, slow);  // to the end of a probe, if in one
+  size.took(100, fast);
+  size.took(100, 3 * fast);  // the dip: the next window is a probe, which wins
+  ASSERT_EQ(size.threads(2), 1);
+  size.took(100, slow), size.took(100, slow);  // its unmeasured start, then the probe
+  run_windows(size, 10, fast, slow);           // the team as before: the repeated probe loses
+  EXPECT_EQ(size.threads(2), 2);
+  const std::uint64_t before = size.windows_on_one();
+  run_windows(size, 60, fast, slow);
+  EXPECT_EQ(size.windows_on_one(), before);  // and the hold is the longest again
+}
+
+// A probe within 1.25x of the chosen team is repeated sooner than one far slower: the hold doubles
+// from 8, where a probe 2x slower sets it to 64 at once. In 61 calls (each a window, or the
+// unmeasured start after a change of team): the first probe and those after holds of 8 and 16,
+// against the first alone.
+TEST(TeamSize, AProbeThatWinsOrLosesByLittleIsRepeatedSooner) {
+  TeamSize close, decisive;
+  run_windows(close, 61, fast, 1.1 * fast);
+  run_windows(decisive, 61, fast, slow);
+  EXPECT_EQ(close.windows_on_one(), 3u);
+  EXPECT_EQ(decisive.windows_on_one(), 1u);
 }
 
 TEST(TeamSize, IsOneThreadWhenOneIsAllowed) {
@@ -88,7 +124,9 @@ TEST(TeamSize, IsOneThreadWhenOneIsAllowed) {
 TEST(TeamSize, MeasuresAnotherTeamAfresh) {
   TeamSize size;
   run_windows(size, 100, slow, fast);
-  ASSERT_EQ(size.windows_on_team(), 1 + 3u);  // the first window; probes after 8, 16 and 32 more
+  // The first window, the one between the two probes that chose one thread, and probes after holds
+  // of 8 and 64.
+  ASSERT_EQ(size.windows_on_team(), 4u);
   EXPECT_EQ(size.threads(4), 4);  // the count changed (omp_set_num_threads): the team first
   EXPECT_EQ(size.windows_on_team(), 0u);
 }
