@@ -5,6 +5,7 @@ set(SALTATION_CORE_SOURCES
   pair_tables.cpp
   simulation.cpp
   blow_up.cpp
+  thread_count.cpp
   bed.cpp
   random.cpp
   contact/time_step.cpp

@@ -371,7 +371,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
   const auto max_team = static_cast<std::size_t>(omp_get_max_threads());
   tallies.resize(2 * max_team);
   const auto set = [&](std::uint64_t parity) { return tallies.data() + parity * max_team; };
-  SpinBarrier barrier;  // shared by the team
+  BackoffBarrier barrier;  // shared by the team
   on_grain_team(n, [&](std::size_t, std::size_t) {
     TeamMember team(shares_, barrier, n);
     const std::size_t t = team.thread();
@@ -423,6 +423,7 @@ void Simulation::share_blocks(const std::vector<std::size_t>& edges) { shares_.s
 // (grain_steps), then the force fields and the closing half kick (after_forces).
 void Simulation::step() {
   if (fields_.empty()) return run(1);
+  const OnChosenTeam team(team_size_, 1);
   // The fields come after the grains' part and open their own parallel regions; the closing half
   // kick waits for their forces.
   ContactTally pairs;
@@ -435,9 +436,10 @@ void Simulation::step() {
 }
 
 // Without force fields, the closing pass of each step and the drift of the next are one pass
-// (close_block), and with more than one thread all the steps are one parallel region,
-// with three barriers a step: the same operations in the same order as `steps` calls of a step,
-// so the same result bit for bit (tests/unit/run_test.cpp).
+// (close_block), and with more than one thread the steps of a ~20 ms window are one parallel
+// region on the team chosen for it (team_size.hpp), with three barriers a step: the same
+// operations in the same order as `steps` calls of a step, so the same result bit for bit
+// (tests/unit/run_test.cpp).
 void Simulation::run(std::uint64_t steps) {
   if (steps == 0) return;
   if (!fields_.empty()) {
@@ -445,11 +447,20 @@ void Simulation::run(std::uint64_t steps) {
     return;
   }
   const double kick = 0.5 * dt_;
-  grain_steps(steps, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
-    after_forces(pairs, pass, kick);
-    ++steps_;
-  });
-  stop_if_failed();
+  // A window's last step is not fused with the next drift, which changes no bit.
+  const bool one_thread = omp_get_max_threads() == 1;
+  for (std::uint64_t done = 0; done < steps;) {
+    const std::uint64_t window = one_thread ? steps : std::min(steps - done, team_size_.window_steps());
+    {
+      const OnChosenTeam team(team_size_, window);
+      grain_steps(window, kick, true, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
+        after_forces(pairs, pass, kick);
+        ++steps_;
+      });
+    }
+    stop_if_failed();  // grain_steps ends a window early at the step that went wrong
+    done += window;
+  }
 }
 
 Simulation::State Simulation::state() const {

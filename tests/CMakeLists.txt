@@ -45,6 +45,12 @@ add_dependencies(kill_test saltation jump_metastability_2d)
 saltation_test(bad_input_test unit unit/bad_input_test.cpp)
 target_compile_definitions(bad_input_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(bad_input_test saltation)
+# The default thread count: the CPUs the process may use (core/thread_count.hpp).
+saltation_test(thread_count_test unit unit/thread_count_test.cpp)
+# The steps' barrier: nobody passes early, in any of its phases.
+saltation_test(backoff_barrier_test unit unit/backoff_barrier_test.cpp)
+# The team a run takes: the faster of all threads and one.
+saltation_test(team_size_test unit unit/team_size_test.cpp)
 
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 # A run that goes wrong stops (core/blow_up.hpp): in the core and as the runner's exit code.
@@ -60,6 +66,14 @@ saltation_test(simd_log_test unit unit/simd_log_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
 # The wind's vertical grid ([wind] grid_D): exactness, the bed height and convergence as the spacing shrinks.
 saltation_test(wind_grid_test unit unit/wind_grid_test.cpp)
+
+# The scene parser under seeded random mutations of the repository's scenes (tests/fuzz/): a fixed
+# number of them here, a few seconds; `build/tests/scene_fuzz --seconds 600` for a longer search.
+add_executable(scene_fuzz fuzz/scene_fuzz.cpp)
+target_link_libraries(scene_fuzz PRIVATE saltation_core CLI11::CLI11)
+target_compile_definitions(scene_fuzz PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME scene_fuzz COMMAND scene_fuzz --mutations 20000 --seed 1)
+set_tests_properties(scene_fuzz PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 
 # The case helpers: the reference checker can fail; the fits recover known parameters.
 saltation_test(checks_test unit unit/checks_test.cpp)

@@ -1,6 +1,8 @@
 // saltation: runs one scene file. `saltation --help` lists every scene key and the exit codes.
 #include <CLI/CLI.hpp>
 
+#include <omp.h>
+
 #include <iostream>
 #include <new>
 
@@ -9,6 +11,7 @@
 #include "io/scene.hpp"
 #include "run/interrupt.hpp"
 #include "run/scene_run.hpp"
+#include "thread_count.hpp"
 
 int main(int argc, char** argv) {
   using namespace saltation;
@@ -32,6 +35,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? exit_code::ok : exit_code::bad_input;  // --help and --version are ParseErrors too
   }
+  omp_set_num_threads(default_thread_count());  // OpenMP alone would not read Slurm's count
   stop_on_signals();
   try {
     const Scene scene = read_scene_file(scene_file);
