@@ -24,6 +24,9 @@ set(SALTATION_CORE_SOURCES
   run/scene_run.cpp
   run/scene_steps.cpp
   run/observers.cpp
+  run/granular_profiles.cpp
+  run/hops.cpp
+  run/midair_collisions.cpp
   wind/wind_profile.cpp
   wind/bed_height.cpp
   wind/wind_field.cpp

@@ -21,6 +21,9 @@
 #include "io/checkpoint.hpp"
 #include "io/provenance.hpp"
 #include "run/interrupt.hpp"
+#include "run/granular_profiles.hpp"
+#include "run/hops.hpp"
+#include "run/midair_collisions.hpp"
 #include "run/observers.hpp"
 #include "run/scene_run.hpp"
 #include "run/scene_steps.hpp"
@@ -163,6 +166,15 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
                                  const CheckpointPolicy& policy, bool any_build, const Provenance& provenance) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  // Ch. 7's measurements, only when the scene asks for them (observers that do not exist cost nothing),
+  // in a fixed order: their states follow the three of every run in a checkpoint.
+  std::optional<GranularProfileMean> granular;
+  std::optional<HopTracker> hops;
+  std::optional<MidairCollisionCount> collisions;
+  std::vector<Observer*> measured;
+  if (scene.measure.granular_profiles) measured.push_back(&granular.emplace());
+  if (scene.measure.hops_interval_s > 0.0) measured.push_back(&hops.emplace());
+  if (scene.measure.midair_collision_counts) measured.push_back(&collisions.emplace());
   std::optional<Checkpoint> resumed;
   {
     std::lock_guard<std::mutex> hold(hdf5_turn);
@@ -172,7 +184,7 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
       const std::string owner = read_checkpoint_fingerprint(checkpoint);
       const bool same = any_build ? key_without_build(owner) == key_without_build(key) : owner == key;
       if (same) resumed = read_checkpoint(checkpoint);
-      if (resumed && resumed->observer_states.size() != 3) resumed.reset();  // not the case runner's
+      if (resumed && resumed->observer_states.size() != 3 + measured.size()) resumed.reset();  // not the case runner's
     }
   }
   SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
@@ -184,26 +196,31 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     steps.random().restore(resumed->random_state);
     flux.restore(resumed->observer_states[0]), profiles.restore(resumed->observer_states[1]);
     wall_before = resumed->observer_states[2].at(0);
+    for (std::size_t k = 0; k < measured.size(); ++k) measured[k]->restore(resumed->observer_states[3 + k]);
   }
+  std::vector<Observer*> observers = {&flux, &profiles};
+  observers.insert(observers.end(), measured.begin(), measured.end());
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
   const auto save = [&] {
     require_finite_state(steps.sim());  // never a broken state over the last good checkpoint
     const double wall = wall_before + std::chrono::duration<double>(clock::now() - start).count();
-    const Checkpoint c{.state = steps.sim().state(),
-                       .random_state = steps.random().state(),
-                       .scene_fingerprint = key,
-                       .observer_states = {flux.state(), profiles.state(), {wall}}};
+    Checkpoint c{.state = steps.sim().state(),
+                 .random_state = steps.random().state(),
+                 .scene_fingerprint = key,
+                 .observer_states = {flux.state(), profiles.state(), {wall}}};
+    for (const Observer* o : measured) c.observer_states.push_back(o->state());
     std::lock_guard<std::mutex> hold(hdf5_turn);
     write_checkpoint(checkpoint, c, &provenance);
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
   };
   StopOnSignal stop_on_signal;  // last: the measurements have seen the step it stops at
+  observers.push_back(&stop_on_signal);
   try {
     while (steps.sim().steps() < total) {
       std::uint64_t next = std::min(total, steps.sim().steps() + chunk);
       if (policy.stop_after_steps) next = std::min(next, first + policy.stop_after_steps);
-      steps.run(next, {&flux, &profiles, &stop_on_signal});
+      steps.run(next, observers);
       if (flux.done()) break;  // saltation has stopped: the run is complete
       const bool stop_here = policy.stop_after_steps && steps.sim().steps() >= first + policy.stop_after_steps;
       if ((stop_here || stop_requested()) && steps.sim().steps() < total) {
@@ -221,6 +238,9 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   RunRecord r;
   flux.record(r);
   profiles.record(r);
+  if (granular) granular->record(r);
+  if (hops) hops->record(r);
+  if (collisions) collisions->record(r);
   record_tallies(steps.sim(), r);
   r.scalars["wall_seconds"] = wall_before + std::chrono::duration<double>(clock::now() - start).count();
   return r;

@@ -31,6 +31,14 @@ struct MeasureSetup {
   // The stop test's flux counts only grains whose centre is this far above h0 (D_mean); < 0: every
   // grain, as q itself. Creep (surface grains rocking in the wind) then cannot pass for saltation.
   double stop_above_bed_D = -1.0;
+  // Ch. 7's measurements, each off unless asked for (no observer, no cost): T(y), sigma_alpha^2,
+  // a(y), E(y) at the profile samples (run/granular_profiles.hpp); hops checked every
+  // hops_interval_s (> 0), from h0 + hop_reference_D (run/hops.hpp); mid-air contacts counted at
+  // the profile samples (run/midair_collisions.hpp).
+  bool granular_profiles = false;
+  double hops_interval_s = 0.0;
+  double hop_reference_D = 1.0;
+  bool midair_collision_counts = false;
 };
 
 // The model a scene starts from: MODEL.md's Choices (revised), which every case follows. The bare

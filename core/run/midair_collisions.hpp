@@ -1,0 +1,44 @@
+// Mid-air collisions per grain and second against height (thesis ch. 7; issue: collision counts),
+// asked for by [measure] midair_collision_counts = true (otherwise no observer exists: no cost).
+//
+// Counting every collision would need a test in the pair kernel at every step. Instead, at the
+// samples of the slice profiles (profiles_from_s, profiles_interval_s, slice_D), the observer
+// counts the listed pairs in contact (overlap > 0) with both centres above h0 (the mid-air class,
+// restitution_classes.hpp), and each of the two grains of such a pair is counted in the slice of
+// its centre. A collision lasts the contact time t_c (every pair has the same t_c, MODEL.md §2),
+// so a grain is found in a mid-air contact with probability (its collision rate) x t_c: the rate
+// per grain and second in a slice is (contacts counted there) / (grains counted there) / t_c.
+// The estimate is unbiased for any sampling interval, and its statistical error is that of the
+// counts. With mid-air collisions off the pairs still overlap (they pass through each other), so
+// the same count gives the encounters the grains would have had (the "off" runs report those).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "run_record.hpp"
+#include "scene_steps.hpp"
+
+namespace saltation {
+
+class MidairCollisionCount : public Observer {
+ public:
+  void start(const SceneSteps& s) override;
+  void after_step(const SceneSteps& s) override;
+  std::vector<double> state() const override;
+  void restore(const std::vector<double>& s) override;
+  // Table `midair_collisions`: y_D (slice centres), contacts, grains (both summed over samples),
+  // rate_per_grain_s; scalars midair_contacts_counted, contact_time_s.
+  void record(RunRecord& r) const;
+
+  // One sample of the simulation's listed pairs, with bed height h0; public for the tests.
+  void sample(const Simulation& sim, double h0);
+
+ private:
+  std::uint64_t from_ = 0, every_ = 1;
+  double slice_D_ = 1.0, contact_time_s_ = 0.0;
+  std::vector<double> contacts_, grains_;  // by slice
+  void ensure_slices(double height_D);
+};
+
+}  // namespace saltation
