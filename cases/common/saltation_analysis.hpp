@@ -6,11 +6,13 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "case_runner.hpp"
+#include "fit.hpp"
 #include "io/atomic_file.hpp"
 #include "wind/flux.hpp"
 
@@ -115,6 +117,17 @@ inline double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// "Grows with theta": the least-squares slope of y against theta is positive by more than twice its
+// standard error (from the scatter about the line: the layer's summaries carry no error bars).
+// Writes <key>_slope, <key>_slope_error and <key>_grows_with_theta (1 or 0); nothing below three points.
+inline void report_growth(std::map<std::string, double>& values, const std::string& key, const std::vector<double>& theta,
+                          const std::vector<double>& y) {
+  if (theta.size() < 3) return;
+  const LineFit line = fit_line(theta, y);
+  values[key + "_slope"] = line.slope, values[key + "_slope_error"] = line.slope_error;
+  values[key + "_grows_with_theta"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
 }
 
 // A run's q~(t) as a two-column file.

@@ -53,16 +53,6 @@ double kg_per_m_s(double q_dimensionless, const Material& m) {
   return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
 }
 
-// "Grows with theta": the least-squares slope against theta is positive by more than twice its
-// standard error (from the scatter about the line: the layer's summaries carry no error bars).
-void report_growth(std::map<std::string, double>& values, const std::string& key, const std::vector<double>& theta,
-                   const std::vector<double>& y) {
-  if (theta.size() < 3) return;
-  const LineFit line = fit_line(theta, y);
-  values[key + "_slope"] = line.slope, values[key + "_slope_error"] = line.slope_error;
-  values[key + "_grows_with_theta"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
-}
-
 std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
   std::map<std::string, double> values;
   const Material& m = c.material();
