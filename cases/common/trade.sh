@@ -8,6 +8,7 @@
 #   common    arguments of every run (the preset, the plan's other runs switched off)
 #   q_key, err_key   result-key prefixes of the flux and its error (the tag is appended)
 #   about     comment lines for the table's head (what the base setting is, the units of q)
+#   extra     optional: further result keys shown as columns after the fluxes (e.g. max_overlap_D)
 #   settings  "name|knob|value|arguments" per setting
 # Resumable: a setting whose results.tsv exists is not run again; interrupted runs continue from
 # their checkpoints in the run store.
@@ -20,6 +21,7 @@ conf=cases/$case_name/trade.conf
 [[ -f $conf ]] || { echo "trade: $conf not found (the case has no speed-accuracy trade)" >&2; exit 2; }
 # shellcheck source=/dev/null
 source "$conf"
+extra=${extra:-}
 out=$build/cases/$case_name/trade
 case_bin=$build/bin/$case_name
 mkdir -p "$out"
@@ -41,16 +43,19 @@ tmp=$table.partial
   echo "# $(date -u +%Y-%m-%d) $(git rev-parse --short HEAD 2>/dev/null || echo '?') $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
   printf 'name\tknob\tvalue\tparticle_steps\trun_seconds'
   for t in $tags; do printf '\tq_%s\terr_%s' "$t" "$t"; done
+  for k in $extra; do printf '\t%s' "$k"; done
   printf '\n'
   for s in "${settings[@]}"; do
     IFS='|' read -r name knob value args <<<"$s"
-    awk -v name="$name" -v knob="$knob" -v value="$value" -v tags="$tags" \
+    awk -v name="$name" -v knob="$knob" -v value="$value" -v tags="$tags" -v extra="$extra" \
         -v q_key="$q_key" -v err_key="$err_key" -F'\t' '
       { v[$1] = $2 }
       END {
         printf "%s\t%s\t%s\t%.4g\t%.1f", name, knob, value, v["cost_particle_steps"], v["cost_run_seconds"]
         n = split(tags, th, " ")
         for (k = 1; k <= n; ++k) printf "\t%.5g\t%.2g", v[q_key th[k]], v[err_key th[k]]
+        n = split(extra, ex, " ")
+        for (k = 1; k <= n; ++k) printf "\t%.4g", v[ex[k]]
         printf "\n"
       }' "$out/$name/results.tsv"
   done

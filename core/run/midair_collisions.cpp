@@ -1,5 +1,6 @@
 #include "midair_collisions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -40,14 +41,18 @@ void MidairCollisionCount::sample(const Simulation& sim, double h0) {
       const double dx = minimum_image(g.x[i] - g.x[j], box.length, box.inv_length());
       const double dz = minimum_image(g.z[i] - g.z[j], box.width_periodic(), box.inv_width_periodic());
       const double dy = g.y[i] - g.y[j], reach = g.radius[i] + g.radius[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach) contacts_[slice(g.y[i])] += 1.0, contacts_[slice(g.y[j])] += 1.0;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 >= reach * reach) continue;
+      contacts_[slice(g.y[i])] += 1.0, contacts_[slice(g.y[j])] += 1.0;
+      const double overlap = reach - std::sqrt(d2);
+      overlap_sum_ += overlap, overlap_max_ = std::max(overlap_max_, overlap);
     }
   }
 }
 
-// {slice_D, slices n, contacts (n), grains (n)}
+// {slice_D, slices n, overlap sum, overlap max, contacts (n), grains (n)}
 std::vector<double> MidairCollisionCount::state() const {
-  std::vector<double> s = {slice_D_, double(contacts_.size())};
+  std::vector<double> s = {slice_D_, double(contacts_.size()), overlap_sum_, overlap_max_};
   s.insert(s.end(), contacts_.begin(), contacts_.end());
   s.insert(s.end(), grains_.begin(), grains_.end());
   return s;
@@ -55,9 +60,9 @@ std::vector<double> MidairCollisionCount::state() const {
 
 void MidairCollisionCount::restore(const std::vector<double>& s) {
   const auto n = static_cast<std::size_t>(s.at(1));
-  if (s.size() != 2 + 2 * n) throw std::runtime_error("MidairCollisionCount::restore: a state of another shape");
-  slice_D_ = s[0];
-  contacts_.assign(s.begin() + 2, s.begin() + 2 + long(n)), grains_.assign(s.begin() + 2 + long(n), s.end());
+  if (s.size() != 4 + 2 * n) throw std::runtime_error("MidairCollisionCount::restore: a state of another shape");
+  slice_D_ = s[0], overlap_sum_ = s[2], overlap_max_ = s[3];
+  contacts_.assign(s.begin() + 4, s.begin() + 4 + long(n)), grains_.assign(s.begin() + 4 + long(n), s.end());
 }
 
 void MidairCollisionCount::record(RunRecord& r) const {
@@ -76,6 +81,8 @@ void MidairCollisionCount::record(RunRecord& r) const {
   for (std::size_t k = 0; k < top; ++k) rate.push_back(grains_[k] > 0 ? contacts_[k] / grains_[k] / contact_time_s_ : 0.0);
   r.scalars["midair_contacts_counted"] = total / 2.0;  // pairs
   r.scalars["contact_time_s"] = contact_time_s_;
+  r.scalars["midair_overlap_max_D"] = overlap_max_;
+  r.scalars["midair_overlap_mean_D"] = total > 0 ? overlap_sum_ / (total / 2.0) : 0.0;
 }
 
 }  // namespace saltation

@@ -9,8 +9,11 @@
 // so a grain is found in a mid-air contact with probability (its collision rate) x t_c: the rate
 // per grain and second in a slice is (contacts counted there) / (grains counted there) / t_c.
 // The estimate is unbiased for any sampling interval, and its statistical error is that of the
-// counts. With mid-air collisions off the pairs still overlap (they pass through each other), so
-// the same count gives the encounters the grains would have had (the "off" runs report those).
+// counts. It counts collisions only where contacts are brief: at the bed's surface the top grains
+// rest on each other in lasting contacts, which it would count as many collisions (the case
+// summarises the layer from h0 + 1 D up). With mid-air collisions off the pairs overlap while
+// they pass through each other, for D / v_rel rather than t_c: the count is then no rate (the
+// case reports none for those runs).
 #pragma once
 
 #include <cstdint>
@@ -28,7 +31,9 @@ class MidairCollisionCount : public Observer {
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
   // Table `midair_collisions`: y_D (slice centres), contacts, grains (both summed over samples),
-  // rate_per_grain_s; scalars midair_contacts_counted, contact_time_s.
+  // rate_per_grain_s; scalars midair_contacts_counted, contact_time_s, and the overlap of the
+  // mid-air pairs found in contact: midair_overlap_max_D, midair_overlap_mean_D (D_mean; sampled,
+  // so the maximum is a lower bound of the run's, which max_overlap_D bounds from above).
   void record(RunRecord& r) const;
 
   // One sample of the simulation's listed pairs, with bed height h0; public for the tests.
@@ -38,6 +43,7 @@ class MidairCollisionCount : public Observer {
   std::uint64_t from_ = 0, every_ = 1;
   double slice_D_ = 1.0, contact_time_s_ = 0.0;
   std::vector<double> contacts_, grains_;  // by slice
+  double overlap_sum_ = 0.0, overlap_max_ = 0.0;
   void ensure_slices(double height_D);
 };
 
