@@ -12,8 +12,8 @@ has(key) = result(key) ne "" && result(key) ne "nan" && result(key) ne "-nan"
 thetas = system("awk -F'\t' '!/^#/ && NF > 1 {print $1 + 0}' ".dir."/flux_vs_e.tsv | sort -g | uniq | tr '\n' ' '")
 lt = real(word(thetas, words(thetas)))   # the theta of the profiles
 has32 = strstrt(thetas, "0.32") > 0
-off(e) = (e ne e)                         # nan: mid-air collisions off
-is(th, e, want) = abs(th - lt) < 1e-9 && ((want < 0 && e != e) || (want >= 0 && abs(e - want) < 1e-9))
+# e = -1 in the tables: mid-air collisions off
+is(th, e, want) = abs(th - lt) < 1e-9 && abs(e - want) < 1e-9
 cls(want) = want < 0 ? "off" : sprintf("e = %.2g", want)
 
 do for [term in "pngcairo svg"] {
@@ -26,9 +26,9 @@ do for [term in "pngcairo svg"] {
   set title "saturated flux against the mid-air restitution (thesis fig. 7.8: peak at e = 0.7-0.75, off = dashed)"
   set xlabel "mid-air restitution e"; set ylabel "q~"; set key top left; set xrange [0.45:1.05]; set logscale y
   set object 1 rect from 0.7, graph 0 to 0.75, graph 1 fc rgb "#ffe0b0" fs solid 0.5 behind
-  plot for [i=1:words(thetas)] dir.'/flux_vs_e.tsv' using ($1 == real(word(thetas, i)) && $2 == $2 ? $2 : NaN):3:4 \
+  plot for [i=1:words(thetas)] dir.'/flux_vs_e.tsv' using ($1 == real(word(thetas, i)) && $2 >= 0 ? $2 : NaN):3:4 \
          with yerrorlines lc i pt 7 title "theta = ".word(thetas, i), \
-       for [i=1:words(thetas)] dir.'/flux_vs_e.tsv' using (0.45):($1 == real(word(thetas, i)) && $2 != $2 ? $3 : NaN):(1.05):(0) \
+       for [i=1:words(thetas)] dir.'/flux_vs_e.tsv' using (0.45):($1 == real(word(thetas, i)) && $2 < 0 ? $3 : NaN):(1.05):(0) \
          with vectors nohead dt 2 lc i title "theta = ".word(thetas, i)." off"
   unset object 1; unset logscale y; set xrange [*:*]
 
@@ -38,8 +38,8 @@ do for [term in "pngcairo svg"] {
   set xlabel "theta"; set ylabel "q~"; set key top left
   plot dir.'/flux_vs_e.tsv' using ($2 == 0.7 ? $1 : NaN):3:4 with yerrorlines pt 7 title "e = 0.7", \
        '' using ($2 == 1.0 ? $1 : NaN):3:4 with yerrorlines pt 5 title "e = 1.0", \
-       '' using ($2 != $2 ? $1 : NaN):3:4 with yerrorlines pt 9 title "off", \
-       '' using ($2 != $2 ? $1 : NaN):(2*$3) with lines dt 2 title "2 x off (the thesis' doubling)"
+       '' using ($2 < 0 ? $1 : NaN):3:4 with yerrorlines pt 9 title "off", \
+       '' using ($2 < 0 ? $1 : NaN):(2*$3) with lines dt 2 title "2 x off (the thesis' doubling)"
 
   # figs. 7.5, 7.6: concentration profiles
   set output dir.'/concentration.'.ext

@@ -34,6 +34,8 @@ double transient_s(const CaseContext& c) {
 bool midair_off(const PlannedRun& r) { return std::isnan(r.tag("e")); }
 
 std::string e_tag(double e) { return std::isnan(e) ? "off" : theta_tag(e); }
+// e in the tables: -1 for "off" (gnuplot reads no NaN as a value to select on).
+double e_column(double e) { return std::isnan(e) ? -1.0 : e; }
 
 std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>&, int stage) {
   std::vector<PlannedRun> runs;
@@ -145,13 +147,13 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   std::map<double, std::map<double, Flux>> by_theta;  // theta -> e -> flux (with e)
   std::map<double, Flux> off;
   AtomicTextFile table(c.out / "flux_vs_e.tsv");
-  table.stream() << "# saturated flux q~ against the mid-air restitution e (e = nan: mid-air collisions off); mean of 10\n"
+  table.stream() << "# saturated flux q~ against the mid-air restitution e (e = -1: mid-air collisions off); mean of 10\n"
                  << "# block means after the transient, error = their standard error (owen_fit_3d's rule)\n"
                  << "# theta\te\tq_dimensionless\terror\tcorrelation_time_s\treliable\n";
   for (const PlannedRun& r : runs) {
     const double th = r.tag("theta"), e = r.tag("e");
     const SaturatedFlux s = run_saturated_flux(r, transient);
-    table.stream() << th << '\t' << e << '\t' << s.mean << '\t' << s.error << '\t' << s.correlation_time << '\t' << s.reliable << '\n';
+    table.stream() << th << '\t' << e_column(e) << '\t' << s.mean << '\t' << s.error << '\t' << s.correlation_time << '\t' << s.reliable << '\n';
     const Flux f{s.mean, std::max(s.error, 0.02 * s.mean)};
     (midair_off(r) ? off[th] : by_theta[th][e]) = f;
     values["q_dimensionless_e" + e_tag(e) + "_theta_" + theta_tag(th)] = s.mean;
@@ -201,7 +203,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   // the top height (saltation_analysis.hpp) per run.
   const Material& m = c.material();
   AtomicTextFile prof(c.out / "profiles.tsv");
-  prof.stream() << "# time-averaged slice profiles per run (e = nan: mid-air collisions off), blocks separated by blank lines\n"
+  prof.stream() << "# time-averaged slice profiles per run (e = -1: mid-air collisions off), blocks separated by blank lines\n"
                 << "# theta\te\ty_above_bed_D\tconcentration_kg_m3\tmean_vx_m_s\tflux_kg_m2_s\n";
   AtomicTextFile layers(c.out / "layers.tsv");
   layers.stream() << "# the saltation layer, more than 1 D above h0 (saltation_analysis.hpp): airborne load, its mean v_x, heights\n"
@@ -212,10 +214,10 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     const double th = r.tag("theta"), e = r.tag("e");
     const SaltationLayer l = saltation_layer(r, m.diameter_mean_m);
     if (!midair_off(r)) layer[th][e] = l;
-    layers.stream() << th << '\t' << e << '\t' << l.load << '\t' << l.mean_vx << '\t' << l.flux_height << '\t' << l.top_height << '\n';
+    layers.stream() << th << '\t' << e_column(e) << '\t' << l.load << '\t' << l.mean_vx << '\t' << l.flux_height << '\t' << l.top_height << '\n';
     const Table& t = r.record.table("profiles");
     for (std::size_t k = 0; k < t.rows(); ++k)
-      prof.stream() << th << '\t' << e << '\t' << t["y_D"][k] - r.record.scalar("bed_height_D") << '\t' << t["concentration_kg_m3"][k]
+      prof.stream() << th << '\t' << e_column(e) << '\t' << t["y_D"][k] - r.record.scalar("bed_height_D") << '\t' << t["concentration_kg_m3"][k]
                     << '\t' << t["mean_vx_m_s"][k] << '\t' << t["flux_kg_m2_s"][k] << '\n';
     prof.stream() << "\n\n";
   }
@@ -239,7 +241,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   // from the scatter of the points about the line).
   AtomicTextFile gran(c.out / "granular_profiles.tsv");
   gran.stream() << "# granular_profiles per run (core/run/granular_profiles.hpp; T and E in rho_s D^3 g D, (g D)^(3/2) units);\n"
-                << "# blocks separated by blank lines; e = nan: mid-air collisions off; y from the wall and above h0\n"
+                << "# blocks separated by blank lines; e = -1: mid-air collisions off; y from the wall and above h0\n"
                 << "# theta\te\ty_D\ty_above_bed_D\tgrains_per_sample\ttemperature\ttemperature_x\ttemperature_y\talignment_rad2\tanisotropy\tenergy_flux\n";
   std::map<double, std::map<double, TemperaturePeak>> peak_T;  // e (nan: off) -> theta -> T_max
   for (const PlannedRun& r : runs) {
@@ -247,7 +249,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     const double th = r.tag("theta"), e = r.tag("e"), h0 = r.record.scalar("bed_height_D");
     const Table& t = r.record.table("granular_profiles");
     for (std::size_t k = 0; k < t.rows(); ++k) {
-      gran.stream() << th << '\t' << e << '\t' << t["y_D"][k] << '\t' << t["y_D"][k] - h0;
+      gran.stream() << th << '\t' << e_column(e) << '\t' << t["y_D"][k] << '\t' << t["y_D"][k] - h0;
       for (const char* name : {"grains_per_sample", "temperature", "temperature_x", "temperature_y", "alignment_rad2", "anisotropy", "energy_flux"})
         gran.stream() << '\t' << t[name][k];
       gran.stream() << '\n';
@@ -264,7 +266,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   tmax.stream() << "# T_max: the largest T(y) above h0 among slices of >= 200 grain samples, and its height from the wall\n"
                 << "# theta\te\ttemperature_max\ty_D\n";
   for (const auto& [e, by] : peak_T)
-    for (const auto& [th, p] : by) tmax.stream() << th << '\t' << (e < 0 ? NAN : e) << '\t' << p.value << '\t' << p.y_D << '\n';
+    for (const auto& [th, p] : by) tmax.stream() << th << '\t' << e << '\t' << p.value << '\t' << p.y_D << '\n';
   tmax.commit();
   for (const auto& [th, p1] : peak_T[1.0])
     if (peak_T[0.7].count(th)) values["temperature_e1.000_above_e0.700_theta_" + theta_tag(th)] = p1.value > peak_T[0.7][th].value;
@@ -298,7 +300,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     const double th = r.tag("theta"), e = r.tag("e");
     const std::string at = "_theta_" + theta_tag(th);
     for (std::size_t k = 0; k < pdf.h.size(); ++k)
-      pdfs.stream() << th << '\t' << e << '\t' << pdf.h[k] << '\t' << pdf.p[k] << '\t' << pdf.sigma[k] << '\n';
+      pdfs.stream() << th << '\t' << e_column(e) << '\t' << pdf.h[k] << '\t' << pdf.p[k] << '\t' << pdf.sigma[k] << '\n';
     pdfs.stream() << "\n\n";
     const FitResult one = fit(pdf.h, pdf.p, pdf.sigma, [](double h, const std::vector<double>& a) { return a[0] * std::exp(-a[1] * h); },
                               {pdf.p.front() * std::exp(0.05 * pdf.h.front()), 0.05});
@@ -313,7 +315,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     const std::size_t i1 = swap ? 2 : 0, i2 = swap ? 0 : 2;
     const double l1 = get(two, i1 + 1), l2 = get(two, i2 + 1), a1 = get(two, i1), a2 = get(two, i2);
     const double top = (a1 > 0 && a2 > 0 && l1 > l2) ? std::log(a1 / a2) / (l1 - l2) : NAN;
-    fits.stream() << th << '\t' << e << '\t' << pdf.hops << '\t' << get(one, 0) << '\t' << get(one, 1) << '\t' << get(one, 1, true) << '\t'
+    fits.stream() << th << '\t' << e_column(e) << '\t' << pdf.hops << '\t' << get(one, 0) << '\t' << get(one, 1) << '\t' << get(one, 1, true) << '\t'
                   << (one.dof ? one.chi2 / double(one.dof) : NAN) << '\t' << a1 << '\t' << l1 << '\t' << get(two, i1 + 1, true) << '\t'
                   << a2 << '\t' << l2 << '\t' << get(two, i2 + 1, true) << '\t' << (two.dof ? two.chi2 / double(two.dof) : NAN) << '\t'
                   << top << '\n';
@@ -330,7 +332,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       const double n = t["hops"][k];
       if (n < 5) continue;
       const double mean = t["flight_time_sum_s"][k] / n, var = t["flight_time_sq_sum_s2"][k] / n - mean * mean;
-      flight.stream() << th << '\t' << e << '\t' << t["max_height_D"][k] << '\t' << n << '\t' << mean << '\t'
+      flight.stream() << th << '\t' << e_column(e) << '\t' << t["max_height_D"][k] << '\t' << n << '\t' << mean << '\t'
                       << std::sqrt(std::max(0.0, var) / n) << '\n';
     }
     flight.stream() << "\n\n";
@@ -379,7 +381,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     for (std::size_t k = 0; k < t.rows(); ++k) {
       if (t["y_D"][k] <= h0) continue;
       if (t["y_D"][k] > h0 + 1.0) contacts += t["contacts"][k], grains += t["grains"][k];
-      coll.stream() << th << '\t' << e << '\t' << t["y_D"][k] - h0 << '\t' << (samples > 0 ? t["grains"][k] / samples : NAN) << '\t'
+      coll.stream() << th << '\t' << e_column(e) << '\t' << t["y_D"][k] - h0 << '\t' << (samples > 0 ? t["grains"][k] / samples : NAN) << '\t'
                     << t["rate_per_grain_s"][k] << '\n';
     }
     coll.stream() << "\n\n";
