@@ -34,6 +34,9 @@
 #include "optional_physics.hpp"
 #include "io/scene.hpp"
 #include "random.hpp"
+#include "run/granular_profiles.hpp"
+#include "run/hops.hpp"
+#include "run/midair_collisions.hpp"
 #include "run/scene_run.hpp"
 #include "run/scene_steps.hpp"
 #include "simulation.hpp"
@@ -88,6 +91,10 @@ int main(int argc, char** argv) {
   app.add_option("--perturbation", perturbation, "perturb the bed: probability per surface grain per second (0: off)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--lift", lift, "shear lift on (C_l = 0.425 C_d)");
+  bool chapter7 = false;
+  app.add_flag("--chapter7", chapter7,
+               "time ch. 7's observers too (granular profiles and mid-air contacts every 0.05 s, hops every 0.2 ms, "
+               "as midair_restitution_peak runs them): their share of the step is printed");
   app.add_option("--steps", fixed_steps, "run exactly this many timed steps (a multiple of 500), then print a state checksum")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -165,6 +172,27 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Ch. 7's observers (core/run/granular_profiles.hpp, hops.hpp, midair_collisions.hpp) after
+  // every timed step, timed apart; the scene's [measure] is changed only now, so that the
+  // developed state's key stays that of the scene without them.
+  GranularProfileMean granular;
+  HopTracker hops;
+  MidairCollisionCount collisions;
+  std::vector<Observer*> observers;
+  double observer_s = 0.0;
+  if (chapter7) {
+    scene.measure.profiles_from_s = 0.0, scene.measure.profiles_interval_s = 0.05;
+    scene.measure.granular_profiles = true, scene.measure.hops_interval_s = 2e-4, scene.measure.midair_collision_counts = true;
+    observers = {&granular, &hops, &collisions};
+    for (Observer* o : observers) o->start(*scene_steps);
+  }
+  auto observed_step = [&] {
+    scene_steps->step();
+    if (observers.empty()) return;
+    const auto t0 = clock_type::now();
+    for (Observer* o : observers) o->after_step(*scene_steps);
+    observer_s += std::chrono::duration<double>(clock_type::now() - t0).count();
+  };
   field->seconds = 0.0;
   sim.time_stages(true), sim.reset_stage_seconds();
   const auto builds_before = sim.neighbours().builds();
@@ -173,7 +201,7 @@ int main(int argc, char** argv) {
   double elapsed = 0.0, airborne = 0.0, flying = 0.0, top = 0.0;
   std::uint64_t samples = 0;
   while (fixed_steps ? steps < fixed_steps : elapsed < seconds) {
-    for (int k = 0; k < 500; ++k) step();
+    for (int k = 0; k < 500; ++k) observed_step();
     steps += 500;
     // Airborne: centre more than 1 D, and more than 5 D, above h0 (sampled every 500 steps,
     // outside the timing's bulk). Above h0 + 1 D are the hopping surface grains too; above
@@ -213,6 +241,8 @@ int main(int argc, char** argv) {
   std::printf("shares of the step: rebuild %.1f%%, pair forces %.1f%%, integration %.1f%%, wind %.1f%%, other %.1f%%\n",
               share(st.rebuild), share(st.pairs), share(st.integration), share(wind_s), share(other));
   std::printf("wind (feedback + drag): %.1f%% of the step\n", share(wind_s));
+  if (chapter7)
+    std::printf("ch. 7's observers: %.3f%% of the step (their calls at every step, timed apart)\n", share(observer_s));
   if (fixed_steps)
     std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
                 static_cast<unsigned long long>(sim.grains().state_checksum()));

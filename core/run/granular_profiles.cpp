@@ -113,11 +113,10 @@ void GranularProfileMean::record(RunRecord& r) const {
   t = Table{};
   r.scalars["granular_profile_samples"] = double(samples_);
   if (!sums_ || samples_ == 0) return;
-  std::size_t top = 0;  // up to the highest slice any grain reached: the empty sky is no table
-  for (std::size_t k = 0; k < sums_->slices(); ++k)
-    if (sums_->grains(k) > 0.0) top = k + 1;
-  std::vector<double>& y = t.add("y_D");
-  for (std::size_t k = 0; k < top; ++k) y.push_back((double(k) + 0.5) * sums_->slice_D());
+  std::vector<double> grains(sums_->slices());
+  for (std::size_t k = 0; k < grains.size(); ++k) grains[k] = sums_->grains(k);
+  const std::size_t top = filled_bins(grains);
+  t.add("y_D") = bin_centres(top, sums_->slice_D());
   const auto column = [&](const std::string& name, auto of) {
     std::vector<double>& c = t.add(name);
     for (std::size_t k = 0; k < top; ++k) c.push_back(of(k));

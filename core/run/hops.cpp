@@ -75,12 +75,10 @@ void HopTracker::restore(const std::vector<double>& s) {
 void HopTracker::record(RunRecord& r) const {
   Table& t = r.tables["hops"];
   t = Table{};
-  std::size_t top = 0;
+  const std::size_t top = filled_bins(hops_);
   double total = 0;
-  for (std::size_t k = 0; k < hops_.size(); ++k)
-    if (hops_[k] > 0) top = k + 1, total += hops_[k];
-  std::vector<double>& h = t.add("max_height_D");
-  for (std::size_t k = 0; k < top; ++k) h.push_back((double(k) + 0.5) * bin_D);
+  for (double n : hops_) total += n;
+  t.add("max_height_D") = bin_centres(top, bin_D);
   t.add("hops").assign(hops_.begin(), hops_.begin() + long(top));
   t.add("flight_time_sum_s").assign(time_sum_.begin(), time_sum_.begin() + long(top));
   t.add("flight_time_sq_sum_s2").assign(time_sq_sum_.begin(), time_sq_sum_.begin() + long(top));

@@ -68,13 +68,10 @@ void MidairCollisionCount::restore(const std::vector<double>& s) {
 void MidairCollisionCount::record(RunRecord& r) const {
   Table& t = r.tables["midair_collisions"];
   t = Table{};
-  std::size_t top = 0;
+  const std::size_t top = filled_bins(grains_);
   double total = 0;
-  for (std::size_t k = 0; k < grains_.size(); ++k)
-    if (grains_[k] > 0) top = k + 1;
   for (double c : contacts_) total += c;
-  std::vector<double>& y = t.add("y_D");
-  for (std::size_t k = 0; k < top; ++k) y.push_back((double(k) + 0.5) * slice_D_);
+  t.add("y_D") = bin_centres(top, slice_D_);
   t.add("contacts").assign(contacts_.begin(), contacts_.begin() + long(top));
   t.add("grains").assign(grains_.begin(), grains_.begin() + long(top));
   std::vector<double>& rate = t.add("rate_per_grain_s");

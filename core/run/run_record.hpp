@@ -29,6 +29,20 @@ struct Table {
   }
 };
 
+// A profile or histogram by height as a table: the bins up to the last one that holds anything
+// (the empty sky above is no table), with their centres (k + 1/2) width.
+inline std::size_t filled_bins(const std::vector<double>& counts) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < counts.size(); ++k)
+    if (counts[k] > 0) n = k + 1;
+  return n;
+}
+inline std::vector<double> bin_centres(std::size_t n, double width) {
+  std::vector<double> c(n);
+  for (std::size_t k = 0; k < n; ++k) c[k] = (double(k) + 0.5) * width;
+  return c;
+}
+
 struct RunRecord {
   std::map<std::string, double> scalars;
   std::map<std::string, Table> tables;
