@@ -1,8 +1,8 @@
 // midair_restitution_peak: mid-air collisions enhance saltation, and the saturated flux peaks at a
 // mid-air restitution near 0.7 (thesis ch. 7, figs. 7.5-7.8, 7.11-7.19; PRL 111 058001).
 //
-// owen_fit_3d's 3D setting (Case::scene_from: its scene.toml and preset settings, so that the
-// runs with e = e_bed = 0.7 are owen_fit_3d's own, shared through the run store): spheres on a
+// owen_fit_3d's 3D setting (Case::scene_from: its scene.toml and preset settings; every run adds
+// ch. 7's measurements, so that its runs are its own, owen_fit_3d's keeping their keys): spheres on a
 // periodic (50 x 7.5) D^2 bed of 12 layers, 700 D tall, e_bed = 0.7, e_w = 0.5, ten trigger grains.
 // Mid-air pairs (both centres above h0, L3673-3702) collide with restitution e, or pass through
 // each other ("off": contact.midair_collisions = false; a pair with a centre at or below h0 still
@@ -24,8 +24,8 @@ namespace {
 
 const std::string owen = "owen_fit_3d";
 
-// The transient: owen_fit_3d's, so that the e = e_bed runs are its runs (profiles_from_s is part of
-// their key), unless --param transient_s sets one (the trade table's runs).
+// The transient: owen_fit_3d's, so that the e = e_bed runs compare with its runs, unless --param
+// transient_s sets one (the trade table's runs).
 double transient_s(const CaseContext& c) {
   return c.parameters.contains("transient_s") ? c.number("transient_s") : c.of(owen).number("transient_s");
 }
@@ -45,8 +45,15 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
   classes.push_back(NAN);  // off
   for (double th : c.numbers("sweep"))
     for (double e : classes) {
-      // e = e_bed: the uniform law, owen_fit_3d's sweep run itself (the same settings, the same key).
+      // e = e_bed: the uniform law, owen_fit_3d's sweep run with ch. 7's measurements.
       PlannedRun r = sweep_run(th, c.scene.seed, transient, false);
+      // T(y) and the other velocity statistics and the mid-air contact counts at the profile
+      // samples, hops checked every 0.2 ms (about every 20-45 steps). They only read the grains
+      // (the same trajectory bit for bit, README), but they are part of what a kept run holds, so
+      // part of its key: owen_fit_3d's runs, without them, are not these.
+      for (const char* m : {"measure.granular_profiles = true", "measure.hops_interval_s = 0.0002",
+                            "measure.midair_collision_counts = true"})
+        r.settings.push_back(m);
       if (std::isnan(e)) r.settings.push_back("contact.midair_collisions = false");
       else if (e != e_bed) r.settings.push_back("contact.restitution_midair = " + exact(e));
       if (!(e == e_bed)) r.kind = "midair", r.label = "midair_e" + e_tag(e) + "_" + r.label.substr(6);

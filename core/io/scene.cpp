@@ -329,19 +329,21 @@ const std::vector<Key>& schema() {
        "granular temperature T(y), alignment sigma_alpha^2, anisotropy T_y/T_x and energy flux E(y) (eqs. 7.1, 7.3-7.5) "
        "in the profiles' slices and samples (table `granular_profiles`)",
        [](Scene& s, N n, W w) { s.measure.granular_profiles = boolean(n, w); },
-       [](S s) { return flag(s.measure.granular_profiles); }},
+       // Each of ch. 7's measurements is written into the canonical text only when asked for, so
+       // that the runs of scenes without them keep their canonical text and their run key.
+       [](S s) { return s.measure.granular_profiles ? flag(true) : std::string(); }},
       {"measure", "hops_interval_s", "number", "0 (none)",
        "check every grain for hops at this interval from profiles_from_s on: maximum height and flight time (table `hops`)",
        [](Scene& s, N n, W w) { s.measure.hops_interval_s = number_in(n, w, 0.0, big, ">= 0"); },
-       [](S s) { return num(s.measure.hops_interval_s); }},
+       [](S s) { return s.measure.hops_interval_s > 0.0 ? num(s.measure.hops_interval_s) : std::string(); }},
       {"measure", "hop_reference_D", "number", "1.0", "a hop starts and ends where a centre crosses h0 + this, D_mean",
        [](Scene& s, N n, W w) { s.measure.hop_reference_D = number_in(n, w, 0.0, big, ">= 0"); },
-       [](S s) { return num(s.measure.hop_reference_D); }},
+       [](S s) { return s.measure.hops_interval_s > 0.0 ? num(s.measure.hop_reference_D) : std::string(); }},
       {"measure", "midair_collision_counts", "bool", "false",
        "count the pairs in contact with both centres above h0 at the profile samples: mid-air collisions per grain and "
        "second against height (table `midair_collisions`)",
        [](Scene& s, N n, W w) { s.measure.midair_collision_counts = boolean(n, w); },
-       [](S s) { return flag(s.measure.midair_collision_counts); }},
+       [](S s) { return s.measure.midair_collision_counts ? flag(true) : std::string(); }},
       {"output", "directory", "string", "(required for the saltation runner)", "where the run writes; created if missing",
        [](Scene& s, N n, W w) { s.output_directory = text(n, w); }, none},
       {"output", "series_interval_s", "number", "0.01", "time between rows of series.tsv, seconds",
