@@ -36,7 +36,7 @@ do for [term in "pngcairo svg"] {
   # fig. 4.12: the jump, q~ against theta near the threshold (log scale: a stopped run is drawn at 1e-5)
   set output dir.'/jump.'.ext
   set title "the jump in 3D (thesis fig. 4.12: at theta = 0.0073); stopped runs at 1e-5"
-  set xlabel "theta"; set ylabel "q~"; set logscale xy; set key top left
+  set xlabel "theta"; set ylabel "q~"; set logscale xy; set key top left; set format xy "%g"
   q_scale = 2650*sqrt(4.427*2e-4**2)  # q~ = q / (rho_s sqrt((s - 1) g D) D)
   if (system("test -f ".dir."/kept_alive.tsv && echo 1") eq "1") {
     plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
@@ -49,7 +49,7 @@ do for [term in "pngcairo svg"] {
          '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
          [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/q_scale with lines dt 2 title "thesis' Owen fit"
   }
-  unset logscale xy
+  unset logscale xy; set format xy "% h"
 
   # figs. 4.13, 4.14: concentration and <v_x> profiles against theta, 3D (lines) and 2D (points)
   set output dir.'/concentration.'.ext

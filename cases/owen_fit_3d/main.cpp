@@ -14,6 +14,7 @@
 // `--help` lists the options (cases/common/case_runner.hpp).
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "common/case_runner.hpp"
 #include "common/fit.hpp"
@@ -94,8 +95,10 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   // from 1 s after the lowering on.
   if (!c.numbers("kept_alive").empty()) {
     AtomicTextFile kept(c.out / "kept_alive.tsv");
-    kept.stream() << "# runs started at theta = " << c.number("kept_alive_from") << " for " << c.number("kept_alive_start_s")
-                  << " s, then at theta; q from 1 s after the lowering on (10 block means), 0 once stopped\n"
+    std::ostringstream how;  // the header in six digits, the table in full
+    how << "# runs started at theta = " << c.number("kept_alive_from") << " for " << c.number("kept_alive_start_s")
+        << " s, then at theta; q from 1 s after the lowering on (10 block means), 0 once stopped\n";
+    kept.stream() << how.str()
                   << "# theta\tu_star_m_s\tsustained\tstopped_at_s\tq_kg_m_s\terror_kg_m_s\n";
     for (const PlannedRun& r : runs) {
       if (r.kind != "kept_alive") continue;
