@@ -184,6 +184,8 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     steps.random().restore(resumed->random_state);
     flux.restore(resumed->observer_states[0]), profiles.restore(resumed->observer_states[1]);
     wall_before = resumed->observer_states[2].at(0);
+    std::fprintf(stderr, "  %s: continued from its checkpoint at %.2f of %.2f s\n", scene.source_name.c_str(),
+                 steps.time_s(), scene.duration_s);
   }
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
@@ -383,7 +385,7 @@ int run_case(const Case& c, int argc, char** argv) {
         run_all(pending.size(), workers, [&](std::size_t q) {
           if (stop_requested()) {  // SIGTERM or SIGINT: the runs in progress checkpoint, no new one starts
             ++not_started;
-            return;
+            return false;
           }
           const std::size_t k = pending[q];
           const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
@@ -393,11 +395,12 @@ int run_case(const Case& c, int argc, char** argv) {
           const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build, run_provenance);
           if (!record) {
             ++interrupted;
-            return;
+            return false;
           }
           batch[k].record = *record;
           save_run(kept, keys[k], batch[k].record, provenance_comments(run_provenance, /*with_scene=*/false));
           fs::remove(checkpoint);
+          return true;
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));
         if (interrupted || not_started) {
           const int signal = stop_requested();
