@@ -41,8 +41,10 @@ do for [term in "pngcairo svg"] {
   if (system("test -f ".dir."/kept_alive.tsv && echo 1") eq "1") {
     plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
          '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
-         dir.'/kept_alive.tsv' using 1:($3 == 1 ? $5/q_scale : NaN) with points pt 5 lc rgb "dark-green" title "started at a stronger wind: sustained", \
-         '' using 1:($3 == 0 ? 1.5e-5 : NaN) with points pt 4 ps 1.5 lc rgb "dark-green" title "started at a stronger wind: died", \
+         dir.'/kept_alive.tsv' using 1:($3 == 1 && $7 == 0 ? $5/q_scale : NaN) with points pt 5 lc rgb "dark-green" title "started at a stronger wind: sustained", \
+         '' using 1:($3 == 0 && $7 == 0 ? 1.5e-5 : NaN) with points pt 4 ps 1.5 lc rgb "dark-green" title "started at a stronger wind: died", \
+         '' using 1:($3 == 1 && $7 > 0 ? $5/q_scale : NaN) with points pt 9 ps 1.3 lc rgb "dark-orange" title "the same, wind lowered gradually: sustained", \
+         '' using 1:($3 == 0 && $7 > 0 ? 2.2e-5 : NaN) with points pt 8 ps 1.5 lc rgb "dark-orange" title "the same, wind lowered gradually: died", \
          [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/q_scale with lines dt 2 title "thesis' Owen fit"
   } else {
     plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \

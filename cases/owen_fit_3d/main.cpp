@@ -46,6 +46,14 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
                               "wind.start_s = " + exact(c.number("kept_alive_start_s")),
                               "scene.duration_s = " + exact(c.number("kept_alive_duration_s")),
                               "measure.stop_when_settled = true"}));
+  // The same, with the wind lowered over kept_alive_ramp_s instead of at once.
+  for (double th : c.numbers("kept_alive_ramped"))
+    runs.push_back(theta_run("kept_alive_ramped", th, c.scene.seed,
+                             {"wind.start_shields = " + exact(c.number("kept_alive_from")),
+                              "wind.start_s = " + exact(c.number("kept_alive_start_s")),
+                              "wind.start_ramp_s = " + exact(c.number("kept_alive_ramp_s")),
+                              "scene.duration_s = " + exact(c.number("kept_alive_duration_s")),
+                              "measure.stop_when_settled = true"}));
   return runs;
 }
 
@@ -91,28 +99,32 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   values["theta_lowest_sustained"] = jump.lowest_sustained, values["theta_highest_dead"] = jump.highest_dead;
   values["theta_c"] = jump.centre(), values["theta_c_bracket_halfwidth"] = 0.5 * (jump.lowest_sustained - jump.highest_dead);
   values["u_star_c_m_s"] = m.shear_velocity_from_shields(jump.centre());
-  // The layer started by a stronger wind: where it dies once the wind is lowered, and its flux
-  // from 1 s after the lowering on.
+  // The layer started by a stronger wind: where it dies once the wind is lowered (at once, or
+  // over kept_alive_ramp_s), and its flux from 1 s after the lowering's end on.
   if (!c.numbers("kept_alive").empty()) {
     AtomicTextFile kept(c.out / "kept_alive.tsv");
     std::ostringstream how;  // the header in six digits, the table in full
     how << "# runs started at theta = " << c.number("kept_alive_from") << " for " << c.number("kept_alive_start_s")
-        << " s, then at theta; q from 1 s after the lowering on (10 block means), 0 once stopped\n";
+        << " s, then lowered to theta over ramp_s; q from 1 s after the lowering on (10 block means), 0 once stopped\n";
     kept.stream() << how.str()
-                  << "# theta\tu_star_m_s\tsustained\tstopped_at_s\tq_kg_m_s\terror_kg_m_s\n";
-    for (const PlannedRun& r : runs) {
-      if (r.kind != "kept_alive") continue;
-      const double th = r.tag("theta");
-      const SaturatedFlux s = run_saturated_flux(r, c.number("kept_alive_start_s") + 1.0);
-      kept.stream() << th << '\t' << m.shear_velocity_from_shields(th) << '\t' << !r.stopped() << '\t'
-                    << (r.stopped() ? r.record.scalar("stopped_since_s") : NAN) << '\t' << kg_per_m_s(s.mean, m) << '\t'
-                    << kg_per_m_s(s.error, m) << '\n';
-      values["kept_alive_q_kg_m_s_theta_" + theta_tag(th)] = kg_per_m_s(s.mean, m);
+                  << "# theta\tu_star_m_s\tsustained\tstopped_at_s\tq_kg_m_s\terror_kg_m_s\tramp_s\n";
+    for (const std::string kind : {"kept_alive", "kept_alive_ramped"}) {
+      const double ramp = kind == "kept_alive" ? 0.0 : c.number("kept_alive_ramp_s");
+      for (const PlannedRun& r : runs) {
+        if (r.kind != kind) continue;
+        const double th = r.tag("theta");
+        const SaturatedFlux s = run_saturated_flux(r, c.number("kept_alive_start_s") + ramp + 1.0);
+        kept.stream() << th << '\t' << m.shear_velocity_from_shields(th) << '\t' << !r.stopped() << '\t'
+                      << (r.stopped() ? r.record.scalar("stopped_since_s") : NAN) << '\t' << kg_per_m_s(s.mean, m)
+                      << '\t' << kg_per_m_s(s.error, m) << '\t' << ramp << '\n';
+        values[kind + "_q_kg_m_s_theta_" + theta_tag(th)] = kg_per_m_s(s.mean, m);
+      }
+      if (c.numbers(kind).empty()) continue;
+      const JumpBracket held = bracket_jump(runs, kind);
+      values[kind + "_theta_lowest_sustained"] = held.lowest_sustained;
+      values[kind + "_theta_highest_dead"] = held.highest_dead;
     }
     kept.commit();
-    const JumpBracket held = bracket_jump(runs, "kept_alive");
-    values["kept_alive_theta_lowest_sustained"] = held.lowest_sustained;
-    values["kept_alive_theta_highest_dead"] = held.highest_dead;
   }
 
   // 2. The fits, weighted by the flux errors (at least 5% of q: the spread between presets, README).

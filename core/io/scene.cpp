@@ -245,6 +245,10 @@ const std::vector<Key>& schema() {
       {"wind", "start_s", "number", "", "how long the wind of start_shields blows, seconds",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.start_s = positive(n, w); },
        [](S s) { return s.wind_on && !std::isnan(s.wind.start_s) ? num(s.wind.start_s) : std::string(); }},
+      {"wind", "start_ramp_s", "number", "0", "from start_s, theta lowered linearly to shields over this long, seconds (0: at once)",
+       [](Scene& s, N n, W w) { s.wind_on = true, s.wind.start_ramp_s = number_in(n, w, 0.0, 1e6, "0 to 1e6"); },
+       // Written only when set, so that the runs without a ramp keep their canonical text (their key).
+       [](S s) { return s.wind_on && s.wind.start_ramp_s != 0.0 ? num(s.wind.start_ramp_s) : std::string(); }},
       {"wind", "feedback", "bool", "true", "the grains' drag slows the wind (Ungar & Haff)",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.feedback = boolean(n, w); },
        [](S s) { return s.wind_on ? flag(s.wind.feedback) : std::string(); }},

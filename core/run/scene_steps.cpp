@@ -21,7 +21,8 @@ SceneSteps::SceneSteps(const Scene& scene, Grains grains, bool fresh, const Fiel
   }
   if (fresh && scene.trigger.count > 0) drop_trigger_grains(sim_.grains(), bed_height(), scene.trigger, random_);
   if (scene.perturbation.probability > 0) perturb_every_ = steps_in(scene.perturbation.interval_s);
-  if (wind_ && scene.wind.starts_stronger()) start_ends_at_ = steps_in(scene.wind.start_s);
+  if (wind_ && scene.wind.starts_stronger())
+    start_ends_at_ = steps_in(scene.wind.start_s), ramp_steps_ = scene.wind.start_ramp_s > 0 ? steps_in(scene.wind.start_ramp_s) : 0;
 }
 
 std::uint64_t SceneSteps::steps_in(double seconds) const { return saltation::steps_in(seconds, dt_s()); }
@@ -31,9 +32,17 @@ std::uint64_t SceneSteps::total_steps() const {
 }
 
 void SceneSteps::step() {
-  // Before the step, by the step count: a run restored from a checkpoint past the start lowers
-  // its wind at its first step, as the uninterrupted run did at the start's end.
-  if (start_ends_at_ && sim_.steps() >= start_ends_at_) wind_->end_start(), start_ends_at_ = 0;
+  // Before the step, by the step count alone: a run restored from a checkpoint past the start (or
+  // within the ramp) sets the wind the uninterrupted run had at that step.
+  if (start_ends_at_ && sim_.steps() >= start_ends_at_) {
+    const std::uint64_t into = sim_.steps() - start_ends_at_;
+    if (into >= ramp_steps_) {
+      wind_->end_start(), start_ends_at_ = 0;
+    } else {  // theta linear in time from start_shields (into = 0) towards shields (into = ramp)
+      const double f = static_cast<double>(into) / static_cast<double>(ramp_steps_);
+      wind_->set_shields(scene_.wind.start_shields + f * (scene_.wind.shields - scene_.wind.start_shields));
+    }
+  }
   sim_.step();
   if (wind_) sim_.set_bed_height(wind_->bed_height());  // h0 of this step for the next step's contacts
   if constexpr (optional_physics_built)

@@ -68,7 +68,8 @@ class SceneSteps {
   WindField* wind_ = nullptr;
   Random random_;
   std::uint64_t perturb_every_ = 0;  // 0: no perturbation
-  std::uint64_t start_ends_at_ = 0;  // the step from which the wind is `shields` after a stronger start; 0: none
+  std::uint64_t start_ends_at_ = 0;  // the step from which the wind is lowered after a stronger start; 0: none
+  std::uint64_t ramp_steps_ = 0;     // the lowering's length in steps ([wind] start_ramp_s); 0: at once
 };
 
 }  // namespace saltation

@@ -50,8 +50,12 @@ void WindSetup::validate() const {
     if (!has_theta) throw std::invalid_argument("[wind] start_shields needs shields (the wind after the start), not shear_velocity_m_s");
     require_wind(start_shields > 0 && std::isfinite(start_shields), "start_shields", start_shields, "> 0");
     require_wind(start_s > 0 && std::isfinite(start_s), "start_s", start_s, "> 0 s (how long the stronger wind blows)");
+    require_wind(start_ramp_s >= 0 && std::isfinite(start_ramp_s), "start_ramp_s", start_ramp_s,
+                 ">= 0 s (how long the lowering to shields takes; 0: at once)");
   } else if (!std::isnan(start_s)) {
     throw std::invalid_argument("[wind] start_s is set but start_shields is not (the stronger wind of the start)");
+  } else if (start_ramp_s != 0.0) {
+    throw std::invalid_argument("[wind] start_ramp_s is set but start_shields is not (the stronger wind the ramp lowers)");
   }
 }
 
@@ -60,6 +64,10 @@ double WindSetup::shear_velocity(const Material& m) const {
 }
 
 void WindField::end_start() { profile_.set_shear_velocity(setup_.shear_velocity(material_) / material_.velocity_scale()); }
+
+void WindField::set_shields(double theta) {
+  profile_.set_shear_velocity(material_.shear_velocity_from_shields(theta) / material_.velocity_scale());
+}
 
 WindField::WindField(const WindSetup& setup, const Material& material, const Box& box)
     : setup_(setup), material_(material), drag_(DragLaw::from(material)), area_(box.bed_area()),

@@ -57,6 +57,11 @@ struct WindSetup {
   // wind that starts it). NaN: the wind is `shields` throughout.
   double start_shields = NAN;
   double start_s = NAN;
+  // From start_s on, theta is lowered linearly in time to `shields` over this long (0: at once).
+  // A sudden drop leaves the near-bed air without shear while the layer of the stronger wind
+  // still carries the stress (bench/JOURNAL.md); a ramp tells that apart from the weaker wind
+  // itself failing to keep the layer.
+  double start_ramp_s = 0.0;
 
   // Throws std::invalid_argument naming the key, its value and the valid range.
   void validate() const;
@@ -97,6 +102,9 @@ class WindField : public ForceField {
   // The wind of `shields` after a stronger start (WindSetup::start_shields): from the next
   // add_forces on, the profile relaxes under the new u* (eq. 2.35) from where it stands.
   void end_start();
+  // During the lowering (WindSetup::start_ramp_s): the wind of Shields number `theta` from the
+  // next add_forces on.
+  void set_shields(double theta);
   // The drag x-force on grain i from the current profile (rho_s D_mean^3 g).
   double drag_x(const Grains& g, std::size_t i) const;
 

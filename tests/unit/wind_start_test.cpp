@@ -1,6 +1,7 @@
-// A stronger wind first ([wind] start_shields, start_s): the wind blows at start_shields until
-// start_s, then at shields; nothing else about the run changes, and a run continued from a
-// checkpoint past the start lowers its wind as the uninterrupted run did.
+// A stronger wind first ([wind] start_shields, start_s, start_ramp_s): the wind blows at
+// start_shields until start_s, then at shields (at once, or lowered linearly over start_ramp_s);
+// nothing else about the run changes, and a run continued from a checkpoint past the start, or
+// within the ramp, lowers its wind as the uninterrupted run did.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -89,13 +90,67 @@ TEST(WindStart, AResumedRunPastTheStartIsTheSameRun) {
                            test::read_grains_file(dir.path() / "pieces" / "final.h5"));
 }
 
+// The ramp: theta falls linearly in time from start_shields to shields over start_ramp_s. Each
+// step's theta is a function of its step count alone, so the middle of the ramp is the mean of
+// the two to round-off, and the ramp's steps fall monotonically.
+TEST(WindStart, TheRampLowersThetaLinearly) {
+  test::TempDir dir;
+  const Scene scene =
+      parse_scene(wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\nstart_ramp_s = 0.01\n"), "s.toml");
+  std::ostringstream log;
+  SceneSteps steps(scene, initial_grains(scene, log));
+  const std::uint64_t start = steps.steps_in(0.005), ramp = steps.steps_in(0.01);
+  ASSERT_GT(ramp, 100u);
+  double previous = 0.2, middle = NAN;
+  while (steps.sim().steps() < start + ramp + 10) {
+    const std::uint64_t k = steps.sim().steps();  // the step about to run: its wind is set before it
+    steps.step();
+    const double theta = steps.wind()->shields();
+    if (k < start) EXPECT_NEAR(theta, 0.2, 1e-12) << "step " << k;
+    if (k >= start) EXPECT_LE(theta, previous + 1e-12) << "step " << k;
+    if (k == start + ramp / 2) middle = theta;
+    if (k >= start + ramp) EXPECT_NEAR(theta, 0.05, 1e-12) << "step " << k;
+    previous = theta;
+  }
+  // ramp / 2 rounds down for an odd ramp: half a step's change, 0.15 / ramp, at most.
+  EXPECT_NEAR(middle, 0.125, 0.15 / static_cast<double>(ramp) + 1e-12);
+  // A sudden drop and a ramp of zero are the same run.
+  const WindRun sudden = run_steps(parse_scene(wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\n"), "a.toml"));
+  const WindRun zero =
+      run_steps(parse_scene(wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\nstart_ramp_s = 0\n"), "b.toml"));
+  test::expect_same_grains(sudden.grains, zero.grains);
+}
+
+// Interrupted within the ramp and continued from the checkpoint: the same run.
+TEST(WindStart, AResumedRunWithinTheRampIsTheSameRun) {
+  test::TempDir dir;
+  const auto text = [&](const std::string& out) {
+    return wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\nstart_ramp_s = 0.01\n") +
+           "[output]\ndirectory = \"" + (dir.path() / out).string() + "\"\nprogress = false\n";
+  };
+  std::ostringstream log;
+  RunOptions options;
+  options.log = &log;
+  run_scene(parse_scene(text("whole"), "whole.toml"), options);
+  options.stop_after_steps = 2000;  // of ~4400; the ramp runs from ~1100 to ~3300
+  run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
+  options.stop_after_steps = 0, options.resume = true;
+  run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
+  EXPECT_EQ(test::without_provenance(test::file_bytes(dir.path() / "whole" / "series.tsv")),
+            test::without_provenance(test::file_bytes(dir.path() / "pieces" / "series.tsv")));
+  test::expect_same_grains(test::read_grains_file(dir.path() / "whole" / "final.h5"),
+                           test::read_grains_file(dir.path() / "pieces" / "final.h5"));
+}
+
 TEST(WindStart, BadKeysAreNamed) {
   struct Case {
     std::string wind, key;
   };
   for (const Case& c : {Case{"start_s = 0.01\n", "start_s"}, Case{"start_shields = 0.2\n", "start_s"},
                         Case{"start_shields = 0.2\nstart_s = 0.05\n", "start_s"},
-                        Case{"start_shields = -1\nstart_s = 0.01\n", "start_shields"}}) {
+                        Case{"start_shields = -1\nstart_s = 0.01\n", "start_shields"},
+                        Case{"start_ramp_s = 0.01\n", "start_ramp_s"},
+                        Case{"start_shields = 0.2\nstart_s = 0.005\nstart_ramp_s = -1\n", "start_ramp_s"}}) {
     try {
       parse_scene(wind_scene("/nonexistent", c.wind), "s.toml");
       ADD_FAILURE() << c.wind << ": no error";
