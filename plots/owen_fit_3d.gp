@@ -36,7 +36,7 @@ do for [term in "pngcairo svg"] {
   # fig. 4.12: the jump, q~ against theta near the threshold (log scale: a stopped run is drawn at 1e-5)
   set output dir.'/jump.'.ext
   set title "the jump in 3D (thesis fig. 4.12: at theta = 0.0073); stopped runs at 1e-5"
-  set xlabel "theta"; set ylabel "q~"; set logscale xy; set key top left; set format xy "%g"
+  set xlabel "theta"; set ylabel "q~"; set logscale xy; set key bottom right; set format xy "%g"
   q_scale = 2650*sqrt(4.427*2e-4**2)  # q~ = q / (rho_s sqrt((s - 1) g D) D)
   if (system("test -f ".dir."/kept_alive.tsv && echo 1") eq "1") {
     plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
