@@ -28,6 +28,8 @@ set(SALTATION_CORE_SOURCES
   wind/bed_height.cpp
   wind/wind_field.cpp
   wind/flux.cpp
+  turbulence/tracer.cpp
+  turbulence/turbulence_field.cpp
 
 )
 add_library(saltation_core ${SALTATION_CORE_SOURCES})
