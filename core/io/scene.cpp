@@ -5,6 +5,7 @@
 #include "../exit_codes.hpp"
 #include "../fnv1a.hpp"
 #include "scene_size.hpp"
+#include "../optional_physics.hpp"
 
 #include <fstream>
 #include <functional>
@@ -302,6 +303,68 @@ const std::vector<Key>& schema() {
       {"wind", "drag_x_only", "bool", "false", "drag along x only (the text's reading) instead of the full vector",
        [](Scene& s, N n, W w) { s.wind_on = true, s.wind.drag_x_only = boolean(n, w); },
        [](S s) { return s.wind_on ? flag(s.wind.drag_x_only) : std::string(); }},
+      // [turbulence]: the tracer of ch. 2.3 (turbulence/tracer.hpp, which gives each choice's reason).
+      // Setting `dissipation` (or any key of the section) switches it on; without the section the
+      // scene has no tracer and it costs nothing.
+      {"turbulence", "dissipation", "number", "(required)",
+       "<eps>, the mean dissipation rate the tracers see, in dissipation_units (1e-8 to 100; the thesis uses 0.001 to 0.05)",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.dissipation = number_in(n, w, 1e-8, 100.0, "1e-8 to 100"); },
+       [](S s) { return s.turbulence_on ? num(s.turbulence.dissipation) : std::string(); }},
+      {"turbulence", "dissipation_units", "string", "\"SI\"",
+       "\"SI\": <eps> in m^2/s^3 (MODEL.md §4's presumption); \"reduced\": in g^{3/2} D_mean^{1/2}",
+       [](Scene& s, N n, W w) {
+         const std::string v = text(n, w);
+         if (v == "SI") s.turbulence.dissipation_units = DissipationUnits::si;
+         else if (v == "reduced") s.turbulence.dissipation_units = DissipationUnits::reduced;
+         else fail(w, "value \"" + v + "\" is not one of \"SI\", \"reduced\"");
+         s.turbulence_on = true;
+       },
+       [](S s) { return s.turbulence_on ? quoted(s.turbulence.dissipation_units == DissipationUnits::si ? "SI" : "reduced") : std::string(); }},
+      {"turbulence", "sigma_u_ustar", "number", "1.0", "sigma_u / u*, the tracers' r.m.s. velocity per component in units of the wind's u*",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.sigma_u_ustar = number_in(n, w, 1e-300, 10.0, "0 < sigma_u / u* <= 10"); },
+       [](S s) { return s.turbulence_on ? num(s.turbulence.sigma_u_ustar) : std::string(); }},
+      {"turbulence", "sigma_u_m_s", "number", "(from sigma_u_ustar)", "sigma_u in m/s, instead of sigma_u_ustar (needed without a wind)",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.sigma_u_m_s = number_in(n, w, 1e-300, 100.0, "0 < sigma_u <= 100 m/s"); },
+       [](S s) { return s.turbulence_on && !std::isnan(s.turbulence.sigma_u_m_s) ? num(s.turbulence.sigma_u_m_s) : std::string(); }},
+      {"turbulence", "r_lambda", "number", "sqrt(15 Re), Re = sigma_u^4/(<eps> nu)",
+       "the Taylor-scale Reynolds number of sigma_chi^2 = -0.354 + 0.289 log R_lambda, set directly (1 to 1e6)",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.r_lambda = number_in(n, w, 1.0, 1e6, "1 to 1e6"); },
+       [](S s) { return s.turbulence_on && !std::isnan(s.turbulence.r_lambda) ? num(s.turbulence.r_lambda) : std::string(); }},
+      {"turbulence", "log", "string", "\"natural\"", "the log of sigma_chi^2 = -0.354 + 0.289 log R_lambda: \"natural\" or \"base10\"",
+       [](Scene& s, N n, W w) {
+         const std::string v = text(n, w);
+         if (v == "natural") s.turbulence.log = TurbulenceLog::natural;
+         else if (v == "base10") s.turbulence.log = TurbulenceLog::base10;
+         else fail(w, "value \"" + v + "\" is not one of \"natural\", \"base10\"");
+         s.turbulence_on = true;
+       },
+       [](S s) { return s.turbulence_on ? quoted(s.turbulence.log == TurbulenceLog::natural ? "natural" : "base10") : std::string(); }},
+      {"turbulence", "sigma_a_step", "string", "\"exact\"",
+       "the d sigma_{a|eps}/dt term per step: \"exact\" (a scaled by sigma_{a|eps}(chi')/sigma_{a|eps}(chi)) or \"euler\" (by 1 + 3/4 dchi)",
+       [](Scene& s, N n, W w) {
+         const std::string v = text(n, w);
+         if (v == "exact") s.turbulence.sigma_a_step = SigmaAStep::exact;
+         else if (v == "euler") s.turbulence.sigma_a_step = SigmaAStep::euler;
+         else fail(w, "value \"" + v + "\" is not one of \"exact\", \"euler\"");
+         s.turbulence_on = true;
+       },
+       [](S s) { return s.turbulence_on ? quoted(s.turbulence.sigma_a_step == SigmaAStep::exact ? "exact" : "euler") : std::string(); }},
+      {"turbulence", "coupling", "string", "\"force\"",
+       "how a tracer acts on its grain: \"force\" (F = m a_t, L2412) or \"drag\" (u_t added to the air's velocity in the drag, eq. 2.40; needs [wind])",
+       [](Scene& s, N n, W w) {
+         const std::string v = text(n, w);
+         if (v == "force") s.turbulence.coupling = TurbulenceCoupling::force;
+         else if (v == "drag") s.turbulence.coupling = TurbulenceCoupling::drag;
+         else fail(w, "value \"" + v + "\" is not one of \"force\", \"drag\"");
+         s.turbulence_on = true;
+       },
+       [](S s) { return s.turbulence_on ? quoted(s.turbulence.coupling == TurbulenceCoupling::force ? "force" : "drag") : std::string(); }},
+      {"turbulence", "a0", "number", "3.3", "Lagrangian acceleration constant a0 (L2391)",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.a0 = number_in(n, w, 1e-300, 100.0, "0 < a0 <= 100"); },
+       [](S s) { return s.turbulence_on ? num(s.turbulence.a0) : std::string(); }},
+      {"turbulence", "c0", "number", "7.0", "Lagrangian structure-function constant C0 (L2391)",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.c0 = number_in(n, w, 1e-300, 100.0, "0 < C0 <= 100"); },
+       [](S s) { return s.turbulence_on ? num(s.turbulence.c0) : std::string(); }},
       {"measure", "flux_interval_s", "number", "0.01", "time between samples of the flux q~(t) (series `flux`)",
        [](Scene& s, N n, W w) { s.measure.flux_interval_s = positive(n, w); },
        [](S s) { return num(s.measure.flux_interval_s); }},
@@ -343,7 +406,7 @@ const std::vector<Key>& schema() {
 // The sections in the order they are applied ([bed] layers needs the box: [domain] first).
 const std::vector<std::string>& sections() {
   static const std::vector<std::string> s = {"scene", "domain", "material", "contact", "bed", "trigger",
-                                             "perturbation", "wind", "measure", "output"};
+                                             "perturbation", "wind", "turbulence", "measure", "output"};
   return s;
 }
 
@@ -442,6 +505,7 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   }
   if (const auto* g = doc.get("grain")) read_grain_list(s, *g, source);
   if (doc["wind"].as_table()) s.wind_on = true;  // a [wind] section, even an empty one, asks for wind
+  if (doc["turbulence"].as_table()) s.turbulence_on = true;  // as [wind]: the section asks for the tracer
 
   // Cross-key rules.
   if (s.setup.box.dimension == 2 && s.setup.box.periodic_z()) fail(source, "internal: 2D box with periodic z");
@@ -465,6 +529,16 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   try {
     s.setup.validate();
     if (s.wind_on) s.wind.validate();
+    if (s.turbulence_on) {
+      if (std::isnan(s.turbulence.dissipation)) throw std::invalid_argument("[turbulence] needs 'dissipation' (<eps>)");
+      s.turbulence.validate();
+      if (s.turbulence.coupling == TurbulenceCoupling::drag && !s.wind_on)
+        throw std::invalid_argument("[turbulence] coupling = \"drag\" needs a [wind] section (u_t enters the wind's drag)");
+      if (s.turbulence.coupling == TurbulenceCoupling::drag && !optional_physics_built)
+        throw std::invalid_argument("[turbulence] coupling = \"drag\", but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)");
+      if (!s.wind_on && std::isnan(s.turbulence.sigma_u_m_s))
+        throw std::invalid_argument("[turbulence] without a [wind] there is no u* for sigma_u_ustar: set sigma_u_m_s");
+    }
   } catch (const std::invalid_argument& e) {
     fail(source, e.what());
   }

@@ -12,6 +12,7 @@
 #include "../bed_excitation.hpp"
 #include "../simulation.hpp"
 #include "../units.hpp"
+#include "../turbulence/tracer.hpp"
 #include "../wind/wind_field.hpp"
 
 namespace saltation {
@@ -67,6 +68,9 @@ struct Scene {
 
   bool wind_on = false;  // a [wind] section switches the wind on; without it the wind costs nothing
   WindSetup wind;
+
+  bool turbulence_on = false;  // a [turbulence] section switches the tracer on (turbulence/tracer.hpp)
+  TurbulenceSetup turbulence;
 
   std::filesystem::path output_directory;
   double series_interval_s = 0.01;

@@ -10,15 +10,27 @@ namespace saltation {
 
 SceneSteps::SceneSteps(const Scene& scene, Grains grains, bool fresh, const FieldWrapper& wrap)
     : scene_(scene), sim_(scene.setup, std::move(grains)), random_(scene.seed) {
+  std::unique_ptr<WindField> wind;
   if (scene.wind_on) {
-    auto field = std::make_unique<WindField>(scene.wind, scene.material, scene.setup.box);
-    wind_ = field.get();
+    wind = std::make_unique<WindField>(scene.wind, scene.material, scene.setup.box);
+    wind_ = wind.get();
     // The initial profile, and with it h0, before the field joins: adding it computes the forces
     // of t = 0, whose pair laws (bed or mid-air) need h0.
     wind_->initialise(sim_.grains());
     sim_.set_bed_height(wind_->bed_height());
-    sim_.add_field(wrap ? wrap(std::move(field)) : std::move(field));
   }
+  // The tracer joins before the wind: each step it moves first, so that with the drag coupling
+  // the drag sees this step's u_t, and the wind computes its forces of t = 0 once, as without it.
+  if (scene.turbulence_on) {
+    const double u_star = scene.wind_on ? scene.wind.shear_velocity(scene.material) : 0.0;
+    auto field = std::make_unique<TurbulenceField>(scene.turbulence,
+                                                   TracerParameters::from(scene.turbulence, scene.material, u_star),
+                                                   sim_.dt(), scene.setup.box.dimension, scene.seed);
+    turbulence_ = field.get();
+    sim_.add_field(std::move(field));
+    if (scene.turbulence.coupling == TurbulenceCoupling::drag) wind_->add_fluctuation(turbulence_->velocity_columns());
+  }
+  if (wind) sim_.add_field(wrap ? wrap(std::move(wind)) : std::move(wind));
   if (fresh && scene.trigger.count > 0) drop_trigger_grains(sim_.grains(), bed_height(), scene.trigger, random_);
   if (scene.perturbation.probability > 0) perturb_every_ = steps_in(scene.perturbation.interval_s);
   if (wind_ && scene.wind.starts_stronger()) start_ends_at_ = steps_in(scene.wind.start_s);

@@ -13,6 +13,7 @@
 #include "../io/scene.hpp"
 #include "../random.hpp"
 #include "../simulation.hpp"
+#include "../turbulence/turbulence_field.hpp"
 #include "../wind/wind_field.hpp"
 
 namespace saltation {
@@ -53,6 +54,7 @@ class SceneSteps {
   Simulation& sim() { return sim_; }
   const Simulation& sim() const { return sim_; }
   const WindField* wind() const { return wind_; }
+  const TurbulenceField* turbulence() const { return turbulence_; }  // null without [turbulence]
   Random& random() { return random_; }
   const Random& random() const { return random_; }
   double time_s() const { return sim_.time() * scene_.material.time_scale(); }
@@ -66,6 +68,7 @@ class SceneSteps {
   const Scene& scene_;
   Simulation sim_;
   WindField* wind_ = nullptr;
+  TurbulenceField* turbulence_ = nullptr;
   Random random_;
   std::uint64_t perturb_every_ = 0;  // 0: no perturbation
   std::uint64_t start_ends_at_ = 0;  // the step from which the wind is `shields` after a stronger start; 0: none

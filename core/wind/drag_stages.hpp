@@ -8,7 +8,7 @@
 // A new stage is one new type in the place of its kind, not one more flag of the loop: the
 // turbulent fluctuation of the air at each grain (read from the grain's columns,
 // Grains::add_column) is a flow that wraps MeanWind and takes the grain's fluctuation off its
-// slip, slip.x -= u'_x[i] and so on.
+// slip, slip.x -= u'_x[i] and so on (FluctuatingWind).
 #pragma once
 
 #include <cstddef>
@@ -37,6 +37,21 @@ struct MeanWind {
   }
   // du/dy at height y (the shear lift's).
   double shear(double y) const { return profile.shear_at<Log>(y); }
+};
+
+// The air's velocity at a grain with the turbulent fluctuation of its tracer added, u = u(y) x +
+// u_t (eq. 2.40; turbulence/tracer.hpp, coupling = "drag"): u_t read from the tracer's grain
+// columns. The lift still sees the mean shear (eq. 2.39 is written for the mean profile).
+template <class Mean>
+struct FluctuatingWind {
+  Mean mean;
+  const double *ux, *uy, *uz;  // u_t per grain, memory order (uz: zeros in 2D)
+  std::size_t cell(double y) const { return mean.cell(y); }
+  Slip slip(std::size_t grain, double y, std::size_t cell, double vx, double vy, double vz) const {
+    const Slip s = mean.slip(grain, y, cell, vx, vy, vz);
+    return {s.x - ux[grain], s.y - uy[grain], s.z - uz[grain]};
+  }
+  double shear(double y) const { return mean.shear(y); }
 };
 
 // The lift stage takes the vertical drag fy and returns the vertical force. Its arguments are

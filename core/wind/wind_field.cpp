@@ -109,7 +109,8 @@ void WindField::for_each_drag(const Grains& g, const Flow flow, const Drag law, 
 }
 
 // The stages of this step's drag pass, chosen once: the air at the grain (the mean wind,
-// interpolated in ln y or in y), Cheng's drag law, the lift or none; and the dimension.
+// interpolated in ln y or in y, with or without a tracer's fluctuation), Cheng's drag law, the
+// lift or none; and the dimension.
 template <class Sink>
 void WindField::dispatch_drag(const Grains& g, Sink sink) const {
   const auto with = [&](auto flow, auto lift) {
@@ -122,6 +123,15 @@ void WindField::dispatch_drag(const Grains& g, Sink sink) const {
     }
     with(flow, NoLift{});
   };
+  if constexpr (optional_physics_built) {
+    if (fluctuating_) {
+      const double *ux = g.column(fluctuation_[0]).data(), *uy = g.column(fluctuation_[1]).data(),
+                   *uz = g.column(fluctuation_[2]).data();
+      if (setup_.log_interpolation) with_flow(FluctuatingWind<MeanWind<true>>{{profile_}, ux, uy, uz});
+      else with_flow(FluctuatingWind<MeanWind<false>>{{profile_}, ux, uy, uz});
+      return;
+    }
+  }
   if (setup_.log_interpolation) with_flow(MeanWind<true>{profile_});
   else with_flow(MeanWind<false>{profile_});
 }

@@ -10,6 +10,7 @@
 // and O(grid) for the profile, with one logarithm per node only when h0 has moved.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -97,7 +98,13 @@ class WindField : public ForceField {
   // The wind of `shields` after a stronger start (WindSetup::start_shields): from the next
   // add_forces on, the profile relaxes under the new u* (eq. 2.35) from where it stands.
   void end_start();
-  // The drag x-force on grain i from the current profile (rho_s D_mean^3 g).
+  // From now on the drag sees the air's velocity u(y) x + u_t, u_t from these grain columns (x,
+  // y, z: a turbulence tracer's velocity, turbulence/turbulence_field.hpp; eq. 2.40). Off (the
+  // default) the drag pass is the one without it: the choice is made once per step.
+  void add_fluctuation(const std::array<std::size_t, 3>& columns) { fluctuation_ = columns, fluctuating_ = true; }
+  bool fluctuating() const { return fluctuating_; }
+  // The drag x-force on grain i from the current profile (rho_s D_mean^3 g), without any
+  // fluctuation.
   double drag_x(const Grains& g, std::size_t i) const;
 
  private:
@@ -129,6 +136,8 @@ class WindField : public ForceField {
   std::vector<double> partials_;  // lane sums of drag and volume per slice (slice_sums.hpp; scratch)
   std::size_t filled_top_ = 0;  // highest slice holding a grain at the last binning
   PackingSlabs slabs_;          // how the packing rule reads filled_
+  std::array<std::size_t, 3> fluctuation_{};  // grain columns of u_t (add_fluctuation)
+  bool fluctuating_ = false;
   int dimension_;
 };
 
