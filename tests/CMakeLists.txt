@@ -52,6 +52,9 @@ saltation_test(backoff_barrier_test unit unit/backoff_barrier_test.cpp)
 # The team a run takes: the faster of all threads and one.
 saltation_test(team_size_test unit unit/team_size_test.cpp)
 
+# The turbulence tracer's statistics, random streams, resume, convergence in dt, extreme <eps>.
+saltation_test(turbulence_test unit unit/turbulence_test.cpp)
+
 saltation_test(extremes_test stability stability/extremes_test.cpp)
 # A run that goes wrong stops (core/blow_up.hpp): in the core and as the runner's exit code.
 saltation_test(blow_up_test stability stability/blow_up_test.cpp)
