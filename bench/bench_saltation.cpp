@@ -88,6 +88,12 @@ int main(int argc, char** argv) {
   app.add_option("--perturbation", perturbation, "perturb the bed: probability per surface grain per second (0: off)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--lift", lift, "shear lift on (C_l = 0.425 C_d)");
+  double turbulence = 0.0;
+  std::string coupling = "force";
+  app.add_option("--turbulence", turbulence, "turbulence tracer on with this <eps>, m^2/s^3 (0: off, the scene's [turbulence] kept)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--coupling", coupling, "the tracer's coupling with --turbulence: force or drag")
+      ->check(CLI::IsMember({"force", "drag"}));
   app.add_option("--steps", fixed_steps, "run exactly this many timed steps (a multiple of 500), then print a state checksum")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -109,6 +115,10 @@ int main(int argc, char** argv) {
   if (!std::isnan(skin)) scene.setup.neighbour_skin = skin;
   if (!std::isnan(theta)) scene.wind.shields = theta, scene.wind.shear_velocity_m_s = NAN;
   if (lift) scene.wind.lift = true;
+  if (turbulence > 0) {
+    scene.turbulence_on = true, scene.turbulence.dissipation = turbulence;
+    scene.turbulence.coupling = coupling == "drag" ? TurbulenceCoupling::drag : TurbulenceCoupling::force;
+  }
   if (!optional_physics_built && perturbation > 0) {
     std::cerr << "bench_saltation: error: --perturbation " << perturbation
               << ", but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)\n";
@@ -194,6 +204,11 @@ int main(int argc, char** argv) {
   std::printf("build: %s; lift %s, perturbation %s\n",
               optional_physics_built ? "with the optional physics" : "without the optional physics (bare)",
               scene.wind.lift ? "on" : "off", perturbed ? "on" : "off");
+  if (const TurbulenceField* t = scene_steps->turbulence())
+    std::printf("turbulence: on, coupling %s; %s\n", t->setup().coupling == TurbulenceCoupling::force ? "force" : "drag",
+                t->parameters().describe(scene.material).c_str());
+  else
+    std::printf("turbulence: off\n");
   std::printf("developed: %g s of simulated time (%s)\n", develop_s,
               restored ? ("restored from " + developed_file).c_str() : "run here");
   std::printf("airborne: %.1f%% of the grains with their centre > h0 + 1 D, %.2f%% > h0 + 5 D (averages); "
@@ -213,6 +228,8 @@ int main(int argc, char** argv) {
   std::printf("shares of the step: rebuild %.1f%%, pair forces %.1f%%, integration %.1f%%, wind %.1f%%, other %.1f%%\n",
               share(st.rebuild), share(st.pairs), share(st.integration), share(wind_s), share(other));
   std::printf("wind (feedback + drag): %.1f%% of the step\n", share(wind_s));
+  // The force fields' stage less the wind's time: the tracer's (it runs first, turbulence_field.hpp).
+  if (scene_steps->turbulence()) std::printf("turbulence tracer: %.1f%% of the step\n", share(st.fields - wind_s));
   if (fixed_steps)
     std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
                 static_cast<unsigned long long>(sim.grains().state_checksum()));

@@ -359,6 +359,10 @@ const std::vector<Key>& schema() {
          s.turbulence_on = true;
        },
        [](S s) { return s.turbulence_on ? quoted(s.turbulence.coupling == TurbulenceCoupling::force ? "force" : "drag") : std::string(); }},
+      {"turbulence", "update_t_eta", "number", "0.01",
+       "the tracers' step / t_eta at <eps>, rounded down to whole DEM steps (at least one); 0: every DEM step (0 to 1)",
+       [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.update_t_eta = number_in(n, w, 0.0, 1.0, "0 to 1"); },
+       [](S s) { return s.turbulence_on ? num(s.turbulence.update_t_eta) : std::string(); }},
       {"turbulence", "a0", "number", "3.3", "Lagrangian acceleration constant a0 (L2391)",
        [](Scene& s, N n, W w) { s.turbulence_on = true, s.turbulence.a0 = number_in(n, w, 1e-300, 100.0, "0 < a0 <= 100"); },
        [](S s) { return s.turbulence_on ? num(s.turbulence.a0) : std::string(); }},

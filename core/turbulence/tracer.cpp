@@ -26,6 +26,8 @@ void TurbulenceSetup::validate() const {
     require_turbulence(r_lambda >= 1.0 && r_lambda <= 1e6, "r_lambda", r_lambda, "1 to 1e6");
   require_turbulence(a0 > 0 && a0 <= 100.0, "a0", a0, "0 < a0 <= 100 (3.3 in L2391)");
   require_turbulence(c0 > 0 && c0 <= 100.0, "c0", c0, "0 < C0 <= 100 (7.0 in L2391)");
+  require_turbulence(update_t_eta >= 0 && update_t_eta <= 1.0, "update_t_eta", update_t_eta,
+                     "0 to 1 (the tracers' step / t_eta; 0: every DEM step)");
 }
 
 TracerParameters TracerParameters::from(const TurbulenceSetup& setup, const Material& m, double u_star_m_s) {

@@ -51,7 +51,14 @@
 //   beta = 1/(T_L t_eta) at eps_{n+1}. Backward Euler on the damped oscillator is stable at any
 //   alpha dt (an extreme eps makes t_eta short: at <eps> = 1 m^2/s^3 and e^chi = 20, t_eta = 1 ms),
 //   and first order in dt, as Euler-Maruyama is: the variances converge as dt -> 0
-//   (tests/unit/turbulence_test.cpp). At the DEM's dt (~5 us) dt / t_eta < 0.01.
+//   (tests/unit/turbulence_test.cpp).
+// - The tracers' step: t_eta / 100 at <eps> (`update_t_eta = 0.01`), a whole number k of DEM
+//   steps, u_t and a_t held between updates. The DEM's step (~5 us) is 1/5000 of t_eta at
+//   <eps> = 0.03 m^2/s^3: updating every step would spend the tracer's cost 50 times for nothing
+//   (bench/turbulence_cost.sh measures both). The step's bias at t_eta / 100 is a few 0.1% of
+//   <a^2> (-2% at t_eta / 16, DtToZeroConvergesToTheModelsStatistics), more for the tracers
+//   of large eps, whose own t_eta is shorter (e^chi = 10: t_eta / 32, about -1%).
+//   `update_t_eta = 0` updates every DEM step.
 // - Initial state: each grain's tracer drawn from the stationary law (chi ~ N(<chi>, sigma_chi^2),
 //   u ~ N(0, sigma_u^2), a ~ N(0, sigma^2_{a|eps})), so that a run starts in developed turbulence,
 //   not from u = a = 0 and a transient of T_L.
@@ -92,6 +99,9 @@ struct TurbulenceSetup {
   SigmaAStep sigma_a_step = SigmaAStep::exact;
   TurbulenceCoupling coupling = TurbulenceCoupling::force;
   double a0 = 3.3, c0 = 7.0;  // Lagrangian structure constants (L2391)
+  // The tracers' own step, as a fraction of t_eta at <eps>, rounded down to a whole number of the
+  // DEM's steps (at least one); 0: every DEM step.
+  double update_t_eta = 0.01;
 
   // Throws std::invalid_argument naming the key, its value and the valid range.
   void validate() const;

@@ -1,5 +1,7 @@
 #include "turbulence_field.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "../threads.hpp"
@@ -7,7 +9,7 @@
 namespace saltation {
 
 namespace {
-constexpr double state_tag = 20261220.0;  // marks a turbulence state; bump when the layout changes
+constexpr double state_tag = 20261221.0;  // marks a turbulence state; bump when the layout changes
 // Counter word 3: which draw of a step (the steps' own, or the initial state's two).
 constexpr std::uint64_t stream_step = 0, stream_initial_a = 1, stream_initial_b = 2;
 const char* const column_names[7] = {"turbulence_chi", "turbulence_ux", "turbulence_uy", "turbulence_uz",
@@ -16,7 +18,10 @@ const char* const column_names[7] = {"turbulence_chi", "turbulence_ux", "turbule
 
 TurbulenceField::TurbulenceField(const TurbulenceSetup& setup, const TracerParameters& parameters, double dt,
                                  int dimension, std::uint64_t seed)
-    : setup_(setup), parameters_(parameters), kernel_(TracerStep::of(parameters, dt)), dimension_(dimension),
+    : setup_(setup), parameters_(parameters),
+      steps_per_update_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::floor(setup.update_t_eta * parameters.t_eta_mean / dt)))),
+      kernel_(TracerStep::of(parameters, static_cast<double>(steps_per_update_) * dt)), dimension_(dimension),
       // The scene's seed, with a constant of its own in the upper word ("turb"), so that the
       // tracer's numbers are not those of any other user of the seed.
       key0_(seed & 0xFFFFFFFFu), key1_(((seed >> 32) ^ 0x74757262u) & 0xFFFFFFFFu) {
@@ -55,7 +60,7 @@ void TurbulenceField::draw_stationary(Grains& g) const {
 template <int Components, SigmaAStep Step>
 void TurbulenceField::advance_block(Grains& g, std::size_t begin, std::size_t end) const {
   const TracerStep k = kernel_;
-  const std::uint64_t step_lo = steps_ & 0xFFFFFFFFu, step_hi = steps_ >> 32, key0 = key0_, key1 = key1_;
+  const std::uint64_t step_lo = updates_ & 0xFFFFFFFFu, step_hi = updates_ >> 32, key0 = key0_, key1 = key1_;
   const std::uint32_t* id = g.id.data();
   double* chi = g.column(column_[0]).data();
   double *ux = g.column(column_[1]).data(), *uy = g.column(column_[2]).data(), *uz = g.column(column_[3]).data();
@@ -101,39 +106,48 @@ void TurbulenceField::add_forces(Grains& g, const Box& /*box*/, double time) {
     draw_stationary(g);
     started_ = true, time_ = time;
   } else if (time > time_) {
-    const bool exact = setup_.sigma_a_step == SigmaAStep::exact;
-    const bool force = setup_.coupling == TurbulenceCoupling::force;
-    // With the force coupling, each block's forces follow its tracers in the same pass.
-    for_grains(g.size(), [&](std::size_t begin, std::size_t end) {
-      if (dimension_ == 3) {
-        if (exact) advance_block<3, SigmaAStep::exact>(g, begin, end);
-        else advance_block<3, SigmaAStep::euler>(g, begin, end);
-      } else {
-        if (exact) advance_block<2, SigmaAStep::exact>(g, begin, end);
-        else advance_block<2, SigmaAStep::euler>(g, begin, end);
-      }
-      if (force) add_force_block(g, begin, end);
-    });
-    ++steps_, time_ = time;
-    return;
+    time_ = time;
+    if (++steps_ % steps_per_update_ == 0) {
+      const bool exact = setup_.sigma_a_step == SigmaAStep::exact;
+      const bool force = setup_.coupling == TurbulenceCoupling::force;
+      // With the force coupling, each block's forces follow its tracers in the same pass.
+      for_grains(g.size(), [&](std::size_t begin, std::size_t end) {
+        if (dimension_ == 3) {
+          if (exact) advance_block<3, SigmaAStep::exact>(g, begin, end);
+          else advance_block<3, SigmaAStep::euler>(g, begin, end);
+        } else {
+          if (exact) advance_block<2, SigmaAStep::exact>(g, begin, end);
+          else advance_block<2, SigmaAStep::euler>(g, begin, end);
+        }
+        if (force) add_force_block(g, begin, end);
+      });
+      ++updates_;
+      return;
+    }
   }
   if (setup_.coupling == TurbulenceCoupling::force)
     for_grains(g.size(), [&](std::size_t begin, std::size_t end) { add_force_block(g, begin, end); });
 }
 
 std::vector<double> TurbulenceField::state() const {
-  // The step count as two 32-bit halves: each exact in a double.
-  return {state_tag, started_ ? 1.0 : 0.0, static_cast<double>(steps_ & 0xFFFFFFFFu),
-          static_cast<double>(steps_ >> 32), time_};
+  // The counts as 32-bit halves: each exact in a double.
+  const auto low = [](std::uint64_t v) { return static_cast<double>(v & 0xFFFFFFFFu); };
+  const auto high = [](std::uint64_t v) { return static_cast<double>(v >> 32); };
+  return {state_tag, started_ ? 1.0 : 0.0, low(steps_), high(steps_), low(updates_), high(updates_),
+          static_cast<double>(steps_per_update_), time_};
 }
 
 void TurbulenceField::restore(const std::vector<double>& s) {
-  if (s.size() != 5 || s[0] != state_tag)
+  if (s.size() != 8 || s[0] != state_tag)
     throw std::invalid_argument("turbulence state does not match this field: " + std::to_string(s.size()) +
-                                " values, expected 5 (another field's state, or another layout)");
+                                " values, expected 8 (another field's state, or another layout)");
+  if (s[6] != static_cast<double>(steps_per_update_))
+    throw std::invalid_argument("turbulence state: " + std::to_string(s[6]) + " steps per tracer step, this field takes " +
+                                std::to_string(steps_per_update_) + " (another time step or update_t_eta)");
+  const auto join = [](double low, double high) { return static_cast<std::uint64_t>(low) | (static_cast<std::uint64_t>(high) << 32); };
   started_ = s[1] != 0.0;
-  steps_ = static_cast<std::uint64_t>(s[2]) | (static_cast<std::uint64_t>(s[3]) << 32);
-  time_ = s[4];
+  steps_ = join(s[2], s[3]), updates_ = join(s[4], s[5]);
+  time_ = s[7];
 }
 
 }  // namespace saltation

@@ -11,12 +11,14 @@
 //
 // The field is called at the end of every step with the step's new time, and once more at the
 // start and whenever a field joins the simulation (Simulation::add_field) with a time it has
-// seen: it advances the tracers only when the time has moved on, and otherwise adds the force of
-// the tracers as they are. Its first call draws every tracer from the stationary law.
+// seen: it counts a step only when the time has moved on, advances the tracers by one tracer step
+// (k DEM steps, tracer.hpp) every k-th step, and adds the force of the tracers as they are at
+// every call. Its first call draws every tracer from the stationary law.
 //
-// Cost per grain-step: one Philox call (four 32-bit words: four Gaussians), two exponentials,
-// one square root and one division, in SIMD lanes, split among threads in whole work blocks
-// (threads.hpp), plus the seven columns' loads and stores (bench/turbulence_cost.sh).
+// Cost per tracer step and grain: one Philox call (four 32-bit words: four Gaussians), two
+// exponentials, one square root and one division, in SIMD lanes, split among threads in whole
+// work blocks (threads.hpp), plus the seven columns' loads and stores; per DEM step and grain,
+// with the force coupling, the force m a_t (bench/turbulence_cost.sh).
 #pragma once
 
 #include <array>
@@ -45,7 +47,9 @@ class TurbulenceField : public ForceField {
 
   const TurbulenceSetup& setup() const { return setup_; }
   const TracerParameters& parameters() const { return parameters_; }
-  std::uint64_t steps() const { return steps_; }
+  std::uint64_t steps() const { return steps_; }        // DEM steps seen
+  std::uint64_t updates() const { return updates_; }    // tracer steps taken
+  std::uint64_t steps_per_update() const { return steps_per_update_; }
   // The columns of u_t (x, y, z) and a_t, for the drag coupling and for tests.
   std::array<std::size_t, 3> velocity_columns() const { return {column_[1], column_[2], column_[3]}; }
   std::array<std::size_t, 3> acceleration_columns() const { return {column_[4], column_[5], column_[6]}; }
@@ -59,12 +63,14 @@ class TurbulenceField : public ForceField {
 
   TurbulenceSetup setup_;
   TracerParameters parameters_;
-  TracerStep kernel_;
+  std::uint64_t steps_per_update_ = 1;  // DEM steps per tracer step (TurbulenceSetup::update_t_eta)
+  TracerStep kernel_;                   // for a tracer step of steps_per_update_ DEM steps
   int dimension_;
   std::uint64_t key0_, key1_;  // Philox key from the scene's seed
   std::array<std::size_t, 7> column_{};
   bool started_ = false;
-  std::uint64_t steps_ = 0;  // steps advanced: the counter of their random numbers
+  std::uint64_t steps_ = 0;    // DEM steps seen since the start
+  std::uint64_t updates_ = 0;  // tracer steps taken: the counter of their random numbers
   double time_ = 0.0;        // the time of the tracers' state
 };
 

@@ -329,15 +329,18 @@ TEST(Turbulence, DtToZeroConvergesToTheModelsStatistics) {
   }
 }
 
-// Extreme <eps>, 1e-5 to 1 m^2/s^3 (t_eta from 1.3 s down to 4 ms), at the DEM's time step of the
-// case (4.5 us) and at 1000 of them: every tracer stays finite and Var u stays sigma_u^2 (no
-// growing mode), over 2000 steps.
+// Extreme <eps>, 1e-5 to 1 m^2/s^3 (t_eta from 1.3 s down to 4 ms), with tracer steps of the DEM's
+// time step of the case (4.5 us, update_t_eta = 0) and of 1000 of them: every tracer stays finite
+// and Var u stays sigma_u^2 (no growing mode), over 2000 tracer steps.
 TEST(Turbulence, ExtremeDissipationIsStable) {
   const Material m;
   for (double eps : {1e-5, 1e-3, 1e-1, 1.0}) {
     for (double dt_s : {4.5e-6, 4.5e-3}) {
-      const TracerParameters p = TracerParameters::from(at(eps), m, 0.17);
-      Bank b(2048, at(eps), dt_s / m.time_scale() / p.t_eta_mean);
+      TurbulenceSetup s = at(eps);
+      s.update_t_eta = 0.0;
+      const TracerParameters p = TracerParameters::from(s, m, 0.17);
+      Bank b(2048, s, dt_s / m.time_scale() / p.t_eta_mean);
+      ASSERT_EQ(b.field->steps_per_update(), 1u);
       b.run(2000 * b.dt);
       std::size_t bad = 0;
       for (double v : b.all(true)) bad += !std::isfinite(v);
@@ -385,6 +388,33 @@ TEST(Turbulence, SameStreamOnAnyThreadCountAndMemoryOrder) {
   EXPECT_NE(other.u(0)[0], one[1000 + 0]);
 }
 
+// Tracer steps of k DEM steps (update_t_eta) are the steps of a tracer run at k dt, bit for bit,
+// and the force m a_t acts at every DEM step in between.
+TEST(Turbulence, TracerStepsOfSeveralDemStepsAreTracerStepsOfTheirLength) {
+  const Material m;
+  TurbulenceSetup s = at(0.03);
+  const TracerParameters p = TracerParameters::from(s, m, 0.17);
+  const double dem_dt = 1e-3 * p.t_eta_mean;  // update_t_eta = 0.01: ten DEM steps a tracer step
+  TurbulenceField sub(s, p, dem_dt, 3, 7), whole(s, p, 10 * dem_dt, 3, 7);
+  ASSERT_EQ(sub.steps_per_update(), 10u);
+  ASSERT_EQ(whole.steps_per_update(), 1u);
+  Grains a, b;
+  for (int i = 0; i < 64; ++i) a.add(1.0, i, 1.0, 0.0), b.add(1.0, i, 1.0, 0.0);
+  sub.add_columns(a), whole.add_columns(b);
+  const Box box;
+  sub.add_forces(a, box, 0.0), whole.add_forces(b, box, 0.0);
+  for (int k = 1; k <= 300; ++k) {
+    std::fill(a.fx.begin(), a.fx.end(), 0.0);
+    sub.add_forces(a, box, k * dem_dt);
+    if (k % 10 == 0) whole.add_forces(b, box, (k / 10) * 10 * dem_dt);
+    // Between updates the force is that of the tracers as they stand.
+    ASSERT_EQ(a.fx[5], a.mass[5] * a.column(sub.acceleration_columns()[0])[5]) << "step " << k;
+  }
+  EXPECT_EQ(sub.updates(), 30u);
+  for (std::size_t c = 0; c < a.columns().size(); ++c)
+    EXPECT_EQ(std::memcmp(a.column(c).data(), b.column(c).data(), a.size() * sizeof(double)), 0) << "column " << c;
+}
+
 // A scene with the tracer on (both couplings), stopped and resumed through a checkpoint file as
 // the scene runner does it, continues bit for bit: grains, the tracers' columns, the field's state.
 TEST(Turbulence, CheckpointAndResumeAreBitIdentical) {
@@ -421,6 +451,7 @@ TEST(Turbulence, CheckpointAndResumeAreBitIdentical) {
     }
     EXPECT_EQ(whole.turbulence()->state(), resumed.turbulence()->state()) << coupling;
     EXPECT_EQ(whole.turbulence()->steps(), 600u) << coupling;
+    EXPECT_GT(whole.turbulence()->updates(), 1u) << coupling;
     // The tracer acted: the run with it is not the run without it.
     std::string off = text.substr(0, text.find("[turbulence]")) + text.substr(text.find("[[grain]]"));
     const Scene quiet = parse_scene(off, "quiet.toml");
