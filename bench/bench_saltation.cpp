@@ -22,6 +22,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -94,6 +95,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--coupling", coupling, "the tracer's coupling with --turbulence: force or drag")
       ->check(CLI::IsMember({"force", "drag"}));
+  double update_t_eta = NAN;
+  app.add_option("--update-t-eta", update_t_eta, "with --turbulence: the tracers' step / t_eta (0: every step; default 0.01)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--steps", fixed_steps, "run exactly this many timed steps (a multiple of 500), then print a state checksum")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -118,6 +122,7 @@ int main(int argc, char** argv) {
   if (turbulence > 0) {
     scene.turbulence_on = true, scene.turbulence.dissipation = turbulence;
     scene.turbulence.coupling = coupling == "drag" ? TurbulenceCoupling::drag : TurbulenceCoupling::force;
+    if (!std::isnan(update_t_eta)) scene.turbulence.update_t_eta = update_t_eta;
   }
   if (!optional_physics_built && perturbation > 0) {
     std::cerr << "bench_saltation: error: --perturbation " << perturbation
@@ -179,6 +184,7 @@ int main(int argc, char** argv) {
   sim.time_stages(true), sim.reset_stage_seconds();
   const auto builds_before = sim.neighbours().builds();
   const auto start = clock_type::now();
+  const std::clock_t cpu_start = std::clock();  // the process' CPU time
   std::uint64_t steps = 0;
   double elapsed = 0.0, airborne = 0.0, flying = 0.0, top = 0.0;
   std::uint64_t samples = 0;
@@ -205,8 +211,9 @@ int main(int argc, char** argv) {
               optional_physics_built ? "with the optional physics" : "without the optional physics (bare)",
               scene.wind.lift ? "on" : "off", perturbed ? "on" : "off");
   if (const TurbulenceField* t = scene_steps->turbulence())
-    std::printf("turbulence: on, coupling %s; %s\n", t->setup().coupling == TurbulenceCoupling::force ? "force" : "drag",
-                t->parameters().describe(scene.material).c_str());
+    std::printf("turbulence: on, coupling %s, a tracer step every %llu steps; %s\n",
+                t->setup().coupling == TurbulenceCoupling::force ? "force" : "drag",
+                static_cast<unsigned long long>(t->steps_per_update()), t->parameters().describe(scene.material).c_str());
   else
     std::printf("turbulence: off\n");
   std::printf("developed: %g s of simulated time (%s)\n", develop_s,
@@ -238,6 +245,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(sim.team_size().windows_on_team()), threads,
                 static_cast<unsigned long long>(sim.team_size().windows_on_one()));
   std::printf("ns per particle-step: %.3f\n", 1e9 * elapsed / (n * static_cast<double>(steps)));
+  // Per second of the process' CPU time (all its threads'): on a machine loaded by other work the
+  // wall time holds the waits for a vCPU, which this does not.
+  const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  std::printf("particle-steps per CPU second: %.4g\n", n * static_cast<double>(steps) / cpu_s);
   std::printf("particle-steps/s: %.4g threads: %d\n", n * static_cast<double>(steps) / elapsed, threads);
   return 0;
 }

@@ -1,7 +1,8 @@
-// Physics a scene can switch on but rarely does: the shear lift, the bed perturbation (and, when
-// they come, turbulent fluctuations). Switched off at run time they must cost nothing: the lift
-// is a template parameter of the drag loop, the perturbation one test per step, and a force
-// field that is off is not in the scene at all (force_field.hpp).
+// Physics a scene can switch on but rarely does: the shear lift, the bed perturbation, the
+// turbulence tracer's u_t in the drag. Switched off at run time they must cost nothing: the lift
+// and the fluctuating air are template parameters of the drag loop, the perturbation one test
+// per step, and a force field that is off (the tracer itself) is not in the scene at all
+// (force_field.hpp).
 //
 // To show that "off" costs nothing, the core can be built without them
 // (-DSALTATION_OPTIONAL_PHYSICS=0: bench_saltation_bare, bench/JOURNAL.md): that build has no lift

@@ -294,6 +294,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     log << "  wind: theta = " << wind->shields() << ", u* = " << wind->shear_velocity_m_s() << " m/s ("
         << wind->shear_velocity() << " reduced), feedback " << (scene.wind.feedback ? "on" : "off") << ", h0 = "
         << wind->bed_height() << " D\n";
+  if (const TurbulenceField* t = steps.turbulence())
+    log << "  turbulence: " << t->parameters().describe(scene.material) << "; coupling "
+        << (scene.turbulence.coupling == TurbulenceCoupling::force ? "force" : "drag") << ", a tracer step every "
+        << t->steps_per_update() << " steps\n";
 
   FluxSeries settled;  // the stop test, when the scene asks for it
   ProfileMean profiles;
