@@ -14,6 +14,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -30,6 +31,7 @@
 #include "run/scene_steps.hpp"
 #include "support/temp_dir.hpp"
 #include "support/threads.hpp"
+#include "support/wind_beds.hpp"
 #include "counter_random.hpp"
 #include "simd_exp.hpp"
 #include "turbulence/tracer.hpp"
@@ -413,6 +415,37 @@ TEST(Turbulence, TracerStepsOfSeveralDemStepsAreTracerStepsOfTheirLength) {
   EXPECT_EQ(sub.updates(), 30u);
   for (std::size_t c = 0; c < a.columns().size(); ++c)
     EXPECT_EQ(std::memcmp(a.column(c).data(), b.column(c).data(), a.size() * sizeof(double)), 0) << "column " << c;
+}
+
+// The drag coupling (eq. 2.40): the wind's drag on a grain is Cheng's law on its slip through the
+// air u(y) x + u_t, with u_t read from the columns the wind was given, in x, y and z; a grain
+// without fluctuation gets the mean wind's drag.
+TEST(Turbulence, DragCouplingAddsTheFluctuationToTheAir) {
+  const Material m;
+  const Box box = test::box_2d(20.0, 60.0);
+  WindSetup w = test::wind_with_shields(0.1);
+  w.feedback = false;
+  WindField wind(w, m, box);
+  Grains g = test::lattice_bed(box.length, 4);
+  const std::size_t first = g.size();
+  g.add(1.0, 3.0, 10.0, 0.0), g.add(1.0, 7.0, 10.0, 0.0, 0.5, -0.2, 0.0);
+  const std::array<std::size_t, 3> columns = {g.add_column("fx_air"), g.add_column("fy_air"), g.add_column("fz_air")};
+  const double ut[3] = {0.7, -0.4, 0.3};
+  for (int c = 0; c < 3; ++c) g.column(columns[static_cast<std::size_t>(c)])[first] = ut[c];
+  wind.add_fluctuation(columns);
+  ASSERT_TRUE(wind.fluctuating());
+  wind.add_forces(g, box, 0.0);
+  const double u = wind.profile().at(10.0);
+  // Grain `first` at rest: v_r = -(u + u_t); the 2D drag has no z part.
+  const double sx = -(u + ut[0]), sy = -ut[1];
+  const double k = wind.drag_law().factor(1.0, sx * sx + sy * sy);
+  // A few roundings of the same arithmetic in SIMD lanes.
+  EXPECT_NEAR(g.fx[first], -k * sx, 1e-13 * k * std::abs(sx));
+  EXPECT_NEAR(g.fy[first], -k * sy, 1e-13 * k * std::abs(sx));
+  // Grain first + 1, moving, without fluctuation: the mean wind's drag.
+  const double mx = 0.5 - u, my = -0.2, km = wind.drag_law().factor(1.0, mx * mx + my * my);
+  EXPECT_NEAR(g.fx[first + 1], -km * mx, 1e-13 * km * std::abs(mx));
+  EXPECT_NEAR(g.fy[first + 1], -km * my, 1e-13 * km * std::abs(mx));
 }
 
 // A scene with the tracer on (both couplings), stopped and resumed through a checkpoint file as
