@@ -1,8 +1,12 @@
 #include "case_runner.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -184,6 +188,8 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     steps.random().restore(resumed->random_state);
     flux.restore(resumed->observer_states[0]), profiles.restore(resumed->observer_states[1]);
     wall_before = resumed->observer_states[2].at(0);
+    std::fprintf(stderr, "  %s: continuing from its checkpoint at %.2f of %.2f s\n", scene.source_name.c_str(), steps.time_s(),
+                 scene.duration_s);
   }
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
@@ -226,8 +232,27 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   return r;
 }
 
+// An exclusive lock on a file for as long as it lives (flock(2); released by the kernel when the
+// process dies, so a killed task never leaves it held).
+class FileLock {
+ public:
+  explicit FileLock(const fs::path& file) : fd_(::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
+    if (fd_ < 0) throw IoFailure("cannot open the lock file " + file.string());
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) throw IoFailure("cannot lock " + file.string());
+  }
+  ~FileLock() { ::close(fd_); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_;
+};
+
 // The bed a scene starts from, settled (or read) once per recipe in the main thread (HDF5 is not
-// called from the workers).
+// called from the workers). Under the bed store's lock: the tasks of a job array or the local
+// processes that start together (--only-runs) would otherwise settle the same bed at once into
+// one partial file; with the lock, the first settles and keeps it, the others read it.
 class Beds {
  public:
   const Grains& of(const Scene& scene) {
@@ -236,6 +261,11 @@ class Beds {
     auto it = beds_.find(key);
     if (it == beds_.end()) {
       std::ostringstream log;
+      std::optional<FileLock> hold;
+      if (scene.bed_source == Scene::BedSource::generate && !scene.bed_store.empty()) {
+        fs::create_directories(scene.bed_store);
+        hold.emplace(scene.bed_store / ".settling.lock");
+      }
       it = beds_.emplace(key, initial_grains(scene, log)).first;
       std::cerr << log.str();
     }
@@ -316,9 +346,26 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--write-reference", write_reference,
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
+  // The plan as a unit of work for other runners (cases/common/sweep.sh: local processes, a Slurm
+  // job array): list it, run a part of it into the run store, analyse what the store holds.
+  bool list_runs = false, gather = false;
+  std::string only_runs_text;
+  auto* list_flag = app.add_flag("--list-runs", list_runs,
+                                 "print the plan's runs, one line each: stage, label, status (kept, checkpoint, missing) "
+                                 "and file in the run store; the stages after the first incomplete one are not yet planned "
+                                 "(they are placed by its results); runs nothing");
+  auto* only_option = app.add_option("--only-runs", only_runs_text,
+                                     "run only these runs of the plan (labels as --list-runs prints them, separated by "
+                                     "commas) into the run store, and stop: no analysis");
+  auto* gather_flag = app.add_flag("--gather", gather,
+                                   "analyse, check and plot the runs the run store holds, running none: exit 3 with the "
+                                   "list of the runs missing, if any");
+  list_flag->excludes(only_option)->excludes(gather_flag);
+  only_option->excludes(gather_flag);
   const BuildInfo build = this_build();
   app.set_version_flag("--version", version_line(c.name, build) + ", physics " + physics_fingerprint());
-  app.footer(exit_codes_help(true));
+  app.footer(exit_codes_help(true) + "  (with --gather, 3 also means: runs of the plan are missing from the run store; the "
+                                     "message lists them)\n");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -350,7 +397,17 @@ int run_case(const Case& c, int argc, char** argv) {
     if (check_only) {
       values = read_values(fs::path(results_dir.empty() ? out_dir : results_dir) / "results.tsv");
     } else {
-      std::cerr << c.name << ", preset " << preset << (custom ? " (custom)" : "") << "; outputs in " << ctx.out.string() << "\n";
+      std::set<std::string> only;  // --only-runs: the labels asked for, and those not met yet
+      for (std::stringstream s(only_runs_text); s.good();) {
+        std::string label;
+        std::getline(s, label, ',');
+        if (!label.empty()) only.insert(label);
+      }
+      if (!only_runs_text.empty() && only.empty())
+        throw std::invalid_argument("--only-runs '" + only_runs_text + "': expected labels separated by commas");
+      std::set<std::string> not_met = only;
+      if (!list_runs)
+        std::cerr << c.name << ", preset " << preset << (custom ? " (custom)" : "") << "; outputs in " << ctx.out.string() << "\n";
       Beds beds;
       std::vector<PlannedRun> runs;
       std::vector<fs::path> kept_as;
@@ -373,8 +430,46 @@ int run_case(const Case& c, int argc, char** argv) {
           else pending.push_back(k);
           scenes.push_back(std::move(s));
         }
-        if (pending.size() < batch.size())
-          std::cerr << "reusing " << batch.size() - pending.size() << " of " << batch.size() << " runs kept in "
+        if (list_runs) {
+          for (std::size_t k = 0; k < batch.size(); ++k) {
+            const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
+            const bool missing = std::find(pending.begin(), pending.end(), k) != pending.end();
+            const bool resumable = fs::exists(fs::path(kept).replace_extension(".checkpoint.h5"));
+            std::cout << stage << '\t' << batch[k].label << '\t' << (!missing ? "kept" : resumable ? "checkpoint" : "missing")
+                      << '\t' << kept.filename().string() << '\n';
+          }
+          if (!pending.empty()) {
+            std::cout << "# stage " << stage << ": " << pending.size() << " of " << batch.size()
+                      << " runs to run; the stages after it are planned from its results\n";
+            return exit_code::ok;
+          }
+          for (PlannedRun& r : batch) runs.push_back(std::move(r));
+          continue;
+        }
+        if (gather && !pending.empty()) {
+          std::cerr << c.name << " --gather: " << pending.size() << " of the " << batch.size() << " runs of stage " << stage
+                    << " are not in the run store " << run_store << " (the stages after it are planned from its results):\n";
+          for (std::size_t k : pending) {
+            const fs::path kept = kept_as[kept_as.size() - batch.size() + k];
+            const bool resumable = fs::exists(fs::path(kept).replace_extension(".checkpoint.h5"));
+            std::cerr << "  missing\t" << batch[k].label << '\t' << kept.filename().string()
+                      << (resumable ? "\t(a checkpoint is kept: it continues from there)" : "\t(not started)") << '\n';
+          }
+          std::cerr << "run them (the same command without --gather, or --only-runs with their labels), then gather again\n";
+          return exit_code::interrupted;
+        }
+        const std::size_t reused = batch.size() - pending.size();
+        bool stage_left_to_others = false;  // --only-runs: runs of this stage not asked for are missing
+        if (!only.empty()) {
+          std::vector<std::size_t> asked;
+          for (std::size_t k = 0; k < batch.size(); ++k)
+            if (not_met.erase(batch[k].label) && std::find(pending.begin(), pending.end(), k) != pending.end())
+              asked.push_back(k);
+          stage_left_to_others = asked.size() < pending.size();
+          pending = asked;
+        }
+        if (reused)
+          std::cerr << "reusing " << reused << " of " << batch.size() << " runs kept in "
                     << run_store << " (--fresh to run them again)"
                     << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
         std::vector<const Grains*> bed(batch.size(), nullptr);
@@ -406,7 +501,22 @@ int run_case(const Case& c, int argc, char** argv) {
                     << " not started; run the same command again to continue them\n";
           return exit_code::interrupted;
         }
+        if (!only.empty() && (stage_left_to_others || not_met.empty())) break;
         for (PlannedRun& r : batch) runs.push_back(std::move(r));
+      }
+      if (list_runs) {
+        std::cout << "# every run of the plan is kept\n";
+        return exit_code::ok;
+      }
+      if (!only.empty()) {
+        if (!not_met.empty()) {
+          std::string labels;
+          for (const std::string& l : not_met) labels += " " + l;
+          throw std::invalid_argument("--only-runs: no run of the plan is labelled" + labels +
+                                      " (as far as it can be planned: --list-runs prints it)");
+        }
+        std::cerr << "the runs asked for are in the run store " << run_store << "\n";
+        return exit_code::ok;
       }
       values = c.analyse(ctx, runs);
       double particle_steps = 0, wall = 0, overlap = 0, lid = 0;
