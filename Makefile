@@ -12,6 +12,9 @@ SCENE ?= scenes/bed_3d.toml
 # The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
             libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
+# The single-node Slurm of the cluster test (ctest -L cluster) and of RUNNER=slurm on this machine:
+# without their Recommends (which would pull in some thirty plugins' libraries).
+CLUSTER_PACKAGES := munge slurmctld slurmd slurm-client
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps configure build test test-sanitize bench bench-run run report install clean
@@ -22,6 +25,11 @@ deps:
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$missing"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	@missing=""; for p in $(CLUSTER_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
 $(BUILD)/CMakeCache.txt: | deps
@@ -70,14 +78,21 @@ clean:
 # re-checks committed results without running. A case is a directory cases/<name>/ with a main.cpp
 # (cases/common/case_runner.hpp): its program draws its own figures (plots/<name>.gp) and fails when
 # a run, the regression gate or the figures fail.
+# RUNNER=workers (default): the case program's own workers. RUNNER=processes: one process per run,
+# JOBS at a time. RUNNER=slurm: a Slurm job array and a gather job (cases/common/sweep.sh; its
+# options in SWEEP, e.g. SWEEP="--partition short --time 2:00:00 --runs-per-task 4 --dry-run").
 PRESET ?= ci
 ARGS ?=
+RUNNER ?= workers
+SWEEP ?=
 CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
 TRADES := $(patsubst cases/%/trade.conf,%,$(wildcard cases/*/trade.conf))
 .PHONY: $(CASES) $(addsuffix -check,$(CASES)) $(addsuffix -trade,$(TRADES))
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
-	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
+	$(if $(filter workers,$(RUNNER)),$(BUILD)/bin/$@,bash cases/common/sweep.sh --runner $(RUNNER) --program $(BUILD)/bin/$@ \
+	  $(if $(filter processes,$(RUNNER)),--jobs $(JOBS)) $(SWEEP) --) \
+	  --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
 # A case's speed-accuracy trade (cases/<case>/trade.conf; resumable; the table goes to
 # cases/<case>/results/trade/trade.tsv).
 $(addsuffix -trade,$(TRADES)): deps configure

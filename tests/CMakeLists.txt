@@ -1,5 +1,6 @@
 # Test tiers (ctest labels): unit (physics and behaviour of the core), stability (the extremes),
-# refcheck (short reference cases), report (the report page), install (the installed package).
+# refcheck (short reference cases), report (the report page), install (the installed package),
+# cluster (a sweep through a single-node Slurm).
 # `make test` runs them all.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -26,6 +27,12 @@ saltation_test(case_runner_test unit unit/case_runner_test.cpp)
 target_compile_definitions(case_runner_test PRIVATE CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>"
                            SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(case_runner_test jump_metastability_2d)
+# A case's plan for other runners: --list-runs, --only-runs, --gather, cases/common/sweep.sh's local
+# processes and its Slurm job scripts (--dry-run) and gather check, without a Slurm.
+saltation_test(sweep_test unit unit/sweep_test.cpp)
+target_compile_definitions(sweep_test PRIVATE CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>"
+                           SWEEP_SCRIPT="${CMAKE_SOURCE_DIR}/cases/common/sweep.sh")
+add_dependencies(sweep_test jump_metastability_2d)
 saltation_test(scene_test unit unit/scene_test.cpp)
 target_compile_definitions(scene_test PRIVATE SALTATION_BINARY="$<TARGET_FILE:saltation>")
 add_dependencies(scene_test saltation)
@@ -97,6 +104,17 @@ add_test(NAME report.broken_figure_found
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.py --root ${CMAKE_SOURCE_DIR}
                  --out ${CMAKE_BINARY_DIR}/report_test/broken --break-one-figure)
 set_tests_properties(report.figures_and_cases report.broken_figure_found PROPERTIES LABELS report TIMEOUT 300)
+
+# A sweep through a real Slurm (label cluster): a single-node cluster of its own started by hand
+# from the Debian packages (installed when missing), a tiny two-stage sweep of the 2D case by
+# cases/common/sweep.sh, one task killed, the resubmission, the in-process runner's results; the
+# daemons stopped by their PIDs. Needs root (skipped otherwise); alone, since its jobs take both CPUs.
+add_test(NAME cluster.slurm_sweep_killed_task_resubmitted
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_sweep_test.sh $<TARGET_FILE:jump_metastability_2d>
+                 ${CMAKE_SOURCE_DIR}/cases/common/sweep.sh ${CMAKE_BINARY_DIR}/cluster_test
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(cluster.slurm_sweep_killed_task_resubmitted PROPERTIES LABELS cluster TIMEOUT 600 SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE ENVIRONMENT OMP_NUM_THREADS=1)
 
 # The core as a package (label install): `cmake --install` into a scratch prefix, then
 # examples/grain_drop configured, built against it alone and run.
