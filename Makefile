@@ -2,7 +2,7 @@
 #   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
 #   make test                           # unit, stability and short reference tests (ctest)
 #   make report                         # build/report/index.html: every case's results on one page
-# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), install,
+# Other targets: build, deps, deps-cluster, bench (build the benchmarks), bench-run (run them), install,
 # test-sanitize, clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
@@ -12,12 +12,13 @@ SCENE ?= scenes/bed_3d.toml
 # The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
             libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
-# The single-node Slurm of the cluster test (ctest -L cluster) and of RUNNER=slurm on this machine:
-# without their Recommends (which would pull in some thirty plugins' libraries).
+# The single-node Slurm of the cluster test (ctest -L cluster), installed by `make deps-cluster`
+# (CI does; not `make deps`: on a machine with systemd the packages start their daemons) without
+# their Recommends (which would pull in some thirty plugins' libraries).
 CLUSTER_PACKAGES := munge slurmctld slurmd slurm-client
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test test-sanitize bench bench-run run report install clean
+.PHONY: all deps deps-cluster configure build test test-sanitize bench bench-run run report install clean
 all: build
 
 deps:
@@ -26,6 +27,8 @@ deps:
 	  echo "installing:$$missing"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
+
+deps-cluster:
 	@missing=""; for p in $(CLUSTER_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$missing"; \

@@ -8,7 +8,7 @@
 #   stop_cluster             cancels the jobs, stops the daemons by their PIDs, removes the state
 #   wait_for_jobs SECONDS    until the queue is empty (the scheduler passes every ~3 s)
 
-cluster_packages="munge slurmctld slurmd slurm-client"  # the Makefile's CLUSTER_PACKAGES
+cluster_packages="munge slurmctld slurmd slurm-client"  # the Makefile's CLUSTER_PACKAGES (make deps-cluster)
 
 start_cluster() {
   local missing="" p
