@@ -70,7 +70,7 @@ echo "the gather job reported the killed task"
 bash "$sweep" --runner slurm --program "$program" --time 10:00 -- "${slurm_args[@]}" >/dev/null
 [ "$(wc -l <"$work/slurm/slurm/stage0.2.tasks")" = 1 ] || fail "the resubmission ran more than the missing run: $(cat "$work/slurm/slurm/stage0.2.tasks")"
 wait_for_jobs 180 || fail "the resubmission did not end"
-grep -q "continuing from its checkpoint" "$work/slurm/slurm/logs/stage0.2.0.log" ||
+grep -q "continued from its checkpoint" "$work/slurm/slurm/logs/stage0.2.0.log" ||
   fail "the killed run started over: $(cat "$work/slurm/slurm/logs/stage0.2.0.log")"
 [ "$(wc -l <"$work/slurm/slurm/stage1.1.tasks")" = 2 ] || fail "stage 1 was not submitted by the gather job with its 2 runs"
 [ -f "$work/slurm/results.tsv" ] || fail "no results.tsv: $(cat "$work"/slurm/slurm/logs/gather*.log)"
