@@ -2,7 +2,7 @@
 #   make run SCENE=scenes/bed_3d.toml   # installs what is missing, builds, runs a scene
 #   make test                           # unit, stability and short reference tests (ctest)
 #   make report                         # build/report/index.html: every case's results on one page
-# Other targets: build, deps, bench (build the benchmarks), bench-run (run them), install,
+# Other targets: build, deps, deps-cluster, bench (build the benchmarks), bench-run (run them), install,
 # test-sanitize, clean.
 BUILD ?= build
 JOBS  ?= $(shell nproc)
@@ -12,9 +12,13 @@ SCENE ?= scenes/bed_3d.toml
 # The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
             libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
+# The single-node Slurm of the cluster test (ctest -L cluster), installed by `make deps-cluster`
+# (CI does; not `make deps`: on a machine with systemd the packages start their daemons) without
+# their Recommends (which would pull in some thirty plugins' libraries).
+CLUSTER_PACKAGES := munge slurmctld slurmd slurm-client
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test test-sanitize bench bench-run run report install clean
+.PHONY: all deps deps-cluster configure build test test-sanitize bench bench-run run report install clean
 all: build
 
 deps:
@@ -22,6 +26,13 @@ deps:
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$missing"; \
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+
+deps-cluster:
+	@missing=""; for p in $(CLUSTER_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
 $(BUILD)/CMakeCache.txt: | deps
@@ -70,14 +81,21 @@ clean:
 # re-checks committed results without running. A case is a directory cases/<name>/ with a main.cpp
 # (cases/common/case_runner.hpp): its program draws its own figures (plots/<name>.gp) and fails when
 # a run, the regression gate or the figures fail.
+# RUNNER=workers (default): the case program's own workers. RUNNER=processes: one process per run,
+# JOBS at a time. RUNNER=slurm: a Slurm job array and a gather job (cases/common/sweep.sh; its
+# options in SWEEP, e.g. SWEEP="--partition short --time 2:00:00 --runs-per-task 4 --dry-run").
 PRESET ?= ci
 ARGS ?=
+RUNNER ?= workers
+SWEEP ?=
 CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
 TRADES := $(patsubst cases/%/trade.conf,%,$(wildcard cases/*/trade.conf))
 .PHONY: $(CASES) $(addsuffix -check,$(CASES)) $(addsuffix -trade,$(TRADES))
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
-	$(BUILD)/bin/$@ --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
+	$(if $(filter workers,$(RUNNER)),$(BUILD)/bin/$@,bash cases/common/sweep.sh --runner $(RUNNER) --program $(BUILD)/bin/$@ \
+	  $(if $(filter processes,$(RUNNER)),--jobs $(JOBS)) $(SWEEP) --) \
+	  --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
 # A case's speed-accuracy trade (cases/<case>/trade.conf; resumable; the table goes to
 # cases/<case>/results/trade/trade.tsv).
 $(addsuffix -trade,$(TRADES)): deps configure
