@@ -22,6 +22,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -95,6 +96,15 @@ int main(int argc, char** argv) {
   app.add_flag("--chapter7", chapter7,
                "time ch. 7's observers too (granular profiles and mid-air contacts every 0.05 s, hops every 0.2 ms, "
                "as midair_restitution_peak runs them): their share of the step is printed");
+  double turbulence = 0.0;
+  std::string coupling = "force";
+  app.add_option("--turbulence", turbulence, "turbulence tracer on with this <eps>, m^2/s^3 (0: off, the scene's [turbulence] kept)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--coupling", coupling, "the tracer's coupling with --turbulence: force or drag")
+      ->check(CLI::IsMember({"force", "drag"}));
+  double update_t_eta = NAN;
+  app.add_option("--update-t-eta", update_t_eta, "with --turbulence: the tracers' step / t_eta (0: every step; default 0.01)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--steps", fixed_steps, "run exactly this many timed steps (a multiple of 500), then print a state checksum")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -116,6 +126,11 @@ int main(int argc, char** argv) {
   if (!std::isnan(skin)) scene.setup.neighbour_skin = skin;
   if (!std::isnan(theta)) scene.wind.shields = theta, scene.wind.shear_velocity_m_s = NAN;
   if (lift) scene.wind.lift = true;
+  if (turbulence > 0) {
+    scene.turbulence_on = true, scene.turbulence.dissipation = turbulence;
+    scene.turbulence.coupling = coupling == "drag" ? TurbulenceCoupling::drag : TurbulenceCoupling::force;
+    if (!std::isnan(update_t_eta)) scene.turbulence.update_t_eta = update_t_eta;
+  }
   if (!optional_physics_built && perturbation > 0) {
     std::cerr << "bench_saltation: error: --perturbation " << perturbation
               << ", but this build has no optional physics (SALTATION_OPTIONAL_PHYSICS=0)\n";
@@ -197,6 +212,7 @@ int main(int argc, char** argv) {
   sim.time_stages(true), sim.reset_stage_seconds();
   const auto builds_before = sim.neighbours().builds();
   const auto start = clock_type::now();
+  const std::clock_t cpu_start = std::clock();  // the process' CPU time
   std::uint64_t steps = 0;
   double elapsed = 0.0, airborne = 0.0, flying = 0.0, top = 0.0;
   std::uint64_t samples = 0;
@@ -222,6 +238,12 @@ int main(int argc, char** argv) {
   std::printf("build: %s; lift %s, perturbation %s\n",
               optional_physics_built ? "with the optional physics" : "without the optional physics (bare)",
               scene.wind.lift ? "on" : "off", perturbed ? "on" : "off");
+  if (const TurbulenceField* t = scene_steps->turbulence())
+    std::printf("turbulence: on, coupling %s, a tracer step every %llu steps; %s\n",
+                t->setup().coupling == TurbulenceCoupling::force ? "force" : "drag",
+                static_cast<unsigned long long>(t->steps_per_update()), t->parameters().describe(scene.material).c_str());
+  else
+    std::printf("turbulence: off\n");
   std::printf("developed: %g s of simulated time (%s)\n", develop_s,
               restored ? ("restored from " + developed_file).c_str() : "run here");
   std::printf("airborne: %.1f%% of the grains with their centre > h0 + 1 D, %.2f%% > h0 + 5 D (averages); "
@@ -243,6 +265,8 @@ int main(int argc, char** argv) {
   std::printf("wind (feedback + drag): %.1f%% of the step\n", share(wind_s));
   if (chapter7)
     std::printf("ch. 7's observers: %.3f%% of the step (their calls at every step, timed apart)\n", share(observer_s));
+  // The force fields' stage less the wind's time: the tracer's (it runs first, turbulence_field.hpp).
+  if (scene_steps->turbulence()) std::printf("turbulence tracer: %.1f%% of the step\n", share(st.fields - wind_s));
   if (fixed_steps)
     std::printf("state checksum after %llu steps: %016llx\n", static_cast<unsigned long long>(steps),
                 static_cast<unsigned long long>(sim.grains().state_checksum()));
@@ -251,6 +275,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(sim.team_size().windows_on_team()), threads,
                 static_cast<unsigned long long>(sim.team_size().windows_on_one()));
   std::printf("ns per particle-step: %.3f\n", 1e9 * elapsed / (n * static_cast<double>(steps)));
+  // Per second of the process' CPU time (all its threads'): on a machine loaded by other work the
+  // wall time holds the waits for a vCPU, which this does not.
+  const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  std::printf("particle-steps per CPU second: %.4g\n", n * static_cast<double>(steps) / cpu_s);
   std::printf("particle-steps/s: %.4g threads: %d\n", n * static_cast<double>(steps) / elapsed, threads);
   return 0;
 }

@@ -36,20 +36,22 @@ do for [term in "pngcairo svg"] {
   # fig. 4.12: the jump, q~ against theta near the threshold (log scale: a stopped run is drawn at 1e-5)
   set output dir.'/jump.'.ext
   set title "the jump in 3D (thesis fig. 4.12: at theta = 0.0073); stopped runs at 1e-5"
-  set xlabel "theta"; set ylabel "q~"; set logscale xy; set key top left
+  set xlabel "theta"; set ylabel "q~"; set logscale xy; set key bottom right; set format xy "%g"
   q_scale = 2650*sqrt(4.427*2e-4**2)  # q~ = q / (rho_s sqrt((s - 1) g D) D)
   if (system("test -f ".dir."/kept_alive.tsv && echo 1") eq "1") {
     plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
          '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
-         dir.'/kept_alive.tsv' using 1:($3 == 1 ? $5/q_scale : NaN) with points pt 5 lc rgb "dark-green" title "started at a stronger wind: sustained", \
-         '' using 1:($3 == 0 ? 1.5e-5 : NaN) with points pt 4 ps 1.5 lc rgb "dark-green" title "started at a stronger wind: died", \
+         dir.'/kept_alive.tsv' using 1:($3 == 1 && $7 == 0 ? $5/q_scale : NaN) with points pt 5 lc rgb "dark-green" title "started at a stronger wind: sustained", \
+         '' using 1:($3 == 0 && $7 == 0 ? 1.5e-5 : NaN) with points pt 4 ps 1.5 lc rgb "dark-green" title "started at a stronger wind: died", \
+         '' using 1:($3 == 1 && $7 > 0 ? $5/q_scale : NaN) with points pt 9 ps 1.3 lc rgb "dark-orange" title "the same, wind lowered gradually: sustained", \
+         '' using 1:($3 == 0 && $7 > 0 ? 2.2e-5 : NaN) with points pt 8 ps 1.5 lc rgb "dark-orange" title "the same, wind lowered gradually: died", \
          [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/q_scale with lines dt 2 title "thesis' Owen fit"
   } else {
     plot dir.'/saturated_flux.tsv' using 1:($6 == 1 ? $5 : NaN) with points pt 7 title "sustained", \
          '' using 1:($6 == 0 ? 1e-5 : NaN) with points pt 6 ps 1.5 title "saltation died", \
          [0.0073:0.5] owen(sqrt(x*4.427), 1.18, 0.18)/q_scale with lines dt 2 title "thesis' Owen fit"
   }
-  unset logscale xy
+  unset logscale xy; set format xy "% h"
 
   # figs. 4.13, 4.14: concentration and <v_x> profiles against theta, 3D (lines) and 2D (points)
   set output dir.'/concentration.'.ext
