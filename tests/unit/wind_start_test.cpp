@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -68,18 +69,19 @@ TEST(WindStart, AStartAtTheSameWindIsThePlainWind) {
   EXPECT_GT(largest, 1e-6);
 }
 
-// Interrupted after the start's end and continued from the checkpoint: the same run.
-TEST(WindStart, AResumedRunPastTheStartIsTheSameRun) {
+// A run of the scene with `wind` lines, interrupted after `stop_after` steps and continued from
+// its checkpoint, against the same run uninterrupted: the same series and final state.
+void expect_resumed_run_is_the_same(const std::string& wind, std::uint64_t stop_after) {
   test::TempDir dir;
   const auto text = [&](const std::string& out) {
-    return wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\n") + "[output]\ndirectory = \"" +
-           (dir.path() / out).string() + "\"\nprogress = false\n";
+    return wind_scene(dir.path().string(), wind) + "[output]\ndirectory = \"" + (dir.path() / out).string() +
+           "\"\nprogress = false\n";
   };
   std::ostringstream log;
   RunOptions options;
   options.log = &log;
   run_scene(parse_scene(text("whole"), "whole.toml"), options);
-  options.stop_after_steps = 3000;  // of ~4400; the start ends at ~1100
+  options.stop_after_steps = stop_after;
   run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
   options.stop_after_steps = 0, options.resume = true;
   run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
@@ -88,6 +90,11 @@ TEST(WindStart, AResumedRunPastTheStartIsTheSameRun) {
             test::without_provenance(test::file_bytes(dir.path() / "pieces" / "series.tsv")));
   test::expect_same_grains(test::read_grains_file(dir.path() / "whole" / "final.h5"),
                            test::read_grains_file(dir.path() / "pieces" / "final.h5"));
+}
+
+// Interrupted after the start's end (~1100 of ~4400 steps) and continued: the same run.
+TEST(WindStart, AResumedRunPastTheStartIsTheSameRun) {
+  expect_resumed_run_is_the_same("start_shields = 0.2\nstart_s = 0.005\n", 3000);
 }
 
 // The ramp: theta falls linearly in time from start_shields to shields over start_ramp_s. Each
@@ -121,25 +128,9 @@ TEST(WindStart, TheRampLowersThetaLinearly) {
   test::expect_same_grains(sudden.grains, zero.grains);
 }
 
-// Interrupted within the ramp and continued from the checkpoint: the same run.
+// Interrupted within the ramp (from ~1100 to ~3300 of ~4400 steps) and continued: the same run.
 TEST(WindStart, AResumedRunWithinTheRampIsTheSameRun) {
-  test::TempDir dir;
-  const auto text = [&](const std::string& out) {
-    return wind_scene(dir.path().string(), "start_shields = 0.2\nstart_s = 0.005\nstart_ramp_s = 0.01\n") +
-           "[output]\ndirectory = \"" + (dir.path() / out).string() + "\"\nprogress = false\n";
-  };
-  std::ostringstream log;
-  RunOptions options;
-  options.log = &log;
-  run_scene(parse_scene(text("whole"), "whole.toml"), options);
-  options.stop_after_steps = 2000;  // of ~4400; the ramp runs from ~1100 to ~3300
-  run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
-  options.stop_after_steps = 0, options.resume = true;
-  run_scene(parse_scene(text("pieces"), "pieces.toml"), options);
-  EXPECT_EQ(test::without_provenance(test::file_bytes(dir.path() / "whole" / "series.tsv")),
-            test::without_provenance(test::file_bytes(dir.path() / "pieces" / "series.tsv")));
-  test::expect_same_grains(test::read_grains_file(dir.path() / "whole" / "final.h5"),
-                           test::read_grains_file(dir.path() / "pieces" / "final.h5"));
+  expect_resumed_run_is_the_same("start_shields = 0.2\nstart_s = 0.005\nstart_ramp_s = 0.01\n", 2000);
 }
 
 TEST(WindStart, BadKeysAreNamed) {
