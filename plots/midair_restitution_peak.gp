@@ -109,8 +109,8 @@ do for [term in "pngcairo svg"] {
   set title sprintf("max-height pdf at theta = %g (thesis fig. 7.17; compare decay rates, not prefactors)", lt)
   set xlabel "max height above h0 (D)"; set ylabel "pdf (1/D)"; set logscale y; set key top right
   plot for [w in "0.7 -1"] dir.'/hop_pdf.tsv' using (is($1, $2, real(w)) ? $3 : NaN):4:5 with yerrorbars pt 7 title cls(real(w)), \
-       [0:120] 0.041*exp(-0.052*x) with lines dt 2 title "thesis, off: 0.041 e^{-0.052 h}", \
-       [0:120] 0.6365*exp(-0.15*x) + 0.02*exp(-0.026*x) with lines dt 4 title "thesis, with collisions: 0.6365 e^{-0.15 h} + 0.02 e^{-0.026 h}"
+       [0:120] 0.041*exp(-0.052*x) with lines dt 2 title "thesis, off: 0.041 exp(-0.052 h)", \
+       [0:120] 0.6365*exp(-0.15*x) + 0.02*exp(-0.026*x) with lines dt 4 title "thesis, with collisions: 0.6365 exp(-0.15 h) + 0.02 exp(-0.026 h)"
   unset logscale y
 
   # fig. 7.18: flight time against max height
