@@ -41,8 +41,8 @@ inline void run_all(std::size_t count, unsigned workers, const std::function<boo
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (!finished) {
         const std::size_t n = ++stopped;
-        std::fprintf(stderr, "[%s] %zu/%zu runs done, %zu stopped unfinished, %.0f s elapsed\n", label.c_str(),
-                     done.load(), count, n, s);
+        std::fprintf(stderr, "[%s] %zu/%zu runs done, %zu not finished (stopped with a checkpoint, or not started), %.0f s elapsed\n",
+                     label.c_str(), done.load(), count, n, s);
         continue;
       }
       const std::size_t d = ++done;
