@@ -126,3 +126,8 @@ add_test(NAME install.example_builds_against_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
                  ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/install_test)
 set_tests_properties(install.example_builds_against_package PROPERTIES LABELS install TIMEOUT 600)
+
+# Every case's run keys against the committed lists (reference/<case>/run_keys/): a change to an
+# existing scene's canonical text would orphan the committed results' runs in the store.
+add_test(NAME run_keys COMMAND bash ${CMAKE_SOURCE_DIR}/tests/run_keys/run_keys.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(run_keys PROPERTIES LABELS unit)
