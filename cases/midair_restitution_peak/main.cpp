@@ -51,7 +51,9 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
       // samples, hops checked every 0.2 ms (about every 20-45 steps). They only read the grains
       // (the same trajectory bit for bit, README), but they are part of what a kept run holds, so
       // part of its key: owen_fit_3d's runs, without them, are not these.
-      for (const char* m : {"measure.granular_profiles = true", "measure.hops_interval_s = 0.0002",
+      // Each hop is also told by its grain's last contact (bed or mid-air): how many grains leave
+      // the bed through a mid-air collision.
+      for (const char* m : {"measure.granular_profiles = true", "measure.hops_interval_s = 0.0002", "measure.hop_launches = true",
                             "measure.midair_collision_counts = true"})
         r.settings.push_back(m);
       if (std::isnan(e)) r.settings.push_back("contact.midair_collisions = false");
@@ -399,6 +401,36 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     values["midair_overlap_mean_D_e" + e_tag(e) + "_theta_" + theta_tag(th)] = r.record.scalar("midair_overlap_mean_D");
   }
   coll.commit();
+
+  // 9. How many grains leave the bed through a mid-air collision (core/run/hops.hpp, launches):
+  // the share of the hops whose grain's last contact before it rose above the reference height
+  // was mid-air, by maximum height, and for the leapers (below the soft bed's top h* of the
+  // e = e_bed run at that theta) and the saltons (above it). Binomial errors, sqrt(p (1 - p) / n).
+  AtomicTextFile launch(c.out / "hop_launches.tsv");
+  launch.stream() << "# hops launched by a mid-air collision (the grain's last contact before it rose: both centres above h0), blocks by run\n"
+                  << "# theta\te\tmax_height_above_bed_D\thops\tlaunched_midair\tshare\tshare_error\n";
+  for (const PlannedRun& r : runs) {
+    if (!r.record.has_table("hops") || midair_off(r)) continue;
+    const Table& t = r.record.table("hops");
+    if (!t.has("launched_midair")) continue;
+    const double th = r.tag("theta"), e = r.tag("e");
+    const double top = soft_bed_top.count(th) ? soft_bed_top[th] : NAN;
+    double n[2] = {0, 0}, k[2] = {0, 0};  // leapers, saltons
+    for (std::size_t b = 0; b < t.rows(); ++b) {
+      const double hops = t["hops"][b], up = t["launched_midair"][b];
+      if (hops < 1) continue;
+      const double p = up / hops;
+      launch.stream() << th << '\t' << e_column(e) << '\t' << t["max_height_D"][b] << '\t' << hops << '\t' << up << '\t' << p << '\t'
+                      << std::sqrt(p * (1 - p) / hops) << '\n';
+      if (std::isfinite(top)) n[t["max_height_D"][b] >= top] += hops, k[t["max_height_D"][b] >= top] += up;
+    }
+    launch.stream() << "\n\n";
+    const std::string at = "_e" + e_tag(e) + "_theta_" + theta_tag(th);
+    values["hops_launched_midair_share" + at] = r.record.scalar("hops_launched_midair") / r.record.scalar("hops_counted");
+    if (n[0] > 0) values["leapers_launched_midair_share" + at] = k[0] / n[0];
+    if (n[1] > 0) values["saltons_launched_midair_share" + at] = k[1] / n[1];
+  }
+  launch.commit();
   return values;
 }
 

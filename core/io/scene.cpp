@@ -410,6 +410,11 @@ const std::vector<Key>& schema() {
       {"measure", "hop_reference_D", "number", "1.0", "a hop starts and ends where a centre crosses h0 + this, D_mean",
        [](Scene& s, N n, W w) { s.measure.hop_reference_D = number_in(n, w, 0.0, big, ">= 0"); },
        [](S s) { return s.measure.hops_interval_s > 0.0 ? num(s.measure.hop_reference_D) : std::string(); }},
+      {"measure", "hop_launches", "bool", "false",
+       "tell each hop by its grain's last contact before it rose: with the bed or mid-air (both centres above h0); "
+       "needs hops_interval_s (column launched_midair of table `hops`)",
+       [](Scene& s, N n, W w) { s.measure.hop_launches = boolean(n, w); },
+       [](S s) { return s.measure.hop_launches ? flag(true) : std::string(); }},
       {"measure", "midair_collision_counts", "bool", "false",
        "count the pairs in contact with both centres above h0 at the profile samples: mid-air collisions per grain and "
        "second against height (table `midair_collisions`)",
@@ -569,6 +574,8 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     fail(source, e.what());
   }
+  if (s.measure.hop_launches && !(s.measure.hops_interval_s > 0.0))
+    fail(source + ": [measure] hop_launches", "true needs [measure] hops_interval_s > 0 (the hops whose launches it tells)");
   check_scene_size(s);  // steps and memory, before a series interval is divided by the time step
   if (s.wind_on && s.wind.starts_stronger() && !(s.wind.start_s < s.duration_s)) {
     std::ostringstream msg;

@@ -39,6 +39,7 @@ struct MeasureSetup {
   bool granular_profiles = false;
   double hops_interval_s = 0.0;
   double hop_reference_D = 1.0;
+  bool hop_launches = false;  // each hop told by its grain's last contact: bed or mid-air (run/hops.hpp)
   bool midair_collision_counts = false;
 };
 

@@ -11,26 +11,72 @@ void HopTracker::start(const SceneSteps& s) {
   every_ = s.steps_in(m.hops_interval_s);
   from_ = s.steps_in(std::max(0.0, m.profiles_from_s));
   reference_D_ = m.hop_reference_D;
+  launches_ = launches_ || m.hop_launches;
+  const double t_c = s.sim().setup().contact.contact_time * s.scene().material.time_scale();
+  contacts_every_ = std::max<std::uint64_t>(1, std::uint64_t(std::floor(t_c / (2.0 * s.dt_s()))));
   if (hops_.empty()) hops_.assign(std::size_t(std::ceil(s.sim().box().height / bin_D)), 0.0);
   time_sum_.resize(hops_.size(), 0.0), time_sq_sum_.resize(hops_.size(), 0.0);
+  if (launches_) launched_midair_.resize(hops_.size(), 0.0);
 }
 
 void HopTracker::after_step(const SceneSteps& s) {
   const std::uint64_t step = s.sim().steps();
+  // The contacts are looked at from just before the first check on, so that the first hops have
+  // their launches too.
+  if (launches_ && step + contacts_every_ >= from_ && step % contacts_every_ == 0) see_contacts(s.sim(), s.bed_height());
   if (step < from_ || step % every_ != 0) return;
   check(s.sim().grains(), s.time_s(), s.bed_height());
 }
 
-void HopTracker::count(double height, double flight) {
+void HopTracker::count(double height, double flight, bool midair_launch) {
   const auto k = std::min(hops_.size() - 1, static_cast<std::size_t>(std::max(0.0, height) / bin_D));
   hops_[k] += 1.0, time_sum_[k] += flight, time_sq_sum_[k] += flight * flight;
+  if (midair_launch) launched_midair_[k] += 1.0;
+}
+
+void HopTracker::ensure_grains(std::size_t ids) {
+  if (phase_.size() < ids) phase_.resize(ids, double(unknown)), start_s_.resize(ids, 0.0), top_D_.resize(ids, 0.0);
+  if (launches_ && last_contact_.size() < ids) last_contact_.resize(ids, double(none)), launch_.resize(ids, double(none));
+}
+
+void HopTracker::see_contacts(const Simulation& sim, double h0) {
+  launches_ = true;
+  if (launched_midair_.size() < hops_.size()) launched_midair_.resize(hops_.size(), 0.0);
+  const Grains& g = sim.grains();
+  const Box& box = sim.box();
+  std::uint32_t most = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) most = std::max(most, g.id[i]);
+  ensure_grains(std::size_t(most) + 1);
+  seen_now_.assign(phase_.size(), 0);
+  const auto mark = [&](std::uint32_t id, Contact kind) {
+    double& last = last_contact_[id];
+    last = seen_now_[id] ? std::max(last, double(kind)) : double(kind);
+    seen_now_[id] = 1;
+  };
+  const NeighbourList& list = sim.neighbours();
+  for (std::size_t i = 0; i + 1 < list.start.size(); ++i) {
+    const bool up_i = g.y[i] > h0;
+    for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p) {
+      const std::uint32_t j = list.partners[p];
+      const bool up_j = g.y[j] > h0;
+      if (!up_i && !up_j) continue;  // a pair of the bed: neither grain can launch a hop from it
+      const double dx = minimum_image(g.x[i] - g.x[j], box.length, box.inv_length());
+      const double dz = minimum_image(g.z[i] - g.z[j], box.width_periodic(), box.inv_width_periodic());
+      const double dy = g.y[i] - g.y[j], reach = g.radius[i] + g.radius[j];
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
+      const Contact kind = up_i && up_j ? midair : bed;
+      if (up_i) mark(g.id[i], kind);
+      if (up_j) mark(g.id[j], kind);
+    }
+  }
 }
 
 void HopTracker::check(const Grains& g, double t, double h0) {
   if (hops_.empty()) hops_.assign(2000, 0.0), time_sum_.assign(2000, 0.0), time_sq_sum_.assign(2000, 0.0);
+  if (launches_ && launched_midair_.size() < hops_.size()) launched_midair_.resize(hops_.size(), 0.0);
   std::uint32_t most = 0;
   for (std::size_t i = 0; i < g.size(); ++i) most = std::max(most, g.id[i]);
-  if (phase_.size() <= most) phase_.resize(most + 1, double(unknown)), start_s_.resize(most + 1, 0.0), top_D_.resize(most + 1, 0.0);
+  ensure_grains(std::size_t(most) + 1);
   const double reference = h0 + reference_D_;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const std::uint32_t id = g.id[i];
@@ -42,14 +88,17 @@ void HopTracker::check(const Grains& g, double t, double h0) {
         top_D_[id] = y;
         break;
       case below:
-        if (above) phase_[id] = double(flying), start_s_[id] = t, top_D_[id] = y;
+        if (above) {
+          phase_[id] = double(flying), start_s_[id] = t, top_D_[id] = y;
+          if (launches_) launch_[id] = last_contact_[id];
+        }
         break;
       case flying:
       case flying_uncounted:
         if (above) {
           top_D_[id] = std::max(top_D_[id], y);
         } else {
-          if (phase_[id] == double(flying)) count(top_D_[id] - h0, t - start_s_[id]);
+          if (phase_[id] == double(flying)) count(top_D_[id] - h0, t - start_s_[id], launches_ && launch_[id] == double(midair));
           phase_[id] = double(below);
         }
         break;
@@ -57,19 +106,31 @@ void HopTracker::check(const Grains& g, double t, double h0) {
   }
 }
 
-// {bins n, grains m, hops (n), time sums (n), squares (n), phase (m), start (m), top (m)}
+// {bins n, grains m, hops (n), time sums (n), squares (n), phase (m), start (m), top (m)} and, with
+// launches, {launched mid-air (n), last contact (m), launch (m)}: without them the shape it always had.
 std::vector<double> HopTracker::state() const {
   std::vector<double> s = {double(hops_.size()), double(phase_.size())};
   for (const auto* v : {&hops_, &time_sum_, &time_sq_sum_, &phase_, &start_s_, &top_D_}) s.insert(s.end(), v->begin(), v->end());
+  if (launches_) {
+    std::vector<double> by_bin = launched_midair_, last = last_contact_, launch = launch_;
+    by_bin.resize(hops_.size(), 0.0), last.resize(phase_.size(), double(none)), launch.resize(phase_.size(), double(none));
+    for (const auto* v : {&by_bin, &last, &launch}) s.insert(s.end(), v->begin(), v->end());
+  }
   return s;
 }
 
 void HopTracker::restore(const std::vector<double>& s) {
   const auto n = static_cast<std::size_t>(s.at(0)), m = static_cast<std::size_t>(s.at(1));
-  if (s.size() != 2 + 3 * n + 3 * m) throw std::runtime_error("HopTracker::restore: a state of another shape");
+  const bool with_launches = s.size() == 2 + 4 * n + 5 * m;
+  if (s.size() != 2 + 3 * n + 3 * m && !with_launches) throw std::runtime_error("HopTracker::restore: a state of another shape");
   auto at = s.begin() + 2;
   for (auto* v : {&hops_, &time_sum_, &time_sq_sum_}) v->assign(at, at + long(n)), at += long(n);
   for (auto* v : {&phase_, &start_s_, &top_D_}) v->assign(at, at + long(m)), at += long(m);
+  if (with_launches) {
+    launches_ = true;
+    launched_midair_.assign(at, at + long(n)), at += long(n);
+    for (auto* v : {&last_contact_, &launch_}) v->assign(at, at + long(m)), at += long(m);
+  }
 }
 
 void HopTracker::record(RunRecord& r) const {
@@ -84,6 +145,14 @@ void HopTracker::record(RunRecord& r) const {
   t.add("flight_time_sq_sum_s2").assign(time_sq_sum_.begin(), time_sq_sum_.begin() + long(top));
   r.scalars["hops_counted"] = total;
   r.scalars["hop_reference_D"] = reference_D_;
+  if (launches_) {
+    std::vector<double> by_bin = launched_midair_;
+    by_bin.resize(hops_.size(), 0.0);
+    t.add("launched_midair").assign(by_bin.begin(), by_bin.begin() + long(top));
+    double launched = 0;
+    for (double n : by_bin) launched += n;
+    r.scalars["hops_launched_midair"] = launched;
+  }
 }
 
 }  // namespace saltation

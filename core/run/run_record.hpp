@@ -4,6 +4,7 @@
 // measurement is a new name, not a new format.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,7 @@ struct Table {
     columns.emplace_back();
     return columns.back();
   }
+  bool has(const std::string& name) const { return std::find(names.begin(), names.end(), name) != names.end(); }
   const std::vector<double>& operator[](const std::string& name) const {
     for (std::size_t k = 0; k < names.size(); ++k)
       if (names[k] == name) return columns[k];

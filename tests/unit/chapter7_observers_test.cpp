@@ -107,6 +107,77 @@ TEST(Hops, BallisticHopHeightAndFlightTime) {
   EXPECT_NEAR(t["flight_time_sum_s"][bin], 2.0 * std::sqrt(15.0), 2 * dt);
 }
 
+// Launches: grain 0 at rest, struck obliquely from below-behind by grain 1 (both in free space at
+// 0.3 D apart in height); then, looked at by the hop check only, grain 0 rises above the reference
+// and lands. With h0 below both centres the blow is a mid-air collision, and the hop is launched
+// mid-air; with h0 between the two centres grain 1 is a bed grain, the same blow a bed contact.
+// Counts of one event: exact.
+TEST(HopLaunches, AHopIsToldByItsGrainsLastContact) {
+  for (double h0 : {4.0, 5.35}) {
+    SimulationSetup setup = test::free_space(0.05, 0.7, 50.0);
+    Grains g;
+    g.add(1.0, 6.0, 5.5, 6.0);
+    g.add(1.0, 4.0, 5.2, 6.0, 1.0, 0.0, 0.0);
+    Simulation sim(setup, std::move(g));
+    HopTracker hops;
+    Grains at(sim.grains());
+    const auto look = [&](double y0, double t) {
+      for (std::size_t i = 0; i < at.size(); ++i) at.y[i] = at.id[i] == 0 ? y0 : 1.0;
+      hops.check(at, t, h0);
+    };
+    look(h0 + 0.5, 0.0);  // below the reference h0 + 1
+    for (int k = 0; k < 4000; ++k) sim.step(), hops.see_contacts(sim, h0);
+    look(h0 + 3.0, 1.0), look(h0 + 0.5, 2.0);
+    RunRecord r;
+    hops.record(r);
+    ASSERT_EQ(r.scalar("hops_counted"), 1.0) << "h0 = " << h0;
+    EXPECT_EQ(r.scalar("hops_launched_midair"), h0 < 5.2 ? 1.0 : 0.0) << "h0 = " << h0;
+    // The same state through a checkpoint: restored, it records the same.
+    HopTracker back;
+    back.restore(hops.state());
+    RunRecord again;
+    back.record(again);
+    EXPECT_EQ(again.scalar("hops_launched_midair"), r.scalar("hops_launched_midair"));
+  }
+}
+
+// Looking every floor(t_c / 2 dt) steps sees every contact at least once: a pair in mid-air at
+// approach speeds 0.2 to 20 (reduced units) and impact parameters 0 to 0.8 of R_i + R_j, the look
+// at every phase of the interval. The linear law's contact lasts t_c at any speed (MODEL.md §2);
+// an oblique one's overlap is that of its normal part. (Grazing passes, b -> R_i + R_j at high
+// speed, can be shorter, and they move their grains little; not claimed.)
+TEST(HopLaunches, ALookEveryHalfContactTimeSeesEveryContact) {
+  const double t_c = 0.05, n_c = 50.0;
+  const auto interval = std::uint64_t(std::floor(n_c / 2.0));
+  for (double speed : {0.2, 2.0, 20.0})
+    for (double b : {0.0, 0.4, 0.8})
+      for (std::uint64_t phase = 0; phase < interval; ++phase) {
+        SimulationSetup setup = test::free_space(t_c, 0.7, n_c);
+        Grains g;
+        g.add(1.0, 6.0, 6.0, 6.0);
+        g.add(1.0, 6.0 - 1.02, 6.0 - b, 6.0, speed, 0.0, 0.0);
+        Simulation sim(setup, std::move(g));
+        HopTracker hops;
+        Grains at(sim.grains());
+        hops.check(at, 0.0, 0.0);  // both above the reference (1 D above h0 = 0): mid-hop, not counted
+        for (std::uint64_t k = 1; k <= std::uint64_t(3.0 / speed / sim.dt()) + 200; ++k) {
+          sim.step();
+          if ((k + phase) % interval == 0) hops.see_contacts(sim, 0.0);
+        }
+        // Grain 0 now looked at below the reference, then above: its hop's launch is its last contact.
+        for (std::size_t i = 0; i < at.size(); ++i) at.y[i] = 0.5;
+        hops.check(at, 1.0, 0.0);
+        for (std::size_t i = 0; i < at.size(); ++i) at.y[i] = 5.0;
+        hops.check(at, 2.0, 0.0);
+        for (std::size_t i = 0; i < at.size(); ++i) at.y[i] = 0.5;
+        hops.check(at, 3.0, 0.0);
+        RunRecord r;
+        hops.record(r);
+        ASSERT_EQ(r.scalar("hops_counted"), 2.0);
+        EXPECT_EQ(r.scalar("hops_launched_midair"), 2.0) << "speed " << speed << ", b " << b << ", phase " << phase;
+      }
+}
+
 // Two grains collide head-on above h0: sampled at every step over a window W around the
 // collision, contacts / grains / t_c gives one collision per grain in W (rate x W = 1), to
 // the step's share of the contact, 1/n_c (the count of steps in contact is t_c/dt +- 1).
