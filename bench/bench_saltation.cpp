@@ -197,7 +197,8 @@ int main(int argc, char** argv) {
   double observer_s = 0.0;
   if (chapter7) {
     scene.measure.profiles_from_s = 0.0, scene.measure.profiles_interval_s = 0.05;
-    scene.measure.granular_profiles = true, scene.measure.hops_interval_s = 2e-4, scene.measure.midair_collision_counts = true;
+    scene.measure.granular_profiles = true, scene.measure.hops_interval_s = 2e-4, scene.measure.hop_launches = true;
+    scene.measure.midair_collision_counts = true;
     observers = {&granular, &hops, &collisions};
     for (Observer* o : observers) o->start(*scene_steps);
   }
