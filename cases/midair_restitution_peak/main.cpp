@@ -404,31 +404,35 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
 
   // 9. How many grains leave the bed through a mid-air collision (core/run/hops.hpp, launches):
   // the share of the hops whose grain's last contact before it rose above the reference height
-  // was mid-air, by maximum height, and for the leapers (below the soft bed's top h* of the
-  // e = e_bed run at that theta) and the saltons (above it). Binomial errors, sqrt(p (1 - p) / n).
+  // was a mid-air pair, and of those with a partner in flight (above the reference height), by
+  // maximum height, and for the leapers (below the soft bed's top h* of the e = e_bed run at that
+  // theta) and the saltons (above it). Binomial errors, sqrt(p (1 - p) / n).
   AtomicTextFile launch(c.out / "hop_launches.tsv");
   launch.stream() << "# hops launched by a mid-air collision (the grain's last contact before it rose: both centres above h0), blocks by run\n"
-                  << "# theta\te\tmax_height_above_bed_D\thops\tlaunched_midair\tshare\tshare_error\n";
+                  << "# the share from flight: the partner in flight (above the reference height), not a grain of the bed's top\n"
+                  << "# theta\te\tmax_height_above_bed_D\thops\tlaunched_midair\tshare\tshare_error\tlaunched_from_flight\tshare_from_flight\tshare_from_flight_error\n";
   for (const PlannedRun& r : runs) {
     if (!r.record.has_table("hops") || midair_off(r)) continue;
     const Table& t = r.record.table("hops");
-    if (!t.has("launched_midair")) continue;
+    if (!t.has("launched_midair") || !t.has("launched_from_flight")) continue;
     const double th = r.tag("theta"), e = r.tag("e");
     const double top = soft_bed_top.count(th) ? soft_bed_top[th] : NAN;
-    double n[2] = {0, 0}, k[2] = {0, 0};  // leapers, saltons
+    double n[2] = {0, 0}, k[2] = {0, 0}, f[2] = {0, 0};  // leapers, saltons
     for (std::size_t b = 0; b < t.rows(); ++b) {
-      const double hops = t["hops"][b], up = t["launched_midair"][b];
+      const double hops = t["hops"][b], up = t["launched_midair"][b], flown = t["launched_from_flight"][b];
       if (hops < 1) continue;
-      const double p = up / hops;
+      const double p = up / hops, q = flown / hops;
       launch.stream() << th << '\t' << e_column(e) << '\t' << t["max_height_D"][b] << '\t' << hops << '\t' << up << '\t' << p << '\t'
-                      << std::sqrt(p * (1 - p) / hops) << '\n';
-      if (std::isfinite(top)) n[t["max_height_D"][b] >= top] += hops, k[t["max_height_D"][b] >= top] += up;
+                      << std::sqrt(p * (1 - p) / hops) << '\t' << flown << '\t' << q << '\t' << std::sqrt(q * (1 - q) / hops) << '\n';
+      const bool salton = t["max_height_D"][b] >= top;
+      if (std::isfinite(top)) n[salton] += hops, k[salton] += up, f[salton] += flown;
     }
     launch.stream() << "\n\n";
     const std::string at = "_e" + e_tag(e) + "_theta_" + theta_tag(th);
     values["hops_launched_midair_share" + at] = r.record.scalar("hops_launched_midair") / r.record.scalar("hops_counted");
-    if (n[0] > 0) values["leapers_launched_midair_share" + at] = k[0] / n[0];
-    if (n[1] > 0) values["saltons_launched_midair_share" + at] = k[1] / n[1];
+    values["hops_launched_from_flight_share" + at] = r.record.scalar("hops_launched_from_flight") / r.record.scalar("hops_counted");
+    if (n[0] > 0) values["leapers_launched_midair_share" + at] = k[0] / n[0], values["leapers_launched_from_flight_share" + at] = f[0] / n[0];
+    if (n[1] > 0) values["saltons_launched_midair_share" + at] = k[1] / n[1], values["saltons_launched_from_flight_share" + at] = f[1] / n[1];
   }
   launch.commit();
   return values;

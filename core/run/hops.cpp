@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace saltation {
 
@@ -16,7 +18,7 @@ void HopTracker::start(const SceneSteps& s) {
   contacts_every_ = std::max<std::uint64_t>(1, std::uint64_t(std::floor(t_c / (2.0 * s.dt_s()))));
   if (hops_.empty()) hops_.assign(std::size_t(std::ceil(s.sim().box().height / bin_D)), 0.0);
   time_sum_.resize(hops_.size(), 0.0), time_sq_sum_.resize(hops_.size(), 0.0);
-  if (launches_) launched_midair_.resize(hops_.size(), 0.0);
+  if (launches_) launched_midair_.resize(hops_.size(), 0.0), launched_from_flight_.resize(hops_.size(), 0.0);
 }
 
 void HopTracker::after_step(const SceneSteps& s) {
@@ -28,10 +30,11 @@ void HopTracker::after_step(const SceneSteps& s) {
   check(s.sim().grains(), s.time_s(), s.bed_height());
 }
 
-void HopTracker::count(double height, double flight, bool midair_launch) {
+void HopTracker::count(double height, double flight, double launch) {
   const auto k = std::min(hops_.size() - 1, static_cast<std::size_t>(std::max(0.0, height) / bin_D));
   hops_[k] += 1.0, time_sum_[k] += flight, time_sq_sum_[k] += flight * flight;
-  if (midair_launch) launched_midair_[k] += 1.0;
+  if (launch >= double(midair)) launched_midair_[k] += 1.0;
+  if (launch == double(from_flight)) launched_from_flight_[k] += 1.0;
 }
 
 void HopTracker::ensure_grains(std::size_t ids) {
@@ -41,7 +44,7 @@ void HopTracker::ensure_grains(std::size_t ids) {
 
 void HopTracker::see_contacts(const Simulation& sim, double h0) {
   launches_ = true;
-  if (launched_midair_.size() < hops_.size()) launched_midair_.resize(hops_.size(), 0.0);
+  if (launched_midair_.size() < hops_.size()) launched_midair_.resize(hops_.size(), 0.0), launched_from_flight_.resize(hops_.size(), 0.0);
   const Grains& g = sim.grains();
   const Box& box = sim.box();
   std::uint32_t most = 0;
@@ -54,6 +57,7 @@ void HopTracker::see_contacts(const Simulation& sim, double h0) {
     seen_now_[id] = 1;
   };
   const NeighbourList& list = sim.neighbours();
+  const double reference = h0 + reference_D_;
   for (std::size_t i = 0; i + 1 < list.start.size(); ++i) {
     const bool up_i = g.y[i] > h0;
     for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p) {
@@ -64,16 +68,19 @@ void HopTracker::see_contacts(const Simulation& sim, double h0) {
       const double dz = minimum_image(g.z[i] - g.z[j], box.width_periodic(), box.inv_width_periodic());
       const double dy = g.y[i] - g.y[j], reach = g.radius[i] + g.radius[j];
       if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
-      const Contact kind = up_i && up_j ? midair : bed;
-      if (up_i) mark(g.id[i], kind);
-      if (up_j) mark(g.id[j], kind);
+      if (!(up_i && up_j)) {
+        mark(g.id[up_i ? i : j], bed);
+      } else {
+        mark(g.id[i], g.y[j] > reference ? from_flight : midair);
+        mark(g.id[j], g.y[i] > reference ? from_flight : midair);
+      }
     }
   }
 }
 
 void HopTracker::check(const Grains& g, double t, double h0) {
   if (hops_.empty()) hops_.assign(2000, 0.0), time_sum_.assign(2000, 0.0), time_sq_sum_.assign(2000, 0.0);
-  if (launches_ && launched_midair_.size() < hops_.size()) launched_midair_.resize(hops_.size(), 0.0);
+  if (launches_ && launched_midair_.size() < hops_.size()) launched_midair_.resize(hops_.size(), 0.0), launched_from_flight_.resize(hops_.size(), 0.0);
   std::uint32_t most = 0;
   for (std::size_t i = 0; i < g.size(); ++i) most = std::max(most, g.id[i]);
   ensure_grains(std::size_t(most) + 1);
@@ -98,7 +105,7 @@ void HopTracker::check(const Grains& g, double t, double h0) {
         if (above) {
           top_D_[id] = std::max(top_D_[id], y);
         } else {
-          if (phase_[id] == double(flying)) count(top_D_[id] - h0, t - start_s_[id], launches_ && launch_[id] == double(midair));
+          if (phase_[id] == double(flying)) count(top_D_[id] - h0, t - start_s_[id], launches_ ? launch_[id] : double(none));
           phase_[id] = double(below);
         }
         break;
@@ -107,28 +114,30 @@ void HopTracker::check(const Grains& g, double t, double h0) {
 }
 
 // {bins n, grains m, hops (n), time sums (n), squares (n), phase (m), start (m), top (m)} and, with
-// launches, {launched mid-air (n), last contact (m), launch (m)}: without them the shape it always had.
+// launches, {launched mid-air (n), from flight (n), last contact (m), launch (m)}: without them the
+// shape it always had.
 std::vector<double> HopTracker::state() const {
   std::vector<double> s = {double(hops_.size()), double(phase_.size())};
   for (const auto* v : {&hops_, &time_sum_, &time_sq_sum_, &phase_, &start_s_, &top_D_}) s.insert(s.end(), v->begin(), v->end());
   if (launches_) {
-    std::vector<double> by_bin = launched_midair_, last = last_contact_, launch = launch_;
-    by_bin.resize(hops_.size(), 0.0), last.resize(phase_.size(), double(none)), launch.resize(phase_.size(), double(none));
-    for (const auto* v : {&by_bin, &last, &launch}) s.insert(s.end(), v->begin(), v->end());
+    std::vector<double> midair_bins = launched_midair_, flight_bins = launched_from_flight_, last = last_contact_, launch = launch_;
+    midair_bins.resize(hops_.size(), 0.0), flight_bins.resize(hops_.size(), 0.0);
+    last.resize(phase_.size(), double(none)), launch.resize(phase_.size(), double(none));
+    for (const auto* v : {&midair_bins, &flight_bins, &last, &launch}) s.insert(s.end(), v->begin(), v->end());
   }
   return s;
 }
 
 void HopTracker::restore(const std::vector<double>& s) {
   const auto n = static_cast<std::size_t>(s.at(0)), m = static_cast<std::size_t>(s.at(1));
-  const bool with_launches = s.size() == 2 + 4 * n + 5 * m;
+  const bool with_launches = s.size() == 2 + 5 * n + 5 * m;
   if (s.size() != 2 + 3 * n + 3 * m && !with_launches) throw std::runtime_error("HopTracker::restore: a state of another shape");
   auto at = s.begin() + 2;
   for (auto* v : {&hops_, &time_sum_, &time_sq_sum_}) v->assign(at, at + long(n)), at += long(n);
   for (auto* v : {&phase_, &start_s_, &top_D_}) v->assign(at, at + long(m)), at += long(m);
   if (with_launches) {
     launches_ = true;
-    launched_midair_.assign(at, at + long(n)), at += long(n);
+    for (auto* v : {&launched_midair_, &launched_from_flight_}) v->assign(at, at + long(n)), at += long(n);
     for (auto* v : {&last_contact_, &launch_}) v->assign(at, at + long(m)), at += long(m);
   }
 }
@@ -146,12 +155,14 @@ void HopTracker::record(RunRecord& r) const {
   r.scalars["hops_counted"] = total;
   r.scalars["hop_reference_D"] = reference_D_;
   if (launches_) {
-    std::vector<double> by_bin = launched_midair_;
-    by_bin.resize(hops_.size(), 0.0);
-    t.add("launched_midair").assign(by_bin.begin(), by_bin.begin() + long(top));
-    double launched = 0;
-    for (double n : by_bin) launched += n;
-    r.scalars["hops_launched_midair"] = launched;
+    for (const auto& [name, bins] : {std::pair{"midair", &launched_midair_}, std::pair{"from_flight", &launched_from_flight_}}) {
+      std::vector<double> by_bin = *bins;
+      by_bin.resize(hops_.size(), 0.0);
+      t.add(std::string("launched_") + name).assign(by_bin.begin(), by_bin.begin() + long(top));
+      double launched = 0;
+      for (double n : by_bin) launched += n;
+      r.scalars[std::string("hops_launched_") + name] = launched;
+    }
   }
 }
 

@@ -14,13 +14,15 @@
 //
 // Launches ([measure] hop_launches): how many grains leave the bed through a mid-air collision.
 // Each hop is told by its grain's last contact before it crossed the reference height: with a
-// partner at or below h0 (a bed contact: the splash, a rebound) or with both centres above h0 (a
-// mid-air collision, restitution_classes.hpp: a leaper or a grain of the soft bed's top struck
-// upwards by another in the air). The listed pairs are looked at every half contact time,
-// floor(t_c / 2 dt) steps: a contact of the linear law lasts t_c whatever the impact (every pair
-// has the same t_c, MODEL.md §2), so every contact is seen at least once. When one look finds a
-// grain in both kinds, the mid-air one is taken: a top grain rests on the bed in a lasting contact,
-// the blow from the air is what changes its motion. Off, nothing is looked at (no cost).
+// partner at or below h0 (a bed contact: the splash, a rebound), or with both centres above h0 (a
+// mid-air pair of restitution_classes.hpp), and then whether the partner was itself in flight
+// (above the reference height: a grain struck upwards by one in the air) or not (two grains of
+// the soft bed's top, whose centres rock about h0, in contact). The listed pairs are looked at
+// every half contact time, floor(t_c / 2 dt) steps: a contact of the linear law lasts t_c whatever
+// the impact (every pair has the same t_c, MODEL.md §2), so every contact is seen at least once.
+// When one look finds a grain in several kinds, the one from higher up is taken (in flight, then
+// mid-air, then bed): a top grain rests on its neighbours in lasting contacts, the blow from the
+// air is what changes its motion. Off, nothing is looked at (no cost).
 #pragma once
 
 #include <cstdint>
@@ -41,8 +43,9 @@ class HopTracker : public Observer {
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
   // Table `hops`: max_height_D (bin centres above h0), hops, flight_time_sum_s,
-  // flight_time_sq_sum_s2 and, with launches, launched_midair; scalars hops_counted,
-  // hop_reference_D and, with launches, hops_launched_midair.
+  // flight_time_sq_sum_s2 and, with launches, launched_midair (a mid-air pair) and
+  // launched_from_flight (of those, the partner in flight); scalars hops_counted, hop_reference_D
+  // and, with launches, hops_launched_midair and hops_launched_from_flight.
   void record(RunRecord& r) const;
 
   // One check of every grain at time t (s) with bed height h0 (D): what after_step does at its
@@ -55,16 +58,16 @@ class HopTracker : public Observer {
 
  private:
   enum Phase : int { unknown = 0, below = 1, flying = 2, flying_uncounted = 3 };
-  enum Contact : int { none = 0, bed = 1, midair = 2 };
+  enum Contact : int { none = 0, bed = 1, midair = 2, from_flight = 3 };
   std::uint64_t from_ = 0, every_ = 1, contacts_every_ = 1;
   double reference_D_ = 1.0;
   bool launches_ = false;
   std::vector<double> phase_, start_s_, top_D_;  // by grain id (doubles: they go into the checkpoint)
   std::vector<double> hops_, time_sum_, time_sq_sum_;  // by height bin
   std::vector<double> last_contact_, launch_;  // by grain id, with launches
-  std::vector<double> launched_midair_;        // by height bin, with launches
+  std::vector<double> launched_midair_, launched_from_flight_;  // by height bin, with launches
   std::vector<char> seen_now_;                 // by grain id: in a contact at this look
-  void count(double height, double flight, bool midair_launch);
+  void count(double height, double flight, double launch);
   void ensure_grains(std::size_t ids);
 };
 

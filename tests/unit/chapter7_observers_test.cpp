@@ -107,13 +107,13 @@ TEST(Hops, BallisticHopHeightAndFlightTime) {
   EXPECT_NEAR(t["flight_time_sum_s"][bin], 2.0 * std::sqrt(15.0), 2 * dt);
 }
 
-// Launches: grain 0 at rest, struck obliquely from below-behind by grain 1 (both in free space at
-// 0.3 D apart in height); then, looked at by the hop check only, grain 0 rises above the reference
-// and lands. With h0 below both centres the blow is a mid-air collision, and the hop is launched
-// mid-air; with h0 between the two centres grain 1 is a bed grain, the same blow a bed contact.
-// Counts of one event: exact.
+// Launches: grain 0 at rest (y = 5.5), struck obliquely from below-behind by grain 1 (y = 5.2;
+// both in free space); then, looked at by the hop check only, grain 0 rises above the reference
+// h0 + 1 and lands. h0 = 4: both centres above h0 and grain 1 above the reference, a mid-air blow
+// from a grain in flight; h0 = 4.5: a mid-air pair, grain 1 below the reference (a grain of the
+// bed's top); h0 = 5.35: grain 1 at or below h0, the same blow a bed contact. Counts of one event: exact.
 TEST(HopLaunches, AHopIsToldByItsGrainsLastContact) {
-  for (double h0 : {4.0, 5.35}) {
+  for (double h0 : {4.0, 4.5, 5.35}) {
     SimulationSetup setup = test::free_space(0.05, 0.7, 50.0);
     Grains g;
     g.add(1.0, 6.0, 5.5, 6.0);
@@ -132,12 +132,14 @@ TEST(HopLaunches, AHopIsToldByItsGrainsLastContact) {
     hops.record(r);
     ASSERT_EQ(r.scalar("hops_counted"), 1.0) << "h0 = " << h0;
     EXPECT_EQ(r.scalar("hops_launched_midair"), h0 < 5.2 ? 1.0 : 0.0) << "h0 = " << h0;
+    EXPECT_EQ(r.scalar("hops_launched_from_flight"), h0 + 1.0 < 5.2 ? 1.0 : 0.0) << "h0 = " << h0;
     // The same state through a checkpoint: restored, it records the same.
     HopTracker back;
     back.restore(hops.state());
     RunRecord again;
     back.record(again);
     EXPECT_EQ(again.scalar("hops_launched_midair"), r.scalar("hops_launched_midair"));
+    EXPECT_EQ(again.scalar("hops_launched_from_flight"), r.scalar("hops_launched_from_flight"));
   }
 }
 
