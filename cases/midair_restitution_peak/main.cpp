@@ -146,12 +146,14 @@ HeightPdf height_pdf(const PlannedRun& r, double width = 2.0) {
   return pdf;
 }
 
-std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
-  std::map<std::string, double> values;
-  const double transient = transient_s(c), e_bed = c.scene.setup.contact.restitution_bed;
-  // 1. Saturated flux per (theta, e) and off (figs. 7.7, 7.8); errors: block standard errors, at
-  // least 2% of q (the spread of seeds at one setting is larger than one run's block error: the
-  // owen_fit_3d ci seeds differ by ~2-3% at theta = 0.1-0.2).
+using Values = std::map<std::string, double>;
+
+// 1. Saturated flux per (theta, e) and off (figs. 7.7, 7.8); errors: block standard errors, at
+// least 2% of q (the spread of seeds at one setting is larger than one run's block error: the
+// owen_fit_3d ci seeds differ by ~2-3% at theta = 0.1-0.2).
+void flux_against_e(const CaseContext& c, const std::vector<PlannedRun>& runs, Values& values) {
+  const double transient = transient_s(c);
+  const double e_bed = c.scene.setup.contact.restitution_bed;
   struct Flux { double q = NAN, error = NAN; };
   std::map<double, std::map<double, Flux>> by_theta;  // theta -> e -> flux (with e)
   std::map<double, Flux> off;
@@ -207,9 +209,11 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
   report_growth(values, "q_peak_over_off", peak_theta, peak_height);
   for (auto& [th, curve] : by_theta)
     if (curve.count(0.7) && curve.count(1.0)) values["q_e0.700_above_e1.000_theta_" + theta_tag(th)] = curve[0.7].q > curve[1.0].q;
+}
 
-  // 4. The layer against e (figs. 7.5, 7.6, 7.11, 7.12): the profiles, the airborne mean v_x and
-  // the top height (saltation_analysis.hpp) per run.
+// 4. The layer against e (figs. 7.5, 7.6, 7.11, 7.12): the profiles, the airborne mean v_x and
+// the top height (saltation_analysis.hpp) per run.
+void layer_against_e(const CaseContext& c, const std::vector<PlannedRun>& runs, Values& values) {
   const Material& m = c.material();
   AtomicTextFile prof(c.out / "profiles.tsv");
   prof.stream() << "# time-averaged slice profiles per run (e = -1: mid-air collisions off), blocks separated by blank lines\n"
@@ -244,10 +248,12 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       values["top_height_rises_with_e_theta_" + theta_tag(th)] =
           by_e.at(0.5).top_height < by_e.at(0.7).top_height && by_e.at(0.7).top_height < by_e.at(1.0).top_height;
   }
+}
 
-  // 5. T(y), sigma_alpha^2, a(y), E(y) per run (figs. 7.13-7.15, 7.21a); T_max against theta with
-  // power laws (fig. 7.16): T_max = c theta^n, n the slope of ln T_max against ln theta (error
-  // from the scatter of the points about the line).
+// 5. T(y), sigma_alpha^2, a(y), E(y) per run (figs. 7.13-7.15, 7.21a); T_max against theta with
+// power laws (fig. 7.16): T_max = c theta^n, n the slope of ln T_max against ln theta (error
+// from the scatter of the points about the line).
+void granular_statistics(const CaseContext& c, const std::vector<PlannedRun>& runs, Values& values) {
   AtomicTextFile gran(c.out / "granular_profiles.tsv");
   gran.stream() << "# granular_profiles per run (core/run/granular_profiles.hpp; T and E in rho_s D^3 g D, (g D)^(3/2) units);\n"
                 << "# blocks separated by blank lines; e = -1: mid-air collisions off; y from the wall and above h0\n"
@@ -289,10 +295,13 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     values["temperature_max_exponent_e" + e_tag(e) + "_error"] = line.slope_error;
     values["temperature_max_prefactor_e" + e_tag(e)] = std::exp(line.intercept);
   }
+}
 
-  // 6. Hops (figs. 7.17, 7.18): the max-height pdf with one and two exponentials (weighted least
-  // squares, cases/common/fit.hpp, errors from the fit's covariance); the soft bed's top where the
-  // salton term overtakes the leaper term, h* = ln(a1/a2)/(l1 - l2); flight time against height.
+// 6. Hops (figs. 7.17, 7.18): the max-height pdf with one and two exponentials (weighted least
+// squares, cases/common/fit.hpp, errors from the fit's covariance); the soft bed's top where the
+// salton term overtakes the leaper term, h* = ln(a1/a2)/(l1 - l2); flight time against height.
+std::map<double, double> hop_statistics(const CaseContext& c, const std::vector<PlannedRun>& runs, Values& values) {
+  const double e_bed = c.scene.setup.contact.restitution_bed;
   AtomicTextFile pdfs(c.out / "hop_pdf.tsv");
   pdfs.stream() << "# max-height pdf of the hops per run (2 D bins from the reference height, bins of >= 5 hops), blocks by run\n"
                 << "# theta\te\tmax_height_above_bed_D\tpdf_per_D\terror\n";
@@ -347,15 +356,20 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     flight.stream() << "\n\n";
   }
   pdfs.commit(), fits.commit(), flight.commit();
+  return soft_bed_top;
+}
 
-  // 7. Sheet flow, leapers and saltons (fig. 7.19): the flux profile of the e = e_bed run below h0,
-  // from h0 to the soft bed's top h*, and above it (the thesis' split by height, L4068-4093).
+// 7. Sheet flow, leapers and saltons (fig. 7.19): the flux profile of the e = e_bed run below h0,
+// from h0 to the soft bed's top h*, and above it (the thesis' split by height, L4068-4093).
+void flux_shares(const CaseContext& c, const std::vector<PlannedRun>& runs, const std::map<double, double>& soft_bed_top, Values& values) {
+  const double e_bed = c.scene.setup.contact.restitution_bed;
+  const Material& m = c.material();
   AtomicTextFile shares(c.out / "flux_shares.tsv");
   shares.stream() << "# flux of the e = e_bed runs by layer: sheet flow (y < h0), leapers (h0 <= y < h0 + h*), saltons (above); kg/(m s)\n"
                   << "# theta\tsoft_bed_top_D\tsheet\tleapers\tsaltons\n";
   for (const PlannedRun& r : runs) {
     const double th = r.tag("theta");
-    if (midair_off(r) || r.tag("e") != e_bed || !soft_bed_top.count(th) || !std::isfinite(soft_bed_top[th]) ||
+    if (midair_off(r) || r.tag("e") != e_bed || !soft_bed_top.count(th) || !std::isfinite(soft_bed_top.at(th)) ||
         !r.record.has_table("profiles"))
       continue;
     const Table& t = r.record.table("profiles");
@@ -363,9 +377,9 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     double sheet = 0, leapers = 0, saltons = 0;
     for (std::size_t k = 0; k < t.rows(); ++k) {
       const double height = t["y_D"][k] - h0, f = t["flux_kg_m2_s"][k] * dy_m;
-      (height < 0 ? sheet : height < soft_bed_top[th] ? leapers : saltons) += f;
+      (height < 0 ? sheet : height < soft_bed_top.at(th) ? leapers : saltons) += f;
     }
-    shares.stream() << th << '\t' << soft_bed_top[th] << '\t' << sheet << '\t' << leapers << '\t' << saltons << '\n';
+    shares.stream() << th << '\t' << soft_bed_top.at(th) << '\t' << sheet << '\t' << leapers << '\t' << saltons << '\n';
     const double total = sheet + leapers + saltons;
     const std::string at = "_theta_" + theta_tag(th);
     values["sheet_flux_share" + at] = sheet / total, values["leaper_flux_share" + at] = leapers / total;
@@ -373,10 +387,12 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     values["salton_flux_share_largest" + at] = saltons > leapers && saltons > sheet;
   }
   shares.commit();
+}
 
-  // 8. Mid-air collisions per grain and second against height (core/run/midair_collisions.hpp),
-  // and over the layer from h0 + 1 D up (below, the bed's top grains rest on each other in lasting
-  // contacts, which are no collisions); none for the "off" runs, whose pairs pass through.
+// 8. Mid-air collisions per grain and second against height (core/run/midair_collisions.hpp),
+// and over the layer from h0 + 1 D up (below, the bed's top grains rest on each other in lasting
+// contacts, which are no collisions); none for the "off" runs, whose pairs pass through.
+void collision_rates(const CaseContext& c, const std::vector<PlannedRun>& runs, Values& values) {
   AtomicTextFile coll(c.out / "midair_collisions.tsv");
   coll.stream() << "# mid-air collisions per grain and second (contacts with both centres above h0 at the samples / grains / t_c);\n"
                 << "# runs with mid-air collisions, blocks by run; near h0 lasting contacts of the bed's top grains count too\n"
@@ -401,12 +417,14 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     values["midair_overlap_mean_D_e" + e_tag(e) + "_theta_" + theta_tag(th)] = r.record.scalar("midair_overlap_mean_D");
   }
   coll.commit();
+}
 
-  // 9. How many grains leave the bed through a mid-air collision (core/run/hops.hpp, launches):
-  // the share of the hops whose grain's last contact before it rose above the reference height
-  // was a mid-air pair, and of those with a partner in flight (above the reference height), by
-  // maximum height, and for the leapers (below the soft bed's top h* of the e = e_bed run at that
-  // theta) and the saltons (above it). Binomial errors, sqrt(p (1 - p) / n).
+// 9. How many grains leave the bed through a mid-air collision (core/run/hops.hpp, launches):
+// the share of the hops whose grain's last contact before it rose above the reference height
+// was a mid-air pair, and of those with a partner in flight (above the reference height), by
+// maximum height, and for the leapers (below the soft bed's top h* of the e = e_bed run at that
+// theta) and the saltons (above it). Binomial errors, sqrt(p (1 - p) / n).
+void hop_launches(const CaseContext& c, const std::vector<PlannedRun>& runs, const std::map<double, double>& soft_bed_top, Values& values) {
   AtomicTextFile launch(c.out / "hop_launches.tsv");
   launch.stream() << "# hops launched by a mid-air collision (the grain's last contact before it rose: both centres above h0), blocks by run\n"
                   << "# the share from flight: the partner in flight (above the reference height), not a grain of the bed's top\n"
@@ -416,7 +434,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     const Table& t = r.record.table("hops");
     if (!t.has("launched_midair") || !t.has("launched_from_flight")) continue;
     const double th = r.tag("theta"), e = r.tag("e");
-    const double top = soft_bed_top.count(th) ? soft_bed_top[th] : NAN;
+    const double top = soft_bed_top.count(th) ? soft_bed_top.at(th) : NAN;
     double n[2] = {0, 0}, k[2] = {0, 0}, f[2] = {0, 0};  // leapers, saltons
     for (std::size_t b = 0; b < t.rows(); ++b) {
       const double hops = t["hops"][b], up = t["launched_midair"][b], flown = t["launched_from_flight"][b];
@@ -435,6 +453,17 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     if (n[1] > 0) values["saltons_launched_midair_share" + at] = k[1] / n[1], values["saltons_launched_from_flight_share" + at] = f[1] / n[1];
   }
   launch.commit();
+}
+
+std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
+  Values values;
+  flux_against_e(c, runs, values);
+  layer_against_e(c, runs, values);
+  granular_statistics(c, runs, values);
+  const std::map<double, double> soft_bed_top = hop_statistics(c, runs, values);
+  flux_shares(c, runs, soft_bed_top, values);
+  collision_rates(c, runs, values);
+  hop_launches(c, runs, soft_bed_top, values);
   return values;
 }
 
