@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
   };
   field->seconds = 0.0;
   sim.time_stages(true), sim.reset_stage_seconds();
-  const auto builds_before = sim.neighbours().builds();
+  const auto builds_before = sim.neighbours().builds(), whole_before = sim.neighbours().whole_builds();
   const auto start = clock_type::now();
   const std::clock_t cpu_start = std::clock();  // the process' CPU time
   std::uint64_t steps = 0;
@@ -255,6 +255,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(builds), static_cast<unsigned long long>(steps),
               builds ? static_cast<double>(steps) / static_cast<double>(builds) : INFINITY, s.neighbour_skin,
               sim.neighbours().pair_count());
+  std::printf("settled bed: %zu grains at the end; chosen afresh at %llu of the builds\n", sim.neighbours().settled(),
+              static_cast<unsigned long long>(sim.neighbours().whole_builds() - whole_before));
   // The shares as the team's first thread sees them (StageSeconds, simulation.hpp); "other" is
   // the rest of the wall time: the parallel regions' start and end, h0, the loop.
   const StageSeconds& st = sim.stage_seconds();

@@ -1,5 +1,6 @@
 #include "grains.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 
@@ -42,6 +43,24 @@ void Grains::permute(const std::vector<std::uint32_t>& order) {
   std::vector<std::uint32_t> id_scratch;
   apply_order(id, order, id_scratch);
   for (GrainColumn& c : columns_) apply_order(c.values, order, scratch);
+}
+
+namespace {
+template <class T>
+void apply_order_from(std::vector<T>& a, std::size_t first, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+  scratch.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = a[first + order[k]];
+  std::copy(scratch.begin(), scratch.end(), a.begin() + static_cast<std::ptrdiff_t>(first));
+}
+}  // namespace
+
+void Grains::permute_tail(std::size_t first, const std::vector<std::uint32_t>& order) {
+  std::vector<double> scratch;
+  for (auto* a : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass})
+    apply_order_from(*a, first, order, scratch);
+  std::vector<std::uint32_t> id_scratch;
+  apply_order_from(id, first, order, id_scratch);
+  for (GrainColumn& c : columns_) apply_order_from(c.values, first, order, scratch);
 }
 
 std::size_t Grains::add_column(std::string name, double initial) {

@@ -40,6 +40,8 @@ struct Grains {
            double uz = 0.0);
   // Reorders every per-grain array, the columns too, so that new index k holds old grain order[k].
   void permute(const std::vector<std::uint32_t>& order);
+  // The same for grains [first, size()) alone: grain first + k takes grain first + order[k]'s values.
+  void permute_tail(std::size_t first, const std::vector<std::uint32_t>& order);
   // Indices of grains sorted by id: the order in which outputs list them.
   std::vector<std::uint32_t> order_by_id() const;
 

@@ -20,7 +20,7 @@ NeighbourList::Grid::Cell NeighbourList::Grid::cell_of(double px, double py, dou
           std::clamp(static_cast<int>(pz / cell_z), 0, nz - 1)};
 }
 
-NeighbourList::Grid NeighbourList::make_grid(const std::vector<double>& y,
+NeighbourList::Grid NeighbourList::make_grid(const double* y, std::size_t from, std::size_t to,
                                              const std::vector<double>& radius, const Box& box) const {
   const double r_max = radius.empty() ? 0.5 : *std::max_element(radius.begin(), radius.end());
   const double reach = 2.0 * r_max + skin_;  // no listed pair is farther apart than this
@@ -50,110 +50,45 @@ NeighbourList::Grid NeighbourList::make_grid(const std::vector<double>& y,
   // Only the occupied height gets cells: a domain hundreds of diameters tall with a few grains in
   // flight costs as many cells as the grains span, and empty air above them costs nothing.
   double y_min = 0.0, y_max = reach;
-  for (double v : y) y_min = std::min(y_min, v), y_max = std::max(y_max, v);
+  for (std::size_t i = from; i < to; ++i) y_min = std::min(y_min, y[i]), y_max = std::max(y_max, y[i]);
   g.y_low = y_min;
   g.ny = std::max(1, static_cast<int>((y_max - y_min) / reach));
   g.cell_y = (y_max - y_min) / g.ny * (1.0 + 1e-12);  // the top grain falls in the top cell
   return g;
 }
 
-void NeighbourList::sort_grains(Grains& grains, const Box& box) {
-  const std::size_t n = grains.size();
-  // Wrap periodic coordinates: between builds grains may leave the box by less than skin/2.
-  for (std::size_t i = 0; i < n; ++i) {
-    grains.x[i] = wrap_into_period(grains.x[i], box.length);
-    if (box.periodic_z()) grains.z[i] = wrap_into_period(grains.z[i], box.width);
-  }
-  const Grid g = make_grid(grains.y, grains.radius, box);
-  const int cells = g.nx * g.ny * g.nz;
-
-  // Counting sort by cell (stable, so the order is a function of the positions only).
-  cell_of_grain_.resize(n);
-  cell_start_.assign(cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell_of_grain_[i] = g.index(g.cell_of(grains.x[i], grains.y[i], grains.z[i]));
-    ++cell_start_[cell_of_grain_[i] + 1];
-  }
-  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  order_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_grain_[i]]++] = static_cast<std::uint32_t>(i);
-  }
-  grains.permute(order_);
-
-  x_ref = grains.x, y_ref = grains.y, z_ref = grains.z;
-  ++builds_;
-}
-
-void NeighbourList::build(Grains& grains, const Box& box) {
-  sort_grains(grains, box);
-  list_pairs(grains, box);
-}
-
-void NeighbourList::rebuild_from_reference(const Grains& grains, const Box& box) {
-  if (x_ref.size() != grains.size()) throw std::logic_error("neighbour list reference does not match the grains");
-  list_pairs(grains, box);
-}
-
-void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
-  index_cells(grains, box);
-  prepare_parts(1);
-  search_pairs(grains, box, 0, grains.size(), 0);
-  finish_pairs(grains, box, 1);
-}
-
-void NeighbourList::index_cells(const Grains& grains, const Box& box) {
-  const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref;
-  const std::size_t n = x.size();
-  grid_ = make_grid(y, grains.radius, box);
-  const Grid& g = grid_;
-  const int cells = g.nx * g.ny * g.nz;
-  // Grains are sorted by cell here (build sorted them, or a checkpoint stored them sorted).
-  cell_start_.assign(cells + 1, 0);
-  cells_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cells_[i] = g.cell_of(x[i], y[i], z[i]), ++cell_start_[g.index(cells_[i]) + 1];
-  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-  start.assign(n + 1, 0);
-}
-
-void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size_t begin, std::size_t end,
-                                 std::size_t part) {
-  const std::vector<double>&x = x_ref, &y = y_ref, &z = z_ref, &radius = grains.radius;
-  const Grid& g = grid_;
-  // The partners found go to found_[part], which keeps its length between builds as room: a
-  // run of candidates writes a whole SIMD pack of indices, the ones in reach first.
-  std::vector<std::uint32_t>& found = found_[part];
+// The cell search at reference positions: grain i's partners among the grains of a cell range,
+// appended to `found` from `count` on. `half`: i is of the range, and the half stencil lists each
+// pair once (partners after i); otherwise i is not of the range (a grain with the settled bed),
+// and the whole stencil around i's cell lists all its partners there.
+struct NeighbourList::Search {
+  const double *x, *y, *z, *radius;
+  double skin, Lx, Lz;
+  std::vector<std::uint32_t>& found;
   std::size_t count = 0;
 
-  // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
-  // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once. With
-  // z fastest in memory, the cells of one (dx, dy) at dz = -1, 0, +1 are one contiguous run of
-  // grains, except across the periodic z edge: five runs per grain instead of fourteen cells.
-  const double Lx = box.length, Lz = box.width_periodic();
-  // Candidates across a periodic edge are seen through the image that the edge implies
-  // (shift = +-L): cells are at least one reach wide and at least three per period, so that
-  // image is the nearest one for any pair within reach.
   // A run's candidates in SIMD packs: their distances, and the indices of those in reach
   // compressed to the front of the pack, in order. Tested one by one, each hit was a branch
   // that no predictor learns (one candidate in eight is a partner): 70% of a build.
   // The squared distance is written out with its fused multiply-adds, so that both paths
-  // compare the same number.
-  auto try_run = [&](std::uint32_t i, std::uint32_t j_begin, std::uint32_t j_end, double shift_x, double shift_z) {
+  // compare the same number. The partners found go to `found`, which keeps its length between
+  // builds as room: a run of candidates writes a whole SIMD pack of indices, the ones in reach
+  // first.
+  void try_run(std::uint32_t i, std::uint32_t j_begin, std::uint32_t j_end, double shift_x, double shift_z) {
     if (j_begin >= j_end) return;
     if (count + (j_end - j_begin) + simd::width > found.size())
       found.resize(std::max(2 * found.size(), count + (j_end - j_begin) + simd::width + 4096));
-    const double xi = x[i] + shift_x, yi = y[i], zi = z[i] + shift_z, ri = radius[i] + skin_;
+    const double xi = x[i] + shift_x, yi = y[i], zi = z[i] + shift_z, ri = radius[i] + skin;
     std::uint32_t* out = found.data() + count;
     std::uint32_t j = j_begin;
 #if defined(__AVX512F__)
     const __m512d pxi = _mm512_set1_pd(xi), pyi = _mm512_set1_pd(yi), pzi = _mm512_set1_pd(zi), pri = _mm512_set1_pd(ri);
     for (; j < j_end; j += simd::width) {
       const __mmask8 left = static_cast<__mmask8>(_bzhi_u32(0xffu, std::min<std::uint32_t>(j_end - j, simd::width)));
-      const __m512d dx = _mm512_sub_pd(pxi, _mm512_maskz_loadu_pd(left, x.data() + j));
-      const __m512d dy = _mm512_sub_pd(pyi, _mm512_maskz_loadu_pd(left, y.data() + j));
-      const __m512d dz = _mm512_sub_pd(pzi, _mm512_maskz_loadu_pd(left, z.data() + j));
-      const __m512d reach = _mm512_add_pd(pri, _mm512_maskz_loadu_pd(left, radius.data() + j));
+      const __m512d dx = _mm512_sub_pd(pxi, _mm512_maskz_loadu_pd(left, x + j));
+      const __m512d dy = _mm512_sub_pd(pyi, _mm512_maskz_loadu_pd(left, y + j));
+      const __m512d dz = _mm512_sub_pd(pzi, _mm512_maskz_loadu_pd(left, z + j));
+      const __m512d reach = _mm512_add_pd(pri, _mm512_maskz_loadu_pd(left, radius + j));
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
       const __mmask8 near = _mm512_mask_cmp_pd_mask(left, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
       const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
@@ -166,23 +101,32 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
       if (std::fma(dz, dz, std::fma(dy, dy, dx * dx)) < reach * reach) *out++ = j;
     }
     count = static_cast<std::size_t>(out - found.data());
-  };
-  // Cells (jx, jy, iz + dz) for dz = dz_from .. +1, in that order, from grain j_from on.
-  auto try_column = [&](std::uint32_t i, std::uint32_t j_from, int jx, int jy, int iz, int dz_from, double shift_x) {
-    const auto cell_begin = [&](int jz) { return cell_start_[g.index(jx, jy, jz)]; };
-    const auto cell_end = [&](int jz) { return cell_start_[g.index(jx, jy, jz) + 1]; };
+  }
+
+  // Candidates across a periodic edge are seen through the image that the edge implies
+  // (shift = +-L): cells are at least one reach wide and at least three per period, so that
+  // image is the nearest one for any pair within reach.
+  // With z fastest in memory, the cells of one (dx, dy) at dz = -1, 0, +1 are one contiguous run
+  // of grains, except across the periodic z edge. The cells (jx, jy, iz + dz) for
+  // dz = dz_from .. +1, in that order, from grain j_from on.
+  void try_column(const CellRange& r, std::uint32_t i, std::uint32_t j_from, int jx, int jy, int iz, int dz_from,
+                  double shift_x) {
+    const Grid& g = r.grid;
+    const auto cell_begin = [&](int jz) { return r.cell_start[g.index(jx, jy, jz)]; };
+    const auto cell_end = [&](int jz) { return r.cell_start[g.index(jx, jy, jz) + 1]; };
     int low = iz + dz_from;
     const int high = std::min(iz + 1, g.nz - 1);
     if (low < 0) try_run(i, cell_begin(g.nz - 1), cell_end(g.nz - 1), shift_x, Lz), low = 0;
     try_run(i, std::max(j_from, cell_begin(low)), cell_end(high), shift_x, 0.0);
     if (g.nz > 1 && iz + 1 == g.nz) try_run(i, cell_begin(0), cell_end(0), shift_x, -Lz);
-  };
-  const int dz_low = g.nz > 1 ? -1 : 0;
-  // Grain by grain (in memory order, so by cell), not cell by cell: a tall domain has many empty
-  // cells, and a saltating bed lists its pairs every few steps.
-  for (auto i = static_cast<std::uint32_t>(begin); i < end; ++i) {
-    const std::size_t before = count;
-    const auto [ix, iy, iz] = cells_[i];
+  }
+
+  // Half stencil: the cell itself (pairs i < j) and the 13 (3D) or 4 (2D) neighbour cells that
+  // come after it in (dx, dy, dz) lexicographic order, so each pair of cells is visited once:
+  // five runs per grain instead of fourteen cells.
+  void half(const CellRange& r, std::uint32_t i, const Grid::Cell& c) {
+    const Grid& g = r.grid;
+    const auto [ix, iy, iz] = c;
     const int next_x = ix + 1 < g.nx ? ix + 1 : 0;
     const double next_shift_x = ix + 1 < g.nx ? 0.0 : -Lx;
     const int dy_low = std::max(iy - 1, 0), dy_high = std::min(iy + 1, g.ny - 1);  // no periodicity in y
@@ -190,30 +134,234 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
       // In 2D a column of cells is a contiguous run of grains: the cell and the one above it
       // are one run, and so are the three cells at dx = +1. The same candidates, in the same
       // order, as the 3D stencil's five runs give.
-      try_run(i, i + 1, cell_start_[g.index(ix, dy_high, 0) + 1], 0.0, 0.0);
-      try_run(i, cell_start_[g.index(next_x, dy_low, 0)], cell_start_[g.index(next_x, dy_high, 0) + 1], next_shift_x, 0.0);
+      try_run(i, i + 1, r.cell_start[g.index(ix, dy_high, 0) + 1], 0.0, 0.0);
+      try_run(i, r.cell_start[g.index(next_x, dy_low, 0)], r.cell_start[g.index(next_x, dy_high, 0) + 1], next_shift_x, 0.0);
     } else {
-      try_column(i, i + 1, ix, iy, iz, 0, 0.0);                                  // itself, then dz = +1
-      if (iy + 1 < g.ny) try_column(i, 0, ix, iy + 1, iz, dz_low, 0.0);          // dy = +1
-      for (int jy = dy_low; jy <= dy_high; ++jy) try_column(i, 0, next_x, jy, iz, dz_low, next_shift_x);  // dx = +1
+      try_column(r, i, i + 1, ix, iy, iz, 0, 0.0);                                // itself, then dz = +1
+      if (iy + 1 < g.ny) try_column(r, i, 0, ix, iy + 1, iz, -1, 0.0);            // dy = +1
+      for (int jy = dy_low; jy <= dy_high; ++jy) try_column(r, i, 0, next_x, jy, iz, -1, next_shift_x);  // dx = +1
     }
-    start[i + 1] = static_cast<std::uint32_t>(count - before);  // a count until finish_pairs
   }
-  found_count_[part] = count;
+
+  // Whole stencil around the cell of (wrapped) grain i in r's grid, for a grain not of r: the
+  // 27 (3D) or 9 (2D) cells, by dx, then dy, then dz; none if i is more than a cell above or
+  // below r's cells.
+  void whole(const CellRange& r, std::uint32_t i) {
+    const Grid& g = r.grid;
+    if (r.first == r.end) return;
+    const double row = std::floor((y[i] - g.y_low) / g.cell_y);
+    if (row < -1.0 || row > g.ny) return;
+    const int iy = static_cast<int>(row), dy_low = std::max(iy - 1, 0), dy_high = std::min(iy + 1, g.ny - 1);
+    const Grid::Cell c = g.cell_of(x[i], y[i], z[i]);
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int jx = (c.ix + dx + g.nx) % g.nx;
+      const double shift_x = c.ix + dx < 0 ? Lx : c.ix + dx >= g.nx ? -Lx : 0.0;
+      if (g.nz == 1)
+        try_run(i, r.cell_start[g.index(jx, dy_low, 0)], r.cell_start[g.index(jx, dy_high, 0) + 1], shift_x, 0.0);
+      else
+        for (int jy = dy_low; jy <= dy_high; ++jy) try_column(r, i, 0, jx, jy, c.iz, -1, shift_x);
+    }
+  }
+};
+
+// Counting sort of grains [first, n) by cell (stable, so the order is a function of the positions
+// only), into order_[first ..], the cells `cell` of each grain's range; the grains' arrays permuted.
+namespace {
+void counting_sort(const std::vector<int>& cell_of, std::size_t first, std::size_t cells,
+                   std::vector<std::uint32_t>& order) {
+  const std::size_t n = cell_of.size();
+  std::vector<std::uint32_t> fill(cells + 1, 0);
+  for (std::size_t i = first; i < n; ++i) ++fill[cell_of[i] + 1];
+  for (std::size_t c = 0; c < cells; ++c) fill[c + 1] += fill[c];
+  order.resize(n - first);
+  for (std::size_t i = first; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+}
+}  // namespace
+
+// The whole sort: the grains marked `settling` first, by the cells of their own grid, then the
+// others by theirs (with none settling, the grains by cell, as before the settled bed).
+void NeighbourList::sort_by_cells(Grains& grains, const Box& box, const std::vector<std::uint8_t>& settling) {
+  const std::size_t n = grains.size();
+  std::vector<double> y_settling, y_active;
+  for (std::size_t i = 0; i < n; ++i) (settling[i] ? y_settling : y_active).push_back(grains.y[i]);
+  const Grid gs = make_grid(y_settling.data(), 0, y_settling.size(), grains.radius, box);
+  const Grid ga = make_grid(y_active.data(), 0, y_active.size(), grains.radius, box);
+  const int settled_cells = y_settling.empty() ? 0 : gs.nx * gs.ny * gs.nz;
+  cell_of_grain_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of_grain_[i] = settling[i] ? gs.index(gs.cell_of(grains.x[i], grains.y[i], grains.z[i]))
+                                    : settled_cells + ga.index(ga.cell_of(grains.x[i], grains.y[i], grains.z[i]));
+  counting_sort(cell_of_grain_, 0, static_cast<std::size_t>(settled_cells + ga.nx * ga.ny * ga.nz), order_);
+  grains.permute(order_);
+  settled_ = y_settling.size();
+}
+
+// A rebuild that keeps the settled bed: the other grains alone wrapped and sorted by their cells.
+void NeighbourList::sort_active_grains(Grains& grains, const Box& box) {
+  const std::size_t n = grains.size();
+  for (std::size_t i = settled_; i < n; ++i) {
+    grains.x[i] = wrap_into_period(grains.x[i], box.length);
+    if (box.periodic_z()) grains.z[i] = wrap_into_period(grains.z[i], box.width);
+  }
+  const Grid g = make_grid(grains.y.data(), settled_, n, grains.radius, box);
+  cell_of_grain_.resize(n);
+  for (std::size_t i = settled_; i < n; ++i) cell_of_grain_[i] = g.index(g.cell_of(grains.x[i], grains.y[i], grains.z[i]));
+  counting_sort(cell_of_grain_, settled_, static_cast<std::size_t>(g.nx * g.ny * g.nz), order_);
+  for (std::uint32_t& k : order_) k -= static_cast<std::uint32_t>(settled_);
+  grains.permute_tail(settled_, order_);
+}
+
+// True once a settled grain has moved beyond its allowance since its build (the drift pass's
+// test, on the settled grains alone): the settled bed is then chosen afresh.
+bool NeighbourList::settled_grain_moved(const Grains& grains) const {
+  double largest = -1.0;
+#pragma omp simd reduction(max : largest)
+  for (std::size_t i = 0; i < settled_; ++i) {
+    const double dx = grains.x[i] - x_ref[i], dy = grains.y[i] - y_ref[i], dz = grains.z[i] - z_ref[i];
+    largest = std::max(largest, dx * dx + dy * dy + dz * dz - allowance2[i]);
+  }
+  return largest > 0.0;
+}
+
+// The settled bed chosen afresh: the grains below settle_below_, less those with fewer than three
+// partners among the others (a grain with fewer may need a searched allowance, set_allowances,
+// and the settled grains' allowances must not depend on the grains around them), until every
+// settled grain has three. Each round sorts the grains and lists the settled pairs; the last
+// round's are the list's. Mostly one round: a grain of the bed has six or more.
+void NeighbourList::choose_settled_bed(Grains& grains, const Box& box) {
+  const std::size_t n = grains.size();
+  std::vector<std::uint8_t> settling(n);
+  for (std::size_t i = 0; i < n; ++i) settling[i] = grains.y[i] < settle_below_;
+  for (;;) {
+    sort_by_cells(grains, box, settling);
+    std::fill(settling.begin(), settling.end(), 0);
+    std::fill_n(settling.begin(), settled_, 1);
+    x_ref = grains.x, y_ref = grains.y, z_ref = grains.z;
+    list_settled_pairs(grains, box);
+    std::vector<std::uint8_t> partners_of(settled_, 0);
+    const auto count = [&](std::uint32_t i) { partners_of[i] = static_cast<std::uint8_t>(std::min(partners_of[i] + 1, 255)); };
+    for (std::uint32_t i = 0; i < settled_; ++i)
+      for (std::uint32_t p = settled_start_[i]; p < settled_start_[i + 1]; ++p) count(i), count(settled_partners_[p]);
+    bool dropped = false;
+    for (std::size_t i = 0; i < settled_; ++i)
+      if (partners_of[i] <= few_partners) settling[i] = 0, dropped = true;
+    if (!dropped) return;
+  }
+}
+
+void NeighbourList::sort_grains(Grains& grains, const Box& box) {
+  const std::size_t n = grains.size();
+  tables_kept_ = 0;
+  if (settled_ > 0 && settled_ <= n && x_ref.size() == n && !settled_grain_moved(grains)) {
+    sort_active_grains(grains, box);
+    std::copy(grains.x.begin() + static_cast<std::ptrdiff_t>(settled_), grains.x.end(), x_ref.begin() + static_cast<std::ptrdiff_t>(settled_));
+    std::copy(grains.y.begin() + static_cast<std::ptrdiff_t>(settled_), grains.y.end(), y_ref.begin() + static_cast<std::ptrdiff_t>(settled_));
+    std::copy(grains.z.begin() + static_cast<std::ptrdiff_t>(settled_), grains.z.end(), z_ref.begin() + static_cast<std::ptrdiff_t>(settled_));
+    tables_kept_ = settled_ / work_block;  // the work blocks of settled grains alone
+  } else {
+    // Wrap periodic coordinates: between builds grains may leave the box by less than their allowance.
+    for (std::size_t i = 0; i < n; ++i) {
+      grains.x[i] = wrap_into_period(grains.x[i], box.length);
+      if (box.periodic_z()) grains.z[i] = wrap_into_period(grains.z[i], box.width);
+    }
+    choose_settled_bed(grains, box);
+    ++whole_builds_;
+  }
+  ++builds_;
+}
+
+void NeighbourList::build(Grains& grains, const Box& box) {
+  sort_grains(grains, box);
+  list_pairs(grains, box);
+}
+
+void NeighbourList::rebuild_from_reference(const Grains& grains, const Box& box, std::size_t settled) {
+  if (x_ref.size() != grains.size() || settled > grains.size())
+    throw std::logic_error("neighbour list reference does not match the grains");
+  settled_ = settled, tables_kept_ = 0;
+  list_settled_pairs(grains, box);
+  list_pairs(grains, box);
+}
+
+void NeighbourList::list_pairs(const Grains& grains, const Box& box) {
+  index_cells(grains, box);
+  prepare_parts(1);
+  search_pairs(grains, box, 0, grains.size(), 0);
+  finish_pairs(grains, box, 1);
+}
+
+namespace {
+// The cells of grains [r.first, r.end) at their reference positions, each grain's to `cells`.
+template <class Grid, class Range, class Cell>
+void index_range(Range& r, const Grid& g, const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& z, std::vector<Cell>& cells) {
+  r.grid = g;
+  const int count = g.nx * g.ny * g.nz;
+  // Grains are sorted by cell here (a build sorted them, or a checkpoint stored them sorted).
+  r.cell_start.assign(count + 1, r.first);
+  std::vector<std::uint32_t> per_cell(count + 1, 0);
+  for (std::uint32_t i = r.first; i < r.end; ++i) cells[i] = g.cell_of(x[i], y[i], z[i]), ++per_cell[g.index(cells[i]) + 1];
+  for (int c = 0; c < count; ++c) r.cell_start[c + 1] = r.cell_start[c] + per_cell[c + 1];
+}
+}  // namespace
+
+// The settled grains' cells and their pairs among themselves (half stencil), from the reference
+// positions: at the build that settles them, and after a checkpoint restore.
+void NeighbourList::list_settled_pairs(const Grains& grains, const Box& box) {
+  const std::size_t n = grains.size();
+  cells_.resize(n);
+  settled_cells_.first = 0, settled_cells_.end = static_cast<std::uint32_t>(settled_);
+  index_range(settled_cells_, make_grid(y_ref.data(), 0, settled_, grains.radius, box), x_ref, y_ref, z_ref, cells_);
+  settled_start_.assign(settled_ + 1, 0);
+  Search search{x_ref.data(), y_ref.data(), z_ref.data(), grains.radius.data(), skin_, box.length, box.width_periodic(),
+                settled_partners_};
+  for (std::uint32_t i = 0; i < settled_; ++i) {
+    search.half(settled_cells_, i, cells_[i]);
+    settled_start_[i + 1] = static_cast<std::uint32_t>(search.count);
+  }
+  settled_partners_.resize(search.count);
+  settled_top_ = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < settled_; ++i) settled_top_ = std::max(settled_top_, y_ref[i]);
+}
+
+void NeighbourList::index_cells(const Grains& grains, const Box& box) {
+  const std::size_t n = x_ref.size();
+  cells_.resize(n);
+  active_cells_.first = static_cast<std::uint32_t>(settled_), active_cells_.end = static_cast<std::uint32_t>(n);
+  index_range(active_cells_, make_grid(y_ref.data(), settled_, n, grains.radius, box), x_ref, y_ref, z_ref, cells_);
+  start.assign(n + 1, 0);
+}
+
+void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size_t begin, std::size_t end,
+                                 std::size_t part) {
+  // Grain by grain (in memory order, so by cell), not cell by cell: a tall domain has many empty
+  // cells, and a saltating bed lists its pairs every few steps. The settled grains' pairs among
+  // themselves are listed already (list_settled_pairs); each other grain lists its pairs with
+  // the settled bed, then those with the grains after it.
+  Search search{x_ref.data(), y_ref.data(), z_ref.data(), grains.radius.data(), skin_, box.length, box.width_periodic(),
+                found_[part]};
+  for (auto i = static_cast<std::uint32_t>(std::max(begin, settled_)); i < end; ++i) {
+    const std::size_t before = search.count;
+    search.whole(settled_cells_, i);
+    search.half(active_cells_, i, cells_[i]);
+    start[i + 1] = static_cast<std::uint32_t>(search.count - before);  // a count until finish_pairs
+  }
+  found_count_[part] = search.count;
 }
 
 void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size_t parts) {
   const std::size_t n = grains.size();
+  for (std::size_t i = 0; i < settled_; ++i) start[i + 1] = settled_start_[i + 1] - settled_start_[i];
   for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
   partners.resize(start[n]);
-  std::size_t at = 0;
+  std::size_t at = static_cast<std::size_t>(std::copy(settled_partners_.begin(), settled_partners_.end(), partners.begin()) - partners.begin());
   for (std::size_t t = 0; t < parts; ++t)
     at = static_cast<std::size_t>(std::copy_n(found_[t].begin(), found_count_[t], partners.begin() + static_cast<std::ptrdiff_t>(at)) -
                                   partners.begin());
   // The allowances first: in a large scene they list the pairs of grains in flight side by side
   // (set_allowances), which the tables must hold.
   set_allowances(grains, box);
-  tabulate(n, start.data(), partners.data(), x_ref.data(), z_ref.data(), box);
+  tabulate(n, start.data(), partners.data(), x_ref.data(), z_ref.data(), box, tables_kept_);
 }
 
 // The pairs (i, j), i < j, that set_allowances lists besides those within the skin, merged into
@@ -240,9 +388,12 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   const double classic = 0.25 * skin_ * skin_;  // (skin/2)^2
   allowance2.assign(n, classic);
   // Each grain's listed partners, counted (saturating: only 0 .. few_partners matter).
+  // A settled grain has three or more among the settled (choose_settled_bed), and its list holds
+  // no other grain: the pairs listed at the others give theirs.
   std::vector<std::uint8_t> listed(n, 0);
+  std::fill_n(listed.begin(), settled_, std::uint8_t{255});
   const auto count = [&](std::uint32_t i) { listed[i] = static_cast<std::uint8_t>(std::min(listed[i] + 1, 255)); };
-  for (std::uint32_t i = 0; i < n; ++i)
+  for (auto i = static_cast<std::uint32_t>(settled_); i < n; ++i)
     for (std::uint32_t p = start[i]; p < start[i + 1]; ++p) count(i), count(partners[p]);
   std::vector<std::uint32_t> lonely;
   for (std::uint32_t i = 0; i < n; ++i)
@@ -267,7 +418,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     const auto note = [&](std::uint32_t i, std::uint32_t j) {
       if (slot[i] != ~0u) partners_of[slot[i]][known[slot[i]]++] = j;
     };
-    for (std::uint32_t i = 0; i < n; ++i)
+    for (auto i = static_cast<std::uint32_t>(settled_); i < n; ++i)  // the settled grains are not searched
       for (std::uint32_t p = start[i]; p < start[i + 1]; ++p) note(i, partners[p]), note(partners[p], i);
     // A listed pair keeps the periodic image of its build until the next one (pair_tables.hpp):
     // its two grains must not move so far that they could touch through another image, at least
@@ -282,8 +433,10 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     // slowest, so each grain's candidates are the next ones up to `columns` columns on, and
     // the first ones again across the periodic edge.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
-    const int columns = static_cast<int>(std::ceil((2.0 * r_max + flight_reach) / grid_.cell_x));
-    const bool all = 2 * columns + 1 >= grid_.nx;  // every pair of searched grains, each once
+    // The searched grains are never settled (three partners or more): their cells are the active range's.
+    const Grid& grid = active_cells_.grid;
+    const int columns = static_cast<int>(std::ceil((2.0 * r_max + flight_reach) / grid.cell_x));
+    const bool all = 2 * columns + 1 >= grid.nx;  // every pair of searched grains, each once
     const auto try_pair = [&](std::uint32_t i, std::uint32_t j) {
       const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
       const double listed_reach = radius[i] + radius[j] + flight_reach;
@@ -293,8 +446,8 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       const std::uint32_t i = searched[k];
       const int ix = cells_[i].ix;
       for (std::size_t m = k + 1; m < searched.size() && (all || cells_[searched[m]].ix <= ix + columns); ++m) try_pair(i, searched[m]);
-      if (!all && ix + columns >= grid_.nx)
-        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + columns - grid_.nx; ++m) try_pair(i, searched[m]);
+      if (!all && ix + columns >= grid.nx)
+        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + columns - grid.nx; ++m) try_pair(i, searched[m]);
     }
     // Within the skin they are listed already.
     std::erase_if(extra, [&](const auto& p) {
@@ -343,66 +496,90 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 // the column for an allowance it seldom uses up. The distances are the brute force's.
 double NeighbourList::searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
                                          const std::uint32_t* listed, std::size_t listed_count, double r_max) const {
-  const Grid& g = grid_;
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
   const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_;
-  const auto [ix, iy, iz] = cells_[i];
-  // The offsets that reach each cell once: [-(n - 1) / 2, n / 2] across a periodic direction,
-  // the grid's own rows in y.
-  const int x_low = (g.nx - 1) / 2, x_high = g.nx / 2, z_low = (g.nz - 1) / 2, z_high = g.nz / 2;
-  const int y_low = iy, y_high = g.ny - 1 - iy;
   constexpr double far = std::numeric_limits<double>::infinity();
   double best[2] = {far, far};  // G_o, G_s so far
-  const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {  // cells (dx, dy, dz_from..dz_to)
-    const int jx = (ix + dx + g.nx) % g.nx, jy = iy + dy;
-    for (int dz = dz_from; dz <= dz_to; ++dz) {
-      const int jz = (iz + dz + g.nz) % g.nz;
-      const int cell = g.index(jx, jy, jz);
-      for (std::uint32_t j = cell_start_[cell], j_end = cell_start_[cell + 1]; j < j_end; ++j) {
-        const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
-        const bool searched = slot[j] != ~0u;
-        double& nearest = best[searched];
-        const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = nearest + ri + radius[j];
-        // Another searched grain closer than flight_reach is listed with i (set_allowances): no
-        // gap between them to share. The same test as the listing's, the same number from
-        // either grain (ri + rj commutes, the minimum image is odd).
-        if (searched && j != i) {
-          const double listed_reach = ri + radius[j] + flight_reach;
-          if (d2 < listed_reach * listed_reach) continue;
+  const auto seen = [&] { return std::min(0.5 * best[1], best[0] - half_skin); };
+  // The grains of range r, shell by shell around cell c: on return, no grain of r unseen can
+  // lower a_i below seen(), or best holds a lower bound of the unseen grains' gaps.
+  const auto search_range = [&](const CellRange& r, const Grid::Cell& c) {
+    const Grid& g = r.grid;
+    const auto [ix, iy, iz] = c;
+    // The offsets that reach each cell once: [-(n - 1) / 2, n / 2] across a periodic direction,
+    // the grid's own rows in y.
+    const int x_low = (g.nx - 1) / 2, x_high = g.nx / 2, z_low = (g.nz - 1) / 2, z_high = g.nz / 2;
+    const int y_low = iy, y_high = g.ny - 1 - iy;
+    const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {  // cells (dx, dy, dz_from..dz_to)
+      const int jx = (ix + dx + g.nx) % g.nx, jy = iy + dy;
+      // The cells of one (jx, jy) are one run of grains (z fastest): most are empty high up.
+      if (r.cell_start[g.index(jx, jy, 0)] == r.cell_start[g.index(jx, jy, g.nz - 1) + 1]) return;
+      for (int dz = dz_from; dz <= dz_to; ++dz) {
+        const int jz = (iz + dz + g.nz) % g.nz;
+        const int cell = g.index(jx, jy, jz);
+        for (std::uint32_t j = r.cell_start[cell], j_end = r.cell_start[cell + 1]; j < j_end; ++j) {
+          const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
+          const bool searched = slot[j] != ~0u;
+          double& nearest = best[searched];
+          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = nearest + ri + radius[j];
+          // Another searched grain closer than flight_reach is listed with i (set_allowances): no
+          // gap between them to share. The same test as the listing's, the same number from
+          // either grain (ri + rj commutes, the minimum image is odd).
+          if (searched && j != i) {
+            const double listed_reach = ri + radius[j] + flight_reach;
+            if (d2 < listed_reach * listed_reach) continue;
+          }
+          // The square root only for a grain nearer than the best so far (few: the cells near i
+          // hold the bed's grains, most of them farther).
+          if (d2 < beaten * beaten && j != i && std::find(listed, listed + listed_count, j) == listed + listed_count)
+            nearest = std::min(nearest, std::sqrt(d2) - ri - radius[j]);
         }
-        // The square root only for a grain nearer than the best so far (few: the cells near i
-        // hold the bed's grains, most of them farther).
-        if (d2 < beaten * beaten && j != i && std::find(listed, listed + listed_count, j) == listed + listed_count)
-          nearest = std::min(nearest, std::sqrt(d2) - ri - radius[j]);
       }
+    };
+    for (int s = 0;; ++s) {
+      // Shell s: the cells whose largest offset is s.
+      for (int dx = -std::min(s, x_low); dx <= std::min(s, x_high); ++dx)
+        for (int dy = -std::min(s, y_low); dy <= std::min(s, y_high); ++dy) {
+          const int dz_from = -std::min(s, z_low), dz_to = std::min(s, z_high);
+          if (std::max(std::abs(dx), std::abs(dy)) == s) {
+            scan(dx, dy, dz_from, dz_to);
+          } else {
+            if (dz_from == -s) scan(dx, dy, -s, -s);
+            if (dz_to == s && s > 0) scan(dx, dy, s, s);
+          }
+        }
+      // Every grain not yet seen lies beyond shell s in a direction with cells left, at least s
+      // cells from c (a grain above or below r's cells, in its top or bottom row, only farther):
+      // its gap is at least `unseen`, and it could lower a_i to no less than
+      // min(unseen / 2, unseen - skin/2) = unseen / 2 (unseen >= skin).
+      double reach = far;
+      if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
+      if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
+      if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
+      const double unseen = reach - ri - r_max;
+      if (unseen >= skin_ && seen() <= 0.5 * unseen) return;
+      if (unseen >= gap_reach) {  // the unseen grains count as at that gap: less than theirs, so still safe
+        best[0] = std::min(best[0], unseen), best[1] = std::min(best[1], unseen);
+        return;
+      }
+      if (reach == far) return;  // every cell seen
     }
   };
-  for (int r = 0;; ++r) {
-    // Shell r: the cells whose largest offset is r.
-    for (int dx = -std::min(r, x_low); dx <= std::min(r, x_high); ++dx)
-      for (int dy = -std::min(r, y_low); dy <= std::min(r, y_high); ++dy) {
-        const int dz_from = -std::min(r, z_low), dz_to = std::min(r, z_high);
-        if (std::max(std::abs(dx), std::abs(dy)) == r) {
-          scan(dx, dy, dz_from, dz_to);
-        } else {
-          if (dz_from == -r) scan(dx, dy, -r, -r);
-          if (dz_to == r && r > 0) scan(dx, dy, r, r);
-        }
-      }
-    // Every grain not yet seen lies beyond shell r in a direction with cells left, at least r
-    // cells from i's cell: its gap is at least `unseen`, and it could lower a_i to no less than
-    // min(unseen / 2, unseen - skin/2) = unseen / 2 (unseen >= skin).
-    double reach = far;
-    if (r < x_low || r < x_high) reach = std::min(reach, r * g.cell_x);
-    if (r < y_low || r < y_high) reach = std::min(reach, r * g.cell_y);
-    if (r < z_low || r < z_high) reach = std::min(reach, r * g.cell_z);
-    const double unseen = reach - ri - r_max;
-    const double seen = std::min(0.5 * best[1], best[0] - half_skin);
-    if (unseen >= skin_ && seen <= 0.5 * unseen) return seen;
-    if (unseen >= gap_reach) return std::min(0.5 * std::min(best[1], unseen), std::min(best[0], unseen) - half_skin);
-    if (reach == far) return seen;  // every cell seen
+  search_range(active_cells_, cells_[i]);
+  // The settled bed, its grains all with the classic skin/2 (G_o): a grain above its top grain
+  // is at least its height above it away from every one, which stands for their gaps (less than
+  // theirs, so safe). Scanned shell by shell instead, a grain a few D above the bed surface
+  // searched many cells of the settled bed wholly below it: 16% of the step at theta = 0.44,
+  // against 9% for the whole search before the settled bed (bench/JOURNAL.md).
+  if (settled_ > 0) {
+    const double above = yi - settled_top_ - ri - r_max;
+    if (above > 0.0)
+      best[0] = std::min(best[0], above);
+    else
+      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi));
   }
+  return seen();
 }
 
 }  // namespace saltation

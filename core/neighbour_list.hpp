@@ -15,12 +15,24 @@
 // pair's next image.
 // `needs_rebuild` tracks the rule with one pass over the displacements.
 //
+// The settled bed (settle_below): at a build, the grains below a height given by the caller
+// (h0 less a depth, Simulation), each with at least three partners among themselves, become
+// grains [0, settled()) in their own cells, and the others follow in theirs. While no settled
+// grain has moved beyond its allowance, a rebuild re-sorts, re-searches and re-tabulates the
+// others alone: the settled grains keep their reference positions, their pairs among themselves
+// and their kernel tables. The rule above holds as it is, since every reference position may be
+// of another build: the list is at every moment the one a build from the reference positions
+// gives. A grain's pairs with the settled bed are listed at it, not at the settled grain, so that
+// the settled grains' lists do not change. The bed below h0 had been rebuilt with the grains in
+// flight every ~8.5 steps at theta = 0.44, half of the step (bench/JOURNAL.md).
+//
 // The search is exact: it finds the same pairs as brute force over all periodic images
 // (tests/unit/neighbour_list_test.cpp). Cells span only the height the grains occupy, so a tall
 // empty domain costs nothing.
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -41,10 +53,20 @@ class NeighbourList : public PairTables {
   void build(Grains& grains, const Box& box);
   // Lists pairs from the reference positions stored at the last build, without reordering:
   // used after a checkpoint restore, so that the resumed run sees exactly the same list.
-  void rebuild_from_reference(const Grains& grains, const Box& box);
+  // `settled`: the settled grains' count at that build (settled()).
+  void rebuild_from_reference(const Grains& grains, const Box& box, std::size_t settled = 0);
+
+  // At the next build that chooses the settled bed (one at which a settled grain has moved beyond
+  // its allowance, or none is settled), the grains below `height` with three partners or more
+  // among themselves are settled; -infinity (the default) settles none, and every build is whole.
+  void settle_below(double height) { settle_below_ = height; }
+  std::size_t settled() const { return settled_; }
+  // The builds that chose the settled bed afresh (every build while none is settled).
+  std::uint64_t whole_builds() const { return whole_builds_; }
 
   // build() in phases, for a team of threads (Simulation::grain_steps): on one thread
-  // sort_grains, index_cells and prepare_parts(threads); search_pairs by every thread on its
+  // sort_grains (which keeps the settled bed or chooses it), index_cells and prepare_parts(threads);
+  // search_pairs by every thread on its
   // share of the grains, into its own part; finish_pairs on one thread, which joins the parts
   // in order. The search, three quarters of a build, is then shared, and the list is the same
   // whatever the split: each grain's partners are found in the same order.
@@ -76,6 +98,11 @@ class NeighbourList : public PairTables {
   void set_allowances(const Grains& grains, const Box& box);
   double searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
                             const std::uint32_t* listed, std::size_t listed_count, double r_max) const;
+  bool settled_grain_moved(const Grains& grains) const;
+  void choose_settled_bed(Grains& grains, const Box& box);
+  void sort_by_cells(Grains& grains, const Box& box, const std::vector<std::uint8_t>& settling);
+  void sort_active_grains(Grains& grains, const Box& box);
+  void list_settled_pairs(const Grains& grains, const Box& box);
   void add_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra);
   // The farthest a grain's gap is searched for among the cells (searched_allowance), D_mean,
   // and the most partners a grain may have for its gap to be searched (set_allowances).
@@ -102,14 +129,31 @@ class NeighbourList : public PairTables {
     int index(int ix, int iy, int iz) const { return (ix * ny + iy) * nz + iz; }
     int index(const Cell& c) const { return index(c.ix, c.iy, c.iz); }
   };
-  Grid make_grid(const std::vector<double>& y, const std::vector<double>& radius, const Box& box) const;
+  // The cells of grains y[from, to) (the height they occupy), each at least one reach wide.
+  Grid make_grid(const double* y, std::size_t from, std::size_t to, const std::vector<double>& radius,
+                 const Box& box) const;
+  // Grains [first, end), sorted by the cells of `grid`: cell c holds grains [cell_start[c],
+  // cell_start[c + 1]) (indices into the whole arrays).
+  struct CellRange {
+    Grid grid;
+    std::uint32_t first = 0, end = 0;
+    std::vector<std::uint32_t> cell_start;
+  };
+  struct Search;  // the cell search (neighbour_list.cpp)
 
   double skin_;
-  std::uint64_t builds_ = 0;
-  std::vector<std::uint32_t> cell_start_, order_;
+  std::uint64_t builds_ = 0, whole_builds_ = 0;
+  double settle_below_ = -std::numeric_limits<double>::infinity();
+  std::size_t settled_ = 0;
+  std::size_t tables_kept_ = 0;  // the work blocks whose kernel tables this build keeps
+  std::vector<std::uint32_t> order_;
   std::vector<int> cell_of_grain_;
-  std::vector<Grid::Cell> cells_;  // each grain's cell at the last listing
-  Grid grid_;                      // the cells of the last listing
+  std::vector<Grid::Cell> cells_;  // each grain's cell, in its range's grid, at the last listing
+  CellRange settled_cells_, active_cells_;
+  // The settled grains' pairs among themselves, in CSR form (kept while the bed is), and the
+  // height of the highest settled grain.
+  std::vector<std::uint32_t> settled_start_, settled_partners_;
+  double settled_top_ = 0.0;
   std::vector<std::vector<std::uint32_t>> found_;  // search_pairs' partners, one part per thread,
   std::vector<std::size_t> found_count_;           // in the first found_count_[part] entries
 };

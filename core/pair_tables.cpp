@@ -38,15 +38,18 @@ std::uint32_t sort_by_length(const std::uint32_t* length, std::uint32_t begin, s
 }  // namespace
 
 void PairTables::tabulate(std::size_t n, const std::uint32_t* start_of, const std::uint32_t* partner, const double* x,
-                          const double* z, const Box& box) {
+                          const double* z, const Box& box, std::size_t kept_blocks) {
   const std::size_t blocks = work_blocks(n);
+  if (block_pairs.size() != 2 * blocks + 1) kept_blocks = 0;
+  kept_blocks = std::min(kept_blocks, blocks);
+  const std::uint32_t first_grain = static_cast<std::uint32_t>(std::min(n, kept_blocks * work_block));
   constexpr std::uint32_t lanes = simd::width;
   const double inv_Lx = box.inv_length(), inv_Lz = box.inv_width_periodic();
   const auto inner = [](std::uint32_t i, std::uint32_t j) { return i / work_block == j / work_block; };
 
   // Each grain's pairs in the two parts of its block: inner, then outer.
   std::vector<std::uint32_t> run_length[2] = {std::vector<std::uint32_t>(n), std::vector<std::uint32_t>(n)};
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (std::uint32_t i = first_grain; i < n; ++i) {
     std::uint32_t c = 0;
     for (std::uint32_t p = start_of[i], p_end = start_of[i + 1]; p < p_end; ++p) c += inner(i, partner[p]);
     run_length[0][i] = c, run_length[1][i] = start_of[i + 1] - start_of[i] - c;
@@ -55,12 +58,13 @@ void PairTables::tabulate(std::size_t n, const std::uint32_t* start_of, const st
   // The layout: per block and part, the grains with pairs sorted by their number, most first
   // (sort_by_length), `lanes` to a group; entry_of[part][i], grain i's first entry.
   std::vector<std::uint32_t> entry_of[2] = {std::vector<std::uint32_t>(n), std::vector<std::uint32_t>(n)};
-  group_packs.clear();
   std::vector<std::uint32_t> by_length(work_block + 16), lane_grains, packs_of_group;  // 16: room for a SIMD store
   lane_grains.reserve(n + 2 * blocks * lanes), packs_of_group.reserve(n / lanes + 2 * blocks);
-  block_pairs.assign(2 * blocks + 1, 0);
-  std::uint32_t entries = 0;
-  for (std::size_t b = 0; b < blocks; ++b) {
+  block_pairs.resize(2 * blocks + 1);
+  std::fill(block_pairs.begin() + static_cast<std::ptrdiff_t>(2 * kept_blocks) + 1, block_pairs.end(), 0u);
+  const std::uint32_t kept_entries = block_pairs[2 * kept_blocks];
+  std::uint32_t entries = kept_entries;
+  for (std::size_t b = kept_blocks; b < blocks; ++b) {
     const std::uint32_t begin = static_cast<std::uint32_t>(b * work_block);
     const std::uint32_t end = static_cast<std::uint32_t>(std::min(n, (b + 1) * work_block));
     for (int part = 0; part < 2; ++part) {
@@ -86,7 +90,7 @@ void PairTables::tabulate(std::size_t n, const std::uint32_t* start_of, const st
   // counts no contact; then each grain's pairs overwrite the first entries of its lane.
   first.resize(entries), second.resize(entries), image_x.resize(entries), image_z.resize(entries);
   group_packs.resize(entries / lanes);
-  for (std::uint32_t g = 0, e = 0; g < packs_of_group.size(); ++g) {
+  for (std::uint32_t g = 0, e = kept_entries; g < packs_of_group.size(); ++g) {
     group_packs[e / lanes] = packs_of_group[g];
     for (std::uint32_t p = 0; p < packs_of_group[g]; ++p, e += lanes) {
       std::copy_n(lane_grains.data() + g * lanes, lanes, first.data() + e);
@@ -98,7 +102,7 @@ void PairTables::tabulate(std::size_t n, const std::uint32_t* start_of, const st
   // Each grain's pairs to the first entries of its lanes (the padding holds its index already).
   std::uint32_t* second_of = second.data();
   std::int8_t *image_x_of = image_x.data(), *image_z_of = image_z.data();
-  for (std::uint32_t i = 0; i < n; ++i) {
+  for (std::uint32_t i = first_grain; i < n; ++i) {
     std::uint32_t inner_at = entry_of[0][i], outer_at = entry_of[1][i];  // in registers: no chain through memory
     for (std::uint32_t p = start_of[i], p_end = start_of[i + 1]; p < p_end; ++p) {
       const std::uint32_t j = partner[p];

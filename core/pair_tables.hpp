@@ -42,8 +42,12 @@ struct PairTables {
 
   // The tables of n grains whose pairs are listed in CSR form, grain i's partners
   // partner[start[i] .. start[i + 1]), at reference positions x, z (for the periodic images).
+  // The first `kept_blocks` work blocks keep the entries of the last tabulation: a block's entries
+  // depend on its own grains' pairs alone, and the caller vouches that those have not changed
+  // (the settled bed's, NeighbourList). The incoming pairs and the block partners are all made
+  // afresh.
   void tabulate(std::size_t n, const std::uint32_t* start, const std::uint32_t* partner, const double* x, const double* z,
-                const Box& box);
+                const Box& box, std::size_t kept_blocks = 0);
 
  private:
   void tabulate_block_partners();  // from block_pairs and second

@@ -335,6 +335,8 @@ bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifte
   {
     first();
     sync_grains();
+    // A grain of an unknown bed (h0 not set, 0) is never settled.
+    list_.settle_below(bed_height_ > 0.0 ? bed_height_ - settled_depth : -std::numeric_limits<double>::infinity());
     list_.sort_grains(grains_, setup_.box);  // reorders the grains: the records are packed afresh
     list_.index_cells(grains_, setup_.box);
     list_.prepare_parts(parts);
@@ -469,6 +471,7 @@ Simulation::State Simulation::state() const {
   s.x_ref = list_.x_ref, s.y_ref = list_.y_ref, s.z_ref = list_.z_ref;
   s.time = time_, s.bed_height = bed_height_, s.max_overlap_seen = max_overlap_seen_;
   s.steps = steps_, s.lid_hits = lid_hits_;
+  s.settled_grains = list_.settled();
   for (const auto& f : fields_) s.field_states.push_back(f->state());
   return s;
 }
@@ -489,7 +492,7 @@ void Simulation::restore(const State& s) {
   weigh(grains_, setup_.grain_mass);  // the same rule as at construction: the same bits
   if (!(setup_.max_overlap > 0)) overlap_bound_ = default_overlap_bound(grains_);
   list_.x_ref = s.x_ref, list_.y_ref = s.y_ref, list_.z_ref = s.z_ref;
-  list_.rebuild_from_reference(grains_, setup_.box);
+  list_.rebuild_from_reference(grains_, setup_.box, s.settled_grains);
   prepare_pair_forces(grains_, list_, pair_forces_);
   time_ = s.time, bed_height_ = s.bed_height, max_overlap_seen_ = s.max_overlap_seen;
   steps_ = s.steps, lid_hits_ = s.lid_hits;

@@ -120,7 +120,8 @@ class Simulation {
   // (team_size.hpp).
   const TeamSize& team_size() const { return team_size_; }
 
-  // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule).
+  // Bed height h0 used by the bed/mid-air restitution classes (set by the wind's bed-height rule),
+  // and for the settled bed of the pair list, the grains more than settled_depth below it.
   void set_bed_height(double h0) { bed_height_ = h0; }
   double bed_height() const { return bed_height_; }
 
@@ -153,6 +154,7 @@ class Simulation {
     std::vector<double> x_ref, y_ref, z_ref;
     double time = 0.0, bed_height = 0.0, max_overlap_seen = 0.0;
     std::uint64_t steps = 0, lid_hits = 0;
+    std::uint64_t settled_grains = 0;  // the pair list's settled bed, grains [0, settled_grains)
     std::vector<std::vector<double>> field_states;
   };
   State state() const;
@@ -198,6 +200,10 @@ class Simulation {
   double dt_;
   double time_ = 0.0;
   double bed_height_ = 0.0;
+  // The depth below h0, D_mean, beyond which the pair list keeps the bed between its builds
+  // (NeighbourList::settle_below): the grains above it, the bed's top two layers and more, are
+  // moved by impacts and rebuilt with the grains in flight.
+  static constexpr double settled_depth = 2.0;
   std::uint64_t steps_ = 0;
   std::uint64_t lid_hits_ = 0;
   double max_overlap_seen_ = 0.0;

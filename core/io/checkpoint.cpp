@@ -108,6 +108,8 @@ std::uint64_t checksum(const Checkpoint& c) {
   add(g.id);
   for (const GrainColumn& column : g.columns()) h.add(column.name), h.add(column.initial), add(column.values);
   add(s.x_ref), add(s.y_ref), add(s.z_ref);
+  // A state with no settled bed hashes as before there was one.
+  if (s.settled_grains > 0) add(std::vector<std::uint64_t>{s.settled_grains});
   add(std::vector<std::uint64_t>{s.steps, s.lid_hits, c.series_bytes, c.series_checksum, c.snapshots_written});
   add(std::vector<double>{s.time, s.bed_height, s.max_overlap_seen});
   add(c.random_state);
@@ -133,6 +135,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, co
     auto grains = h5::create_group(f, "grains");
     write_grains(grains.id(), s.grains, /*memory_order=*/true);
     h5::write(f, "x_ref", s.x_ref), h5::write(f, "y_ref", s.y_ref), h5::write(f, "z_ref", s.z_ref);
+    // The pair list's settled bed: its reference positions are of another build than the others'.
+    h5::write(f, "settled_grains", std::vector<std::uint64_t>{s.settled_grains});
     h5::write(f, "counters",
               std::vector<std::uint64_t>{s.steps, s.lid_hits, c.series_bytes, c.snapshots_written, c.series_checksum});
     h5::write(f, "scalars", std::vector<double>{s.time, s.bed_height, s.max_overlap_seen});
@@ -160,6 +164,11 @@ Checkpoint read_checkpoint_file(const std::filesystem::path& path) {
     s.grains = read_grains(grains.id());
   }
   s.x_ref = h5::read_doubles(f, "x_ref"), s.y_ref = h5::read_doubles(f, "y_ref"), s.z_ref = h5::read_doubles(f, "z_ref");
+  if (h5::exists(f, "settled_grains")) {  // none in a checkpoint written before the settled bed
+    const auto settled = h5::read_u64(f, "settled_grains");
+    if (settled.size() != 1 || settled[0] > s.x_ref.size()) throw std::runtime_error("not a checkpoint of this version");
+    s.settled_grains = settled[0];
+  }
   const auto counters = h5::read_u64(f, "counters");
   const auto scalars = h5::read_doubles(f, "scalars");
   if (counters.size() != 5 || scalars.size() != 3) throw std::runtime_error("not a checkpoint of this version");

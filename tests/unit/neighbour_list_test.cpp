@@ -324,6 +324,38 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
   EXPECT_GT(sim.neighbours().builds(), 10u);
 }
 
+// The pairs that the list must hold, by brute force at its reference positions (which may be of
+// several builds, NeighbourList::settle_below): the searched grains have at most two partners
+// within the skin; the list holds the skin's pairs and those of searched grains within the
+// reach. `flying`, if given, gets the count of pairs listed for the reach alone.
+test::PairSet pairs_by_the_rule(const Simulation& sim, std::size_t* flying = nullptr) {
+  const NeighbourList& list = sim.neighbours();
+  Grains at_reference = sim.grains();
+  at_reference.x = list.x_ref, at_reference.y = list.y_ref, at_reference.z = list.z_ref;
+  const Box& box = sim.box();
+  const test::PairSet skin_pairs = test::brute_force_pairs(at_reference, box, list.skin());
+  std::map<std::uint32_t, int> count;
+  for (const auto& [a, b] : skin_pairs) ++count[a], ++count[b];
+  test::PairSet expected = skin_pairs;
+  std::size_t reach_alone = 0;
+  const Grains& g = at_reference;
+  // The reach applies on the cells' path alone: grains with no partner x grains above 2e5
+  // (NeighbourList::set_allowances); below it each lonely grain's gap is found by brute force.
+  std::size_t lonely = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) lonely += !count.count(g.id[i]);
+  if (static_cast<double>(lonely) * static_cast<double>(g.size()) <= 2e5) {
+    if (flying) *flying = 0;
+    return expected;
+  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t j = i + 1; j < g.size(); ++j)
+      if (count[g.id[i]] <= 2 && count[g.id[j]] <= 2 &&
+          test::separation(g, box, i, j) - g.radius[i] - g.radius[j] < NeighbourList::flight_reach)
+        reach_alone += expected.insert(test::ordered(g.id[i], g.id[j])).second;
+  if (flying) *flying = reach_alone;
+  return expected;
+}
+
 // Two grains whose gaps are both searched (at most two partners within the skin) are listed
 // together when their gap is below NeighbourList::flight_reach, and then share no gap. Checked
 // in a scene on the cells' path (a dense gas below, a dilute one and pairs of fast grains above, each pair
@@ -362,27 +394,125 @@ TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
     g.vx[g.size() - 1] = vx - 0.5 * closing * c, g.vy[g.size() - 1] = vy, g.vz[g.size() - 1] = vz - 0.5 * closing * s;
   }
   Simulation sim(setup, std::move(g));
-
-  // The rule by brute force, at the build's positions: the searched grains have at most two
-  // partners within the skin; the list holds the skin's pairs and those of searched grains
-  // within the reach.
-  const Grains& grains = sim.grains();
-  const Box& box = sim.box();
-  const test::PairSet skin_pairs = test::brute_force_pairs(grains, box, setup.neighbour_skin);
-  std::map<std::uint32_t, int> count;
-  for (const auto& [a, b] : skin_pairs) ++count[a], ++count[b];
-  test::PairSet expected = skin_pairs;
   std::size_t flying = 0;
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    for (std::size_t j = i + 1; j < grains.size(); ++j)
-      if (count[grains.id[i]] <= 2 && count[grains.id[j]] <= 2 &&
-          test::separation(grains, box, i, j) - grains.radius[i] - grains.radius[j] < reach)
-        flying += expected.insert(test::ordered(grains.id[i], grains.id[j])).second;
-  EXPECT_EQ(test::listed_pairs(sim.neighbours(), grains).pairs, expected);
+  EXPECT_EQ(test::listed_pairs(sim.neighbours(), sim.grains()).pairs, pairs_by_the_rule(sim, &flying));
   EXPECT_GE(flying, 50u) << "pairs listed for the reach alone: too few for the test to mean much";
 
   expect_every_contact_listed(sim, 700, 5000);
   EXPECT_GT(sim.neighbours().builds(), 10u);
+}
+
+// A bed on a lattice (gaps of 0.09-0.14 D, below the skin: six partners each, five at the
+// floor), its top two layers jostling, and fast grains falling onto it from a dilute gas above
+// (the cells' path). With h0 at the bed's top, the grains more than Simulation::settled_depth
+// below it are settled (NeighbourList::settle_below), and rebuilds set off by the others keep
+// them. At every step the list must equal the rule by brute force at its reference positions
+// (of two builds: the settled bed's and the last one), hold every pair in contact, and
+// most rebuilds must have kept the bed, or the test would not exercise it. Exact: counts and
+// set equality, no tolerance.
+Grains lattice_bed(const Box& box, int layers, double jostle, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const int nx = static_cast<int>(box.length / 1.09), nz = static_cast<int>(box.width / 1.09);
+  const double ax = box.length / nx, az = box.width / nz, ay = 1.09;
+  Grains g;
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < nx; ++i)
+      for (int m = 0; m < nz; ++m) {
+        g.add(1.0, (i + 0.5) * ax, 0.5 + k * ay, (m + 0.5) * az);
+        if (k >= layers - 2) {
+          const std::size_t q = g.size() - 1;
+          g.vx[q] = jostle * n01(rng), g.vy[q] = jostle * n01(rng), g.vz[q] = jostle * n01(rng);
+        }
+      }
+  return g;
+}
+
+TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
+  const int layers = 6;
+  Grains g = lattice_bed(setup.box, layers, 0.3, 5);
+  const std::size_t bed = g.size();
+  test::GasSpec dilute;
+  dilute.grains = 300, dilute.y_low = 9.0, dilute.y_high = 30.0, dilute.speed = 3.0, dilute.seed = 6;
+  const Grains above = test::random_gas(setup.box, dilute);
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
+    const std::size_t k = g.size() - 1;
+    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - 20.0, g.vz[k] = above.vz[i];  // onto the bed, at ~20 sqrt(g D)
+  }
+  Simulation sim(setup, std::move(g));
+  const double h0 = 0.5 + (layers - 1) * 1.09 + 0.5;
+  sim.set_bed_height(h0);
+  std::size_t settled_first = 0, contacts_checked = 0, missed = 0, unequal = 0;
+  std::uint64_t builds = 0;
+  for (int s = 0; s < 600; ++s) {
+    sim.step();
+    const NeighbourList& list = sim.neighbours();
+    if (settled_first == 0) settled_first = list.settled();
+    const test::PairSet listed = test::listed_pairs(list, sim.grains()).pairs;
+    // The list and its reference positions change at builds alone: the rule checked at each.
+    if (list.builds() != builds) unequal += listed != pairs_by_the_rule(sim), builds = list.builds();
+    for (const auto& p : test::brute_force_pairs(sim.grains(), sim.box(), 0.0)) missed += !listed.count(p), ++contacts_checked;
+  }
+  const NeighbourList& list = sim.neighbours();
+  EXPECT_EQ(unequal, 0u) << "steps at which the list was not the rule's";
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(contacts_checked, 5000u);
+  // Layers 0-3 lie below h0 - 2 (their centres up to 3.77 D; h0 = 6.45 D), at the first rebuild
+  // (later, impacts may have pressed more grains below it).
+  EXPECT_EQ(settled_first, bed * 4 / layers) << "the bed's lowest four layers, settled";
+  EXPECT_GT(list.builds(), 20u);
+  EXPECT_LT(2 * list.whole_builds(), list.builds()) << "most rebuilds should keep the settled bed, of " << list.builds();
+}
+
+// A checkpoint of a state whose settled bed is of an earlier build than the other grains'
+// reference positions comes back with the same list and tables, and the resumed run with the
+// same bits as the one that went on (the list is the same function of the reference positions
+// and the settled count). Exact equality.
+TEST(PairSearch, SettledBedComesBackTheSameFromACheckpoint) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
+  Grains g = lattice_bed(setup.box, 6, 0.3, 7);
+  test::GasSpec dilute;
+  dilute.grains = 300, dilute.y_low = 10.0, dilute.y_high = 40.0, dilute.speed = 3.0, dilute.seed = 8;
+  const Grains above = test::random_gas(setup.box, dilute);
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
+    const std::size_t k = g.size() - 1;
+    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - 3.0, g.vz[k] = above.vz[i];
+  }
+  const Grains start = g;
+  Simulation sim(setup, std::move(g));
+  sim.set_bed_height(6.45);
+  // Until a rebuild that kept the settled bed.
+  std::uint64_t whole = 0;
+  for (int s = 0; s < 400 && !(sim.neighbours().settled() > 0 && sim.neighbours().builds() > whole + 2); ++s) {
+    sim.step();
+    whole = sim.neighbours().whole_builds();
+  }
+  ASSERT_GT(sim.neighbours().settled(), 0u);
+  ASSERT_GT(sim.neighbours().builds(), sim.neighbours().whole_builds()) << "no rebuild kept the settled bed";
+  const Simulation::State state = sim.state();
+  Simulation resumed(setup, start);
+  resumed.set_bed_height(6.45);
+  resumed.restore(state);
+  const NeighbourList &a = sim.neighbours(), &b = resumed.neighbours();
+  EXPECT_EQ(a.settled(), b.settled());
+  EXPECT_EQ(a.start, b.start);
+  EXPECT_EQ(a.partners, b.partners);
+  EXPECT_EQ(a.allowance2, b.allowance2);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_EQ(a.image_x, b.image_x);
+  EXPECT_EQ(a.image_z, b.image_z);
+  EXPECT_EQ(a.incoming, b.incoming);
+  const std::uint64_t builds_a = a.builds(), builds_b = b.builds();
+  for (int s = 0; s < 300; ++s) sim.step(), resumed.step();
+  EXPECT_GT(a.builds() - builds_a, 5u) << "too few rebuilds after the restore to prove anything";
+  EXPECT_EQ(a.builds() - builds_a, b.builds() - builds_b);
+  EXPECT_EQ(sim.grains().x, resumed.grains().x);
+  EXPECT_EQ(sim.grains().y, resumed.grains().y);
+  EXPECT_EQ(sim.grains().vz, resumed.grains().vz);
 }
 
 // The cell search needs at least three cells across each periodic direction (with fewer, a
