@@ -454,10 +454,37 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       const auto [i, j] = p;
       return std::find(partners.begin() + start[i], partners.begin() + start[i + 1], j) != partners.begin() + start[i + 1];
     });
+    // G_s, each searched grain's gap to the nearest searched grain it is not listed with, among
+    // the searched grains alone, by x column as the pairs above, out to gap_reach: one farther
+    // (more than `far_columns` columns off) counts as at that gap (less than its own: safe).
+    // Searched with the cells, the gap to a searched grain could take half of it, and the shells
+    // had to reach twice as far for the classic grains too (searched_allowance).
+    std::vector<double> gap_s(searched.size(), far);
+    const int far_columns = static_cast<int>(std::ceil((2.0 * r_max + gap_reach) / grid.cell_x));
+    const bool every = 2 * far_columns + 1 >= grid.nx;
+    const auto try_gap = [&](std::size_t k, std::size_t m) {
+      const std::uint32_t i = searched[k], j = searched[m];
+      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
+      const double d2 = dx * dx + dy * dy + dz * dz, listed_reach = radius[i] + radius[j] + flight_reach;
+      // Closer than flight_reach they are listed together (above), and share no gap; nor do partners.
+      if (d2 < listed_reach * listed_reach) return;
+      if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) return;
+      const double gap = std::sqrt(d2) - radius[i] - radius[j];
+      gap_s[k] = std::min(gap_s[k], gap), gap_s[m] = std::min(gap_s[m], gap);
+    };
+    for (std::size_t k = 0; k < searched.size(); ++k) {
+      const int ix = cells_[searched[k]].ix;
+      for (std::size_t m = k + 1; m < searched.size() && (every || cells_[searched[m]].ix <= ix + far_columns); ++m) try_gap(k, m);
+      if (!every && ix + far_columns >= grid.nx)
+        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + far_columns - grid.nx; ++m) try_gap(k, m);
+    }
+    // Beyond the window: x apart by more than far_columns whole columns.
+    if (!every)
+      for (double& g : gap_s) g = std::min(g, far_columns * grid.cell_x - 2.0 * r_max);
     std::vector<double> allowance(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
-      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max);
+      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max, gap_s[k]);
       for (std::uint8_t p = 0; p < known[k]; ++p) allowance[k] = std::min(allowance[k], image_room(i, partners_of[k][p]));
     }
     for (const auto& [i, j] : extra) {
@@ -489,21 +516,24 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 // G_o - skin/2 + skin/2 <= theirs. Against the bed (classic grains) a grain in flight is then
 // allowed nearly its whole gap instead of half of it; as it climbed from the bed, the halves
 // made a rebuild at every 1.5-fold of its height.
-// The cells are searched shell by shell around i's (Chebyshev distance r in cells, each cell once
-// across the periodic edges), until no grain outside the shells can lower a_i, or until the
-// nearest such grain's gap reaches `gap_reach` (it then counts as the gap: smaller than the
-// true one, so still safe): a grain in flight far above the bed would otherwise scan much of
-// the column for an allowance it seldom uses up. The distances are the brute force's.
+// G_s comes in as `gap_searched`, from the searched grains alone (set_allowances). For G_o the
+// cells are searched shell by shell around i's (Chebyshev distance r in cells, each cell once
+// across the periodic edges), until no classic grain outside the shells can lower a_i (its gap
+// less skin/2 at least a_i), or until the nearest such grain's gap reaches `gap_reach` (it then
+// counts as the gap: smaller than the true one, so still safe): a grain in flight far above the
+// bed would otherwise scan much of the column for an allowance it seldom uses up. The distances
+// are the brute force's.
 double NeighbourList::searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
-                                         const std::uint32_t* listed, std::size_t listed_count, double r_max) const {
+                                         const std::uint32_t* listed, std::size_t listed_count, double r_max,
+                                         double gap_searched) const {
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
   const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_;
   constexpr double far = std::numeric_limits<double>::infinity();
-  double best[2] = {far, far};  // G_o, G_s so far
-  const auto seen = [&] { return std::min(0.5 * best[1], best[0] - half_skin); };
-  // The grains of range r, shell by shell around cell c: on return, no grain of r unseen can
-  // lower a_i below seen(), or best holds a lower bound of the unseen grains' gaps.
+  double gap_other = far;  // G_o so far
+  const auto seen = [&] { return std::min(0.5 * gap_searched, gap_other - half_skin); };
+  // The classic grains of range r, shell by shell around cell c: on return, no grain of r unseen
+  // can lower a_i below seen(), or gap_other holds a lower bound of the unseen grains' gaps.
   const auto search_range = [&](const CellRange& r, const Grid::Cell& c) {
     const Grid& g = r.grid;
     const auto [ix, iy, iz] = c;
@@ -519,21 +549,13 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
         const int jz = (iz + dz + g.nz) % g.nz;
         const int cell = g.index(jx, jy, jz);
         for (std::uint32_t j = r.cell_start[cell], j_end = r.cell_start[cell + 1]; j < j_end; ++j) {
+          if (slot[j] != ~0u) continue;  // a searched grain: in gap_searched (set_allowances)
           const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
-          const bool searched = slot[j] != ~0u;
-          double& nearest = best[searched];
-          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = nearest + ri + radius[j];
-          // Another searched grain closer than flight_reach is listed with i (set_allowances): no
-          // gap between them to share. The same test as the listing's, the same number from
-          // either grain (ri + rj commutes, the minimum image is odd).
-          if (searched && j != i) {
-            const double listed_reach = ri + radius[j] + flight_reach;
-            if (d2 < listed_reach * listed_reach) continue;
-          }
+          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = gap_other + ri + radius[j];
           // The square root only for a grain nearer than the best so far (few: the cells near i
           // hold the bed's grains, most of them farther).
-          if (d2 < beaten * beaten && j != i && std::find(listed, listed + listed_count, j) == listed + listed_count)
-            nearest = std::min(nearest, std::sqrt(d2) - ri - radius[j]);
+          if (d2 < beaten * beaten && std::find(listed, listed + listed_count, j) == listed + listed_count)
+            gap_other = std::min(gap_other, std::sqrt(d2) - ri - radius[j]);
         }
       }
     };
@@ -551,16 +573,16 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
         }
       // Every grain not yet seen lies beyond shell s in a direction with cells left, at least s
       // cells from c (a grain above or below r's cells, in its top or bottom row, only farther):
-      // its gap is at least `unseen`, and it could lower a_i to no less than
-      // min(unseen / 2, unseen - skin/2) = unseen / 2 (unseen >= skin).
+      // its gap is at least `unseen`, and a classic one could lower a_i to no less than
+      // unseen - skin/2.
       double reach = far;
       if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
       if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
       if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
       const double unseen = reach - ri - r_max;
-      if (unseen >= skin_ && seen() <= 0.5 * unseen) return;
+      if (seen() <= unseen - half_skin) return;
       if (unseen >= gap_reach) {  // the unseen grains count as at that gap: less than theirs, so still safe
-        best[0] = std::min(best[0], unseen), best[1] = std::min(best[1], unseen);
+        gap_other = std::min(gap_other, unseen);
         return;
       }
       if (reach == far) return;  // every cell seen
@@ -575,7 +597,7 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
   if (settled_ > 0) {
     const double above = yi - settled_top_ - ri - r_max;
     if (above > 0.0)
-      best[0] = std::min(best[0], above);
+      gap_other = std::min(gap_other, above);
     else
       search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi));
   }

@@ -97,7 +97,8 @@ class NeighbourList : public PairTables {
   void list_pairs(const Grains& grains, const Box& box);  // from x_ref, y_ref, z_ref, on one thread
   void set_allowances(const Grains& grains, const Box& box);
   double searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
-                            const std::uint32_t* listed, std::size_t listed_count, double r_max) const;
+                            const std::uint32_t* listed, std::size_t listed_count, double r_max,
+                            double gap_searched) const;
   bool settled_grain_moved(const Grains& grains) const;
   void choose_settled_bed(Grains& grains, const Box& box);
   void sort_by_cells(Grains& grains, const Box& box, const std::vector<std::uint8_t>& settling);
