@@ -449,11 +449,12 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       if (!all && ix + columns >= grid.nx)
         for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + columns - grid.nx; ++m) try_pair(i, searched[m]);
     }
-    // Within the skin they are listed already.
-    std::erase_if(extra, [&](const auto& p) {
-      const auto [i, j] = p;
-      return std::find(partners.begin() + start[i], partners.begin() + start[i + 1], j) != partners.begin() + start[i + 1];
-    });
+    // Within the skin they are listed already: at i, or at j for a pair across the periodic x
+    // edge (the half stencil lists it at the grain of the last column, which may be the later).
+    const auto listed_at = [&](std::uint32_t a, std::uint32_t b) {
+      return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
+    };
+    std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
     // G_s, each searched grain's gap to the nearest searched grain it is not listed with, among
     // the searched grains alone, by x column as the pairs above, out to gap_reach: one farther
     // (more than `far_columns` columns off) counts as at that gap (less than its own: safe).

@@ -395,7 +395,9 @@ TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
   }
   Simulation sim(setup, std::move(g));
   std::size_t flying = 0;
-  EXPECT_EQ(test::listed_pairs(sim.neighbours(), sim.grains()).pairs, pairs_by_the_rule(sim, &flying));
+  const test::Listed listed = test::listed_pairs(sim.neighbours(), sim.grains());
+  EXPECT_EQ(listed.pairs, pairs_by_the_rule(sim, &flying));
+  EXPECT_EQ(listed.entries, listed.pairs.size()) << "some pair is listed twice";
   EXPECT_GE(flying, 50u) << "pairs listed for the reach alone: too few for the test to mean much";
 
   expect_every_contact_listed(sim, 700, 5000);
@@ -444,19 +446,24 @@ TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
   Simulation sim(setup, std::move(g));
   const double h0 = 0.5 + (layers - 1) * 1.09 + 0.5;
   sim.set_bed_height(h0);
-  std::size_t settled_first = 0, contacts_checked = 0, missed = 0, unequal = 0;
+  std::size_t settled_first = 0, contacts_checked = 0, missed = 0, unequal = 0, twice = 0;
   std::uint64_t builds = 0;
   for (int s = 0; s < 600; ++s) {
     sim.step();
     const NeighbourList& list = sim.neighbours();
     if (settled_first == 0) settled_first = list.settled();
-    const test::PairSet listed = test::listed_pairs(list, sim.grains()).pairs;
+    const test::Listed entries = test::listed_pairs(list, sim.grains());
+    const test::PairSet& listed = entries.pairs;
     // The list and its reference positions change at builds alone: the rule checked at each.
-    if (list.builds() != builds) unequal += listed != pairs_by_the_rule(sim), builds = list.builds();
+    if (list.builds() != builds) {
+      unequal += listed != pairs_by_the_rule(sim), builds = list.builds();
+      twice += entries.entries != listed.size();
+    }
     for (const auto& p : test::brute_force_pairs(sim.grains(), sim.box(), 0.0)) missed += !listed.count(p), ++contacts_checked;
   }
   const NeighbourList& list = sim.neighbours();
   EXPECT_EQ(unequal, 0u) << "steps at which the list was not the rule's";
+  EXPECT_EQ(twice, 0u) << "builds that listed a pair twice";
   EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
   EXPECT_GT(contacts_checked, 5000u);
   // Layers 0-3 lie below h0 - 2 (their centres up to 3.77 D; h0 = 6.45 D), at the first rebuild
