@@ -47,6 +47,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(PNG REQUIRED)  # the laser sheet's frames (core/io/png.hpp)
 
 if(SALTATION_TESTS)
   enable_testing()  # before cases/: each case registers its refcheck test

@@ -11,7 +11,7 @@ SCENE ?= scenes/bed_3d.toml
 # The Debian packages the project needs (checked one by one; only the missing ones are installed).
 # The only list: .ci/run installs make, then runs `make deps`.
 PACKAGES := g++ cmake make libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools libtomlplusplus-dev \
-            libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
+            libcli11-dev libpng-dev libgtest-dev libbenchmark-dev gnuplot-nox python3 chromium
 # The single-node Slurm of the cluster test (ctest -L cluster), installed by `make deps-cluster`
 # (CI does; not `make deps`: on a machine with systemd the packages start their daemons) without
 # their Recommends (which would pull in some thirty plugins' libraries).

@@ -16,6 +16,7 @@ set(SALTATION_CORE_SOURCES
   io/checkpoint.cpp
   io/provenance.cpp
   io/snapshots.cpp
+  io/png.cpp
   io/scene.cpp
   io/scene_size.cpp
   run/interrupt.cpp
@@ -38,7 +39,7 @@ set(SALTATION_CORE_SOURCES
 add_library(saltation_core ${SALTATION_CORE_SOURCES})
 target_include_directories(saltation_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
-                      tomlplusplus::tomlplusplus)
+                      tomlplusplus::tomlplusplus PNG::PNG)
 # GCC 12 reports a false -Wmaybe-uninitialized inside avx512fintrin.h for Eigen (time_step.cpp)
 # and for the pair kernel's intrinsics (instantiated in simulation.cpp).
 set_source_files_properties(contact/time_step.cpp simulation.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
@@ -49,7 +50,7 @@ add_library(saltation_core_bare EXCLUDE_FROM_ALL ${SALTATION_CORE_SOURCES})
 target_include_directories(saltation_core_bare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(saltation_core_bare PUBLIC SALTATION_OPTIONAL_PHYSICS=0)
 target_link_libraries(saltation_core_bare PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
-                      tomlplusplus::tomlplusplus)
+                      tomlplusplus::tomlplusplus PNG::PNG)
 
 # The programs' version and commit (app/build_info.hpp), generated at every build into a source of
 # its own (cmake/build_info.cmake): a new commit recompiles that file and relinks the programs,
