@@ -28,6 +28,7 @@ set(SALTATION_CORE_SOURCES
   run/granular_profiles.cpp
   run/hops.cpp
   run/midair_collisions.cpp
+  run/laser_sheet.cpp
   wind/wind_profile.cpp
   wind/bed_height.cpp
   wind/wind_field.cpp

@@ -420,6 +420,35 @@ const std::vector<Key>& schema() {
        "second against height (table `midair_collisions`)",
        [](Scene& s, N n, W w) { s.measure.midair_collision_counts = boolean(n, w); },
        [](S s) { return s.measure.midair_collision_counts ? flag(true) : std::string(); }},
+      // The laser sheet's keys, like ch. 7's measurements, enter the canonical text only with the sheet
+      // on, so that the runs of scenes without it keep their run key.
+      {"measure", "laser_sheet_interval_s", "number", "0 (none)",
+       "time between laser-sheet frames, s (the tunnel's sample: 0.04, every second frame of its 50 fps video, "
+       "L2565, L2594); frames go to <output>/laser_sheet/frame_NNNNNN.png (run/laser_sheet.hpp)",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.interval_s = number_in(n, w, 0.0, big, ">= 0"); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.interval_s) : std::string(); }},
+      {"measure", "laser_sheet_z_D", "number", "-1 (the box's mid-width)", "the sheet's plane z, D_mean (3D; [0, width_D))",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.z_D = number(n, w); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.z_D) : std::string(); }},
+      {"measure", "laser_sheet_thickness_D", "number", "1.0", "the sheet's thickness, D_mean (a grain is lit where it lies in it)",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.thickness_D = number_in(n, w, 0.0, big, ">= 0"); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.thickness_D) : std::string(); }},
+      {"measure", "laser_sheet_x_from_D", "number", "0", "the frame's upwind edge, D_mean ([0, length_D))",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.x_from_D = number(n, w); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.x_from_D) : std::string(); }},
+      {"measure", "laser_sheet_x_to_D", "number", "-1 (length_D)", "the frame's downwind edge, D_mean (x_from_D, length_D]",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.x_to_D = number(n, w); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.x_to_D) : std::string(); }},
+      {"measure", "laser_sheet_y_from_D", "number", "1.0",
+       "the frame's lower edge above h0, D_mean (the bed cropped out, as the tunnel's frames of fig. 3.8)",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.y_from_D = number(n, w); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.y_from_D) : std::string(); }},
+      {"measure", "laser_sheet_y_to_D", "number", "21.0", "the frame's upper edge above h0, D_mean (> y_from_D)",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.y_to_D = number(n, w); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.y_to_D) : std::string(); }},
+      {"measure", "laser_sheet_pixel_D", "number", "0.2", "the frame's pixel size, D_mean (square pixels)",
+       [](Scene& s, N n, W w) { s.measure.laser_sheet.pixel_D = positive(n, w); },
+       [](S s) { return s.measure.laser_sheet.on() ? num(s.measure.laser_sheet.pixel_D) : std::string(); }},
       {"output", "directory", "string", "(required for the saltation runner)", "where the run writes; created if missing",
        [](Scene& s, N n, W w) { s.output_directory = text(n, w); }, none},
       {"output", "series_interval_s", "number", "0.01", "time between rows of series.tsv, seconds",
@@ -473,6 +502,40 @@ void read_grain_list(Scene& s, const toml::node& node, const std::string& source
     if (!(g.diameter > 0)) fail(where + " d", "value " + std::to_string(g.diameter) + " is out of range: must be > 0");
     s.grains.push_back(g);
   }
+}
+
+// The laser sheet's window inside the box and its frame of a size a PNG can hold; the defaults
+// (z_D < 0, x_to_D < 0) resolved to the box's mid-width and length.
+void check_laser_sheet(Scene& s, const std::string& source) {
+  MeasureSetup::LaserSheet& l = s.measure.laser_sheet;
+  const Box& b = s.setup.box;
+  auto out_of_range = [&](const char* key, double v, const std::string& range) {
+    std::ostringstream msg;
+    msg << "value " << v << " is out of range: " << range;
+    fail(source + ": [measure] " + key, msg.str());
+  };
+  auto text_of = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  if (l.z_D < 0.0) l.z_D = b.dimension == 3 ? 0.5 * b.width : 0.0;
+  if (b.dimension == 3 && !(l.z_D < b.width)) out_of_range("laser_sheet_z_D", l.z_D, "[0, width_D = " + text_of(b.width) + ")");
+  if (l.x_to_D < 0.0) l.x_to_D = b.length;
+  if (!(l.x_from_D >= 0.0 && l.x_from_D < b.length))
+    out_of_range("laser_sheet_x_from_D", l.x_from_D, "[0, length_D = " + text_of(b.length) + ")");
+  if (!(l.x_to_D > l.x_from_D && l.x_to_D <= b.length))
+    out_of_range("laser_sheet_x_to_D", l.x_to_D,
+                 "(laser_sheet_x_from_D = " + text_of(l.x_from_D) + ", length_D = " + text_of(b.length) + "]");
+  if (!(l.y_to_D > l.y_from_D))
+    out_of_range("laser_sheet_y_to_D", l.y_to_D, "must exceed laser_sheet_y_from_D = " + text_of(l.y_from_D));
+  // PNG rows are 32-bit; far below that, a frame of 2^26 pixels (64 MB) is more than any sheet needs.
+  const double columns = std::ceil((l.x_to_D - l.x_from_D) / l.pixel_D), rows = std::ceil((l.y_to_D - l.y_from_D) / l.pixel_D);
+  if (columns * rows > double(1 << 26))
+    out_of_range("laser_sheet_pixel_D", l.pixel_D,
+                 "the frame would be " + text_of(columns) + " x " + text_of(rows) + " pixels, more than 2^26: use larger pixels");
+  if (l.interval_s < s.time_step_s())
+    out_of_range("laser_sheet_interval_s", l.interval_s, "at least one time step (" + text_of(s.time_step_s()) + " s)");
 }
 
 }  // namespace
@@ -576,6 +639,7 @@ Scene parse_scene(const std::string& scene_text, const std::string& source) {
   }
   if (s.measure.hop_launches && !(s.measure.hops_interval_s > 0.0))
     fail(source + ": [measure] hop_launches", "true needs [measure] hops_interval_s > 0 (the hops whose launches it tells)");
+  if (s.measure.laser_sheet.on()) check_laser_sheet(s, source);
   check_scene_size(s);  // steps and memory, before a series interval is divided by the time step
   if (s.wind_on && s.wind.starts_stronger() && !(s.wind.start_s < s.duration_s)) {
     std::ostringstream msg;

@@ -41,6 +41,19 @@ struct MeasureSetup {
   double hop_reference_D = 1.0;
   bool hop_launches = false;  // each hop told by its grain's last contact: bed or mid-air (run/hops.hpp)
   bool midair_collision_counts = false;
+  // The wind tunnel's instrument (MODEL.md §7, run/laser_sheet.hpp): a vertical laser sheet, the
+  // x-y plane at z, rendered every interval_s (> 0; 0: no observer, no cost) as a grey PNG frame
+  // of the window [x_from_D, x_to_D] x [h0 + y_from_D, h0 + y_to_D] with square pixels of
+  // pixel_D. z_D < 0: the box's mid-width; x_to_D < 0: the box's length.
+  struct LaserSheet {
+    double interval_s = 0.0;
+    double z_D = -1.0;
+    double thickness_D = 1.0;
+    double x_from_D = 0.0, x_to_D = -1.0;
+    double y_from_D = 1.0, y_to_D = 21.0;
+    double pixel_D = 0.2;
+    bool on() const { return interval_s > 0.0; }
+  } laser_sheet;
 };
 
 // The model a scene starts from: MODEL.md's Choices (revised), which every case follows. The bare

@@ -22,6 +22,13 @@ bool is_snapshot(const fs::path& file) {
   return name.rfind("snap_", 0) == 0 && (name.ends_with(".h5") || name.ends_with(".h5.partial"));
 }
 
+// The laser sheet's frames and their description (run/laser_sheet.hpp).
+bool is_sheet_file(const fs::path& file) {
+  const std::string name = file.filename().string();
+  return (name.rfind("frame_", 0) == 0 && (name.ends_with(".png") || name.ends_with(".png.partial"))) ||
+         name == "sheet.tsv" || name == "sheet.tsv.partial";
+}
+
 // The `key: value` lines at the head of provenance.txt.
 std::map<std::string, std::string> read_owner(const fs::path& dir) {
   std::map<std::string, std::string> owner;
@@ -71,6 +78,9 @@ std::vector<fs::path> run_outputs(const fs::path& dir) {
   if (fs::is_directory(dir / "snapshots"))
     for (const auto& entry : fs::directory_iterator(dir / "snapshots"))
       if (is_snapshot(entry.path())) found.push_back(entry.path());
+  if (fs::is_directory(dir / "laser_sheet"))
+    for (const auto& entry : fs::directory_iterator(dir / "laser_sheet"))
+      if (is_sheet_file(entry.path())) found.push_back(entry.path());
   return found;
 }
 
@@ -98,7 +108,8 @@ void claim_output_directory(const Scene& scene, const Provenance& provenance, bo
   check_output_directory(scene, overwrite);
   const fs::path& dir = scene.output_directory;
   for (const fs::path& f : run_outputs(dir)) fs::remove(f);
-  if (fs::is_directory(dir / "snapshots") && fs::is_empty(dir / "snapshots")) fs::remove(dir / "snapshots");
+  for (const char* sub : {"snapshots", "laser_sheet"})
+    if (fs::is_directory(dir / sub) && fs::is_empty(dir / sub)) fs::remove(dir / sub);
   try {
     fs::create_directories(dir);
   } catch (const fs::filesystem_error& e) {

@@ -1,6 +1,6 @@
 // A run's [output] directory holds one run's outputs: series.tsv, profiles.tsv, final.h5,
-// checkpoint.h5, snapshots.xdmf and snapshots/snap_NNNNNN.h5 (each also as <name>.partial while
-// it is written), and provenance.txt, which says whose they are (the scene, its fingerprint,
+// checkpoint.h5, snapshots.xdmf, snapshots/snap_NNNNNN.h5, laser_sheet/frame_NNNNNN.png and
+// laser_sheet/sheet.tsv (each also as <name>.partial while it is written), and provenance.txt, which says whose they are (the scene, its fingerprint,
 // the program, the date). Nothing else in the directory is ever touched, so that a directory
 // shared with the scene file or a user's notes is safe.
 #pragma once

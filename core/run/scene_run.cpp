@@ -20,6 +20,7 @@
 #include "../random.hpp"
 #include "../wind/flux.hpp"
 #include "interrupt.hpp"
+#include "laser_sheet.hpp"
 #include "observers.hpp"
 #include "output_directory.hpp"
 #include "progress.hpp"
@@ -324,6 +325,9 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   std::vector<Observer*> observers = {&outputs};
   if (wind && scene.measure.stop_when_settled) observers.push_back(&settled);
   if (scene.measure.profiles_from_s >= 0) observers.push_back(&profiles);
+  // The laser sheet's frames, when asked for: numbered by step, so it needs no state in the checkpoint.
+  const std::unique_ptr<LaserSheetCamera> camera = laser_sheet_camera(scene, dir);
+  if (camera) observers.push_back(camera.get());
   observers.push_back(&checkpoints);
   observers.push_back(&stop_on_signal);  // last: every other observer has seen the step it stops at
 
