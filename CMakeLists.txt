@@ -53,6 +53,7 @@ if(SALTATION_TESTS)
   enable_testing()  # before cases/: each case registers its refcheck test
 endif()
 add_subdirectory(core)
+add_subdirectory(tools/video)
 add_subdirectory(cases)
 if(SALTATION_BENCH)
   add_subdirectory(bench)

@@ -21,8 +21,13 @@ saltation_test(neighbour_list_test unit unit/neighbour_list_test.cpp)
 saltation_test(pair_kernel_test unit unit/pair_kernel_test.cpp)
 saltation_test(restitution_classes_test unit unit/restitution_classes_test.cpp)
 saltation_test(chapter7_observers_test unit unit/chapter7_observers_test.cpp)
-# The laser sheet's frames (core/run/laser_sheet.hpp).
+# The laser sheet's frames (core/run/laser_sheet.hpp) and the tunnel's video pipeline on them
+# (tools/video/), with the command build/bin/video_bursts.
 saltation_test(laser_sheet_test unit unit/laser_sheet_test.cpp)
+saltation_test(video_bursts_test unit unit/video_bursts_test.cpp)
+target_link_libraries(video_bursts_test PRIVATE saltation_video)
+target_compile_definitions(video_bursts_test PRIVATE VIDEO_BURSTS_BINARY="$<TARGET_FILE:video_bursts>")
+add_dependencies(video_bursts_test video_bursts)
 saltation_test(gravity_wall_test unit unit/gravity_wall_test.cpp)
 saltation_test(grain_columns_test unit unit/grain_columns_test.cpp)
 saltation_test(bed_test unit unit/bed_test.cpp)
