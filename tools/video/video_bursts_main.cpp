@@ -52,8 +52,12 @@ int main(int argc, char** argv) {
     c.precision(6);
     c << "# video_bursts " << frames << ": " << series.white.size() << " frames of " << series.width << " x " << series.height
       << " pixels, " << p.sample_s << " s apart\n"
-      << "# threshold " << p.threshold << " (white: grey > " << p.threshold << " x maximum); jump " << p.jump << " px of a "
-      << p.jump_frame_pixels << "-pixel frame = " << jump << " px of these frames; merge_gap " << p.merge_gap << "\n"
+      << "# threshold " << p.threshold << " (white: grey > " << p.threshold << " x maximum); jump ";
+    if (p.jump_frame_pixels > 0)
+      c << p.jump << " px of a " << p.jump_frame_pixels << "-pixel frame = " << jump << " px of these frames";
+    else
+      c << jump << " px of these frames (not scaled)";
+    c << "; merge_gap " << p.merge_gap << "\n"
       << "# bursts " << s.bursts << " (" << s.complete << " complete), in bursts " << s.active_fraction
       << " of the samples; mean size " << s.mean_size << " pixel s, mean wait " << s.mean_wait_s << " s (" << s.waits
       << " waits)\n"
