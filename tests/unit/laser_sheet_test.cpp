@@ -172,6 +172,25 @@ TEST(LaserSheet, RunWritesNumberedFramesAndResumesTheNumbering) {
     }
 }
 
+// --overwrite removes a run's frames and sheet.tsv with its other outputs, and nothing else: a
+// user's file in laser_sheet/ stays (output_directory.hpp).
+TEST(LaserSheet, OverwriteRemovesTheFramesOnly) {
+  test::TempDir tmp("sheet");
+  std::ostringstream quiet;
+  RunOptions options;
+  options.log = &quiet;
+  ASSERT_TRUE(run_scene(parse_scene(falling_scene(tmp.path() / "out", true), "on.toml"), options).completed);
+  std::ofstream(tmp.path() / "out" / "laser_sheet" / "notes.txt") << "mine";
+  options.overwrite = true;
+  ASSERT_TRUE(run_scene(parse_scene(falling_scene(tmp.path() / "out", false), "off.toml"), options).completed);
+  EXPECT_EQ(frames_in(tmp.path() / "out" / "laser_sheet"), std::vector<fs::path>{"notes.txt"});
+  fs::remove(tmp.path() / "out" / "laser_sheet" / "notes.txt");
+  ASSERT_TRUE(run_scene(parse_scene(falling_scene(tmp.path() / "out", false), "off.toml"), options).completed);
+  ASSERT_TRUE(run_scene(parse_scene(falling_scene(tmp.path() / "out", true), "on.toml"), options).completed);
+  ASSERT_TRUE(run_scene(parse_scene(falling_scene(tmp.path() / "out", false), "off.toml"), options).completed);
+  EXPECT_FALSE(fs::exists(tmp.path() / "out" / "laser_sheet"));  // emptied, then removed
+}
+
 // Off (no laser_sheet_interval_s): no camera exists (nothing runs between the steps: no cost), the
 // run leaves no laser_sheet directory, and the run's key (canonical text) has no laser-sheet line;
 // on, the key holds every one of its settings, resolved.
