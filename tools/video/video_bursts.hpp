@@ -1,4 +1,4 @@
-// The wind tunnel's video pipeline (MODEL.md §7; thesis ch. 3 L2514-2620 with its MATLAB routine L2557-2606,
+// The wind tunnel's video pipeline (MODEL.md §7; thesis ch. 3 L2514-2620 with its MATLAB routine L2557-2608,
 // ch. 5 L3193-3260, fig. 5.4; bursts paper L5285-5299, fig. 4), for a camera's frames and for the
 // laser sheet's frames of a run (core/run/laser_sheet.hpp) alike:
 //   frames -> grey -> binary at `threshold` -> white pixels n_k per frame, one frame per sample
