@@ -47,11 +47,13 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(PNG REQUIRED)  # the laser sheet's frames (core/io/png.hpp)
 
 if(SALTATION_TESTS)
   enable_testing()  # before cases/: each case registers its refcheck test
 endif()
 add_subdirectory(core)
+add_subdirectory(tools/video)
 add_subdirectory(cases)
 if(SALTATION_BENCH)
   add_subdirectory(bench)
