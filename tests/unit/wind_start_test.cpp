@@ -113,10 +113,15 @@ TEST(WindStart, TheRampLowersThetaLinearly) {
     const std::uint64_t k = steps.sim().steps();  // the step about to run: its wind is set before it
     steps.step();
     const double theta = steps.wind()->shields();
-    if (k < start) EXPECT_NEAR(theta, 0.2, 1e-12) << "step " << k;
-    if (k >= start) EXPECT_LE(theta, previous + 1e-12) << "step " << k;
+    if (k < start) {
+      EXPECT_NEAR(theta, 0.2, 1e-12) << "step " << k;
+    } else {
+      EXPECT_LE(theta, previous + 1e-12) << "step " << k;
+    }
     if (k == start + ramp / 2) middle = theta;
-    if (k >= start + ramp) EXPECT_NEAR(theta, 0.05, 1e-12) << "step " << k;
+    if (k >= start + ramp) {
+      EXPECT_NEAR(theta, 0.05, 1e-12) << "step " << k;
+    }
     previous = theta;
   }
   // ramp / 2 rounds down for an odd ramp: half a step's change, 0.15 / ramp, at most.
