@@ -93,6 +93,11 @@ saltation_test(fit_test unit unit/fit_test.cpp)
 target_link_libraries(fit_test PRIVATE saltation_cases)
 saltation_test(run_store_test unit unit/run_store_test.cpp)
 target_link_libraries(run_store_test PRIVATE saltation_cases)
+# The burst detector on a series with known bursts; the tail fits recover seeded laws.
+saltation_test(bursts_test unit unit/bursts_test.cpp)
+target_link_libraries(bursts_test PRIVATE saltation_cases)
+saltation_test(heavy_tail_fits_test unit unit/heavy_tail_fits_test.cpp)
+target_link_libraries(heavy_tail_fits_test PRIVATE saltation_cases)
 
 # Reference cases, short presets (label refcheck): registered with each case (cases/CMakeLists.txt,
 # saltation_case), since SALTATION_TESTS is on.
