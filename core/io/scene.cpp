@@ -396,6 +396,12 @@ const std::vector<Key>& schema() {
        "grains then do not keep a run 'alive' (< 0: every grain, as q itself)",
        [](Scene& s, N n, W w) { s.measure.stop_above_bed_D = number(n, w); },
        [](S s) { return num(s.measure.stop_above_bed_D); }},
+      // Written only when set, so that the runs without it keep their canonical text (their key).
+      {"measure", "flux_above_bed_D", "number", "(none)",
+       "also record q~ of the grains whose centre is this far above h0, D_mean (column q_above of the flux series): "
+       "the airborne flux, without the bed's own motion",
+       [](Scene& s, N n, W w) { s.measure.flux_above_bed_D = number_in(n, w, 0.0, 1e4, "0 to 1e4"); },
+       [](S s) { return std::isnan(s.measure.flux_above_bed_D) ? std::string() : num(s.measure.flux_above_bed_D); }},
       {"measure", "granular_profiles", "bool", "false",
        "granular temperature T(y), alignment sigma_alpha^2, anisotropy T_y/T_x and energy flux E(y) (eqs. 7.1, 7.3-7.5) "
        "in the profiles' slices and samples (table `granular_profiles`)",

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct MeasureSetup {
   // The stop test's flux counts only grains whose centre is this far above h0 (D_mean); < 0: every
   // grain, as q itself. Creep (surface grains rocking in the wind) then cannot pass for saltation.
   double stop_above_bed_D = -1.0;
+  // A second flux series of only the grains whose centre is this far above h0 (D_mean; column
+  // q_above of the table `flux`): the airborne flux, which the bed's shaking by the turbulent
+  // tracers does not reach (intermittent_bursts). NaN: none (no cost).
+  double flux_above_bed_D = std::numeric_limits<double>::quiet_NaN();
   // Ch. 7's measurements, each off unless asked for (no observer, no cost): T(y), sigma_alpha^2,
   // a(y), E(y) at the profile samples (run/granular_profiles.hpp); hops checked every
   // hops_interval_s (> 0), from h0 + hop_reference_D (run/hops.hpp); mid-air contacts counted at

@@ -1,5 +1,6 @@
 #include "observers.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace saltation {
@@ -9,23 +10,32 @@ void FluxSeries::start(const SceneSteps& s) {
   every_ = s.steps_in(scene.measure.flux_interval_s);
   area_ = scene.measure.flux_area_D2 > 0 ? scene.measure.flux_area_D2 : scene.setup.box.bed_area();
   stop_when_settled_ = scene.measure.stop_when_settled;
+  airborne_ = !std::isnan(scene.measure.flux_above_bed_D), above_D_ = scene.measure.flux_above_bed_D;
+  if (airborne_ != (q_above_.size() == t_s_.size()) && !t_s_.empty())
+    throw std::runtime_error("FluxSeries::start: a resumed series without its q_above, or with one the scene does not ask for");
   if (t_s_.empty()) sample(s);  // the sample at t = 0 (a resumed series has it)
 }
 
-// {stop test (3), samples n, t_s (n), q (n)}
+// {stop test (3), samples n, t_s (n), q (n)[, q_above (n)]}
 std::vector<double> FluxSeries::state() const {
   std::vector<double> s = stop_.state();
   s.push_back(double(t_s_.size()));
   s.insert(s.end(), t_s_.begin(), t_s_.end());
   s.insert(s.end(), q_.begin(), q_.end());
+  if (airborne_) s.insert(s.end(), q_above_.begin(), q_above_.end());
   return s;
 }
 
 void FluxSeries::restore(const std::vector<double>& s) {
   stop_.restore(s);
   const auto n = static_cast<std::ptrdiff_t>(s.at(3));
-  if (s.size() != 4 + 2 * static_cast<std::size_t>(n)) throw std::runtime_error("FluxSeries::restore: a state of another shape");
-  t_s_.assign(s.begin() + 4, s.begin() + 4 + n), q_.assign(s.begin() + 4 + n, s.end());
+  // restore comes before start: the shape says whether the series had q_above (start checks it
+  // against the scene)
+  const auto columns = n > 0 ? (s.size() - 4) / static_cast<std::size_t>(n) : 2;
+  if ((columns != 2 && columns != 3) || s.size() != 4 + columns * static_cast<std::size_t>(n))
+    throw std::runtime_error("FluxSeries::restore: a state of another shape");
+  t_s_.assign(s.begin() + 4, s.begin() + 4 + n), q_.assign(s.begin() + 4 + n, s.begin() + 4 + 2 * n);
+  q_above_.assign(s.begin() + 4 + 2 * n, s.end());
 }
 
 void FluxSeries::after_step(const SceneSteps& s) {
@@ -37,6 +47,7 @@ void FluxSeries::sample(const SceneSteps& s) {
   const double t = s.time_s(), q = dimensionless_flux(flux(s.sim().grains(), area_, m), m);
   const double above = s.scene().measure.stop_above_bed_D;
   t_s_.push_back(t), q_.push_back(q);
+  if (airborne_) q_above_.push_back(dimensionless_flux(flux_above(s.sim().grains(), s.bed_height() + above_D_, area_, m), m));
   stop_.feed(t, above < 0 ? q : dimensionless_flux(flux_above(s.sim().grains(), s.bed_height() + above, area_, m), m));
 }
 
@@ -45,6 +56,7 @@ void FluxSeries::record(RunRecord& r) const {
   t = Table{};
   t.add("t_s") = t_s_;
   t.add("q") = q_;
+  if (airborne_) t.add("q_above") = q_above_;
   r.scalars["stopped"] = stop_.stopped();
   r.scalars["stopped_since_s"] = stop_.stopped_since();
 }

@@ -1,6 +1,7 @@
 // The measurements of a saltation run (MODEL.md §5) as observers of its steps (scene_steps.hpp),
 // each writing named columns and scalars into a RunRecord:
-//  - FluxSeries: q~(t) every [measure] flux_interval_s (table `flux`: t_s, q), and the stop test
+//  - FluxSeries: q~(t) every [measure] flux_interval_s (table `flux`: t_s, q, and q_above when
+//    [measure] flux_above_bed_D is set), and the stop test
 //    (SaltationStop: scalars `stopped`, `stopped_since_s`), which ends the run when the scene asks;
 //  - ProfileMean: slice profiles averaged from [measure] profiles_from_s on (table `profiles`),
 //    and h0 averaged over the same samples (scalar `bed_height_D`; the last h0 without profiles).
@@ -30,7 +31,9 @@ class FluxSeries : public Observer {
   double area_ = 0.0;
   bool stop_when_settled_ = false;
   SaltationStop stop_;
-  std::vector<double> t_s_, q_;
+  double above_D_ = 0.0;
+  bool airborne_ = false;  // [measure] flux_above_bed_D set: the series q_above too
+  std::vector<double> t_s_, q_, q_above_;
 };
 
 class ProfileMean : public Observer {

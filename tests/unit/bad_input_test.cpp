@@ -188,6 +188,7 @@ TEST(BadInput, EachIsRefusedWithItsExitCodeAMessageNamingItAndNoFileWritten) {
       {"flux area negative", set({"measure.flux_area_D2=-1"}), bad, {"[measure] flux_area_D2", "-1"}},
       {"stop when settled a number", set({"measure.stop_when_settled=1"}), bad, {"[measure] stop_when_settled"}},
       {"stop above the bed -inf", set({"measure.stop_above_bed_D=-inf"}), bad, {"[measure] stop_above_bed_D", "-inf"}},
+      {"airborne flux below the bed", set({"measure.flux_above_bed_D=-1"}), bad, {"[measure] flux_above_bed_D", "-1", "0 to 1e4"}},
       // [output]
       {"directory a number", set({"output.directory=5"}), bad, {"[output] directory", "must be a string"}},
       {"series interval below a step", set({"output.series_interval_s=1e-9"}), bad, {"[output] series_interval_s", "1e-09"}},
