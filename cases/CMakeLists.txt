@@ -13,6 +13,7 @@ add_custom_target(physics_fingerprint
   BYPRODUCTS ${fingerprint_source}
   COMMENT "physics fingerprint")
 add_library(saltation_cases common/checks.cpp common/fit.cpp common/run_store.cpp common/case_runner.cpp
+            common/bursts.cpp common/heavy_tail_fits.cpp
             ${fingerprint_source})
 add_dependencies(saltation_cases physics_fingerprint)
 target_include_directories(saltation_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -48,3 +49,9 @@ saltation_case(jump_metastability_2d)
 saltation_case(owen_fit_3d)
 saltation_case(rescaling_2d_3d AFTER owen_fit_3d jump_metastability_2d)
 saltation_case(midair_restitution_peak)
+saltation_case(intermittent_bursts)
+
+# The burst detector and the tail fits on any series `t q` (standard input): build/bin/burst_statistics.
+add_executable(burst_statistics common/burst_statistics.cpp)
+target_link_libraries(burst_statistics PRIVATE saltation_cases)
+set_target_properties(burst_statistics PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,0 +1,310 @@
+// intermittent_bursts: saltation started by the turbulent fluctuations alone, from a bed at rest
+// with no trigger grains (thesis ch. 6, figs. 6.1-6.6; the bursts paper, Sci. Rep. 5, 11109).
+//
+// The 3D box of owen_fit_3d with e = 0.65, e_w = 0.5 and a tracer on every grain (scene.toml,
+// docs/turbulence.md). The thesis: without fluctuations no transport below u* ~ 0.20 m/s; at
+// <eps> = 0.03 a tiny flux at u* = 0.15, bursts at 0.16-0.18, a nearly continuous flux at 0.19
+// (figs. 6.1-6.3) and at u* = 0.17 with <eps> = 0.05 (fig. 6.5); the flux grows with u*, <eps>
+// (fig. 6.4) and e (fig. 6.6). This model's threshold lies higher (owen_fit_3d: theta_c ~ 0.0175,
+// u*_t ~ 0.28 m/s against the thesis' 0.20), so every grid of the plan is run twice in the
+// presets: at the thesis' u* and at the same ratios u*/u*_t to this model's threshold.
+//
+// The plan: the points of the preset's grids ([[<preset>.grid]] tables: u_star in m/s, or ratio
+// to u*_t; dissipation <eps> in m^2/s^3, 0 for no tracer; restitution e), each run once (a
+// point in two grids is one run). The analysis: every run's flux series (series/<label>.tsv),
+// its bursts (cases/common/bursts.hpp: the definition is the preset's burst_* keys), the regime
+// it is in (none, intermittent, continuous), the saturated flux, and for a run with enough bursts
+// the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
+// (cases/common/heavy_tail_fits.hpp). Per grid: whether the regimes and the flux rise along each
+// of its axes. `--help` lists the options (cases/common/case_runner.hpp).
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "common/bursts.hpp"
+#include "common/case_runner.hpp"
+#include "common/heavy_tail_fits.hpp"
+#include "common/saltation_analysis.hpp"
+
+using namespace saltation;
+using namespace saltation::cases;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// One point of a grid: the wind as u* (m/s) or as u*/u*_t, <eps> (0: no tracer), e.
+struct Point {
+  bool by_ratio = false;
+  double wind = 0.0;  // u* in m/s, or the ratio
+  double dissipation = 0.0, restitution = 0.0;
+  // the name of the point in labels and result keys: u0.170_eps0.030_e0.65 or r0.85_eps0.030_e0.65
+  std::string tag() const {
+    return (by_ratio ? "r" + fixed(wind, 3) : "u" + fixed(wind, 3)) + "_eps" + fixed(dissipation, 4) + "_e" +
+           fixed(restitution, 2);
+  }
+};
+
+struct Grid {
+  std::string name;
+  bool by_ratio = false;
+  std::vector<double> wind, dissipation, restitution;
+  std::vector<Point> points() const {
+    std::vector<Point> p;
+    for (double e : restitution)
+      for (double eps : dissipation)
+        for (double w : wind) p.push_back({by_ratio, w, eps, e});
+    return p;
+  }
+};
+
+std::vector<double> numbers_of(const toml::table& t, const std::string& key, const std::string& where) {
+  std::vector<double> v;
+  const auto* a = t[key].as_array();
+  if (!a) throw std::invalid_argument(where + ": '" + key + "' must be an array of numbers");
+  for (const auto& x : *a) {
+    const auto d = x.value<double>();
+    if (!d) throw std::invalid_argument(where + ": '" + key + "' must hold numbers");
+    v.push_back(*d);
+  }
+  return v;
+}
+
+std::vector<Grid> grids(const CaseContext& c) {
+  std::vector<Grid> out;
+  const auto* list = c.parameters["grid"].as_array();
+  if (!list) throw std::invalid_argument("preset " + c.preset + " of " + c.case_name + ": needs [[" + c.preset + ".grid]] tables");
+  for (const auto& node : *list) {
+    const auto* t = node.as_table();
+    const std::string where = "preset " + c.preset + " of " + c.case_name + ", a grid";
+    if (!t) throw std::invalid_argument(where + ": must be a table");
+    Grid g;
+    g.name = (*t)["name"].value_or(std::string());
+    if (g.name.empty()) throw std::invalid_argument(where + ": needs a name");
+    g.by_ratio = t->contains("ratio");
+    if (g.by_ratio == t->contains("u_star"))
+      throw std::invalid_argument(where + " " + g.name + ": give either u_star (m/s) or ratio (u*/u*_t)");
+    g.wind = numbers_of(*t, g.by_ratio ? "ratio" : "u_star", where + " " + g.name);
+    g.dissipation = numbers_of(*t, "dissipation", where + " " + g.name);
+    g.restitution = t->contains("restitution") ? numbers_of(*t, "restitution", where + " " + g.name)
+                                               : std::vector<double>{c.scene.setup.contact.restitution_bed};
+    for (double w : g.wind)
+      if (!(w > 0.0 && w < 10.0)) throw std::invalid_argument(where + " " + g.name + ": wind " + exact(w) + " outside (0, 10)");
+    for (double eps : g.dissipation)
+      if (!(eps == 0.0 || (eps >= 1e-8 && eps <= 100.0)))
+        throw std::invalid_argument(where + " " + g.name + ": dissipation " + exact(eps) + " is neither 0 (off) nor in 1e-8 to 100");
+    out.push_back(g);
+  }
+  return out;
+}
+
+// u*_t of this model: owen_fit_3d's theta_c (its committed paper results, the centre of the bracket
+// between the highest theta that died and the lowest that lived), as a shear velocity.
+double threshold_u_star(const CaseContext& c) { return c.material().shear_velocity_from_shields(c.number("threshold_shields")); }
+double u_star_of(const CaseContext& c, const Point& p) { return p.by_ratio ? p.wind * threshold_u_star(c) : p.wind; }
+
+std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>&, int stage) {
+  std::vector<PlannedRun> runs;
+  if (stage > 0) return runs;
+  std::set<std::string> seen;
+  const long seed = c.scene.seed;
+  for (const Grid& g : grids(c))
+    for (const Point& p : g.points()) {
+      const std::string label = p.tag() + "_seed" + std::to_string(seed);
+      if (!seen.insert(label).second) continue;
+      const double u = u_star_of(c, p);
+      PlannedRun r{label, "flux", {{"u_star", u}, {"dissipation", p.dissipation}, {"restitution", p.restitution},
+                                   {"ratio", u / threshold_u_star(c)}, {"seed", double(seed)}}, {}, {}, {}};
+      r.settings = {"wind.shear_velocity_m_s = " + exact(u), "scene.seed = " + std::to_string(seed)};
+      if (p.dissipation > 0.0) r.settings.push_back("turbulence.dissipation = " + exact(p.dissipation));
+      if (p.restitution != c.scene.setup.contact.restitution_bed) r.settings.push_back("contact.restitution = " + exact(p.restitution));
+      runs.push_back(r);
+    }
+  return runs;
+}
+
+double kg_per_m_s(double q_dimensionless, const Material& m) {
+  return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
+}
+
+// -1 exponential, 0 neither, +1 power law
+double law_code(const std::string& favoured) { return favoured == "power_law" ? 1.0 : favoured == "exponential" ? -1.0 : 0.0; }
+
+struct Measured {
+  BurstStatistics bursts;
+  double q = 0.0, q_error = 0.0;  // time mean after the transient and its block standard error, kg/(m s)
+};
+
+// The fits of one sample (burst sizes or waiting times) into fits.tsv and the values.
+void fit_tails(const std::string& what, const std::string& tag, const std::vector<double>& x, std::size_t min_samples,
+               AtomicTextFile& out, std::map<std::string, double>& values) {
+  if (x.size() < min_samples) return;
+  const double xmin = power_law_xmin(x, std::max<std::size_t>(min_samples / 2, 5));
+  const TailFit pl = fit_power_law(x, xmin), ex = fit_exponential(x, xmin);
+  const LikelihoodRatio lr = vuong_test(x, pl, ex);
+  out.stream() << tag << '\t' << what << '\t' << x.size() << '\t' << xmin << '\t' << pl.n << '\t' << pl.parameter << '\t'
+               << pl.error << '\t' << pl.ks_distance << '\t' << ex.parameter << '\t' << ex.error << '\t' << ex.ks_distance
+               << '\t' << lr.log_ratio << '\t' << lr.statistic << '\t' << lr.p_value << '\t' << lr.favoured << '\n';
+  const std::string k = what + "_";
+  values[k + "power_alpha_" + tag] = pl.parameter, values[k + "power_alpha_error_" + tag] = pl.error;
+  values[k + "exponential_rate_" + tag] = ex.parameter, values[k + "xmin_" + tag] = xmin;
+  values[k + "tail_n_" + tag] = double(pl.n), values[k + "vuong_z_" + tag] = lr.statistic;
+  values[k + "law_" + tag] = law_code(lr.favoured);
+}
+
+std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
+  std::map<std::string, double> values;
+  const Material& m = c.material();
+  const double transient = c.number("transient_s");
+  BurstDefinition def{c.number("burst_level"), c.number("burst_min_duration_s"), c.number("burst_min_gap_s")};
+  const RegimeBounds bounds{c.number("regime_none_below"), c.number("regime_continuous_from")};
+  const auto min_fit = static_cast<std::size_t>(c.number("fit_min_samples"));
+  values["u_star_threshold_m_s"] = threshold_u_star(c);
+
+  std::map<std::string, Measured> by_label;
+  fs::create_directories(c.out / "series");
+  AtomicTextFile table(c.out / "bursts.tsv"), events(c.out / "burst_events.tsv"), fits(c.out / "fits.tsv");
+  std::ostringstream how;
+  how << "# a burst: q~ > " << def.level << " (q = " << kg_per_m_s(def.level, m) << " kg/(m s)) for at least "
+      << def.min_duration_s << " s, dips shorter than " << def.min_gap_s << " s inside it; from t = " << transient
+      << " s on; regime: none below " << bounds.none_below << " of the time in bursts, continuous from "
+      << bounds.continuous_from << "; u*_t = " << threshold_u_star(c) << " m/s (theta_c = " << c.number("threshold_shields")
+      << ", owen_fit_3d)\n";
+  table.stream() << how.str()
+                 << "# label\tu_star_m_s\tratio\tdissipation\trestitution\tq_kg_m_s\tactive_fraction\tregime\tbursts\t"
+                    "mean_size_kg_m\tmean_duration_s\tmean_waiting_s\tobserved_s\n";
+  events.stream() << how.str() << "# label\tstart_s\tend_s\tsize_kg_m\tpeak_kg_m_s\tcensored\n";
+  fits.stream() << "# maximum-likelihood fits on x >= xmin (xmin by the power law's KS rule, Clauset et al. 2009); "
+                   "Vuong's z > 0 favours the power law; favoured at 5%\n"
+                << "# label\tquantity\tsamples\txmin\ttail_n\talpha\talpha_error\tks_power\tlambda\tlambda_error\tks_exp\t"
+                   "log_ratio\tvuong_z\tp_value\tfavoured\n";
+  for (const PlannedRun& r : runs) {
+    // The airborne flux (more than flux_above_bed_D above h0, scene.toml): the bursts, the regime and
+    // the mean flux; the flux of all grains, which the shaken bed swings about, only in the series file.
+    const Table& f = r.record.table("flux");
+    if (std::find(f.names.begin(), f.names.end(), "q_above") == f.names.end())
+      throw std::invalid_argument("run " + r.label + " has no airborne flux series: [measure] flux_above_bed_D must be set");
+    const std::vector<double>& airborne = f["q_above"];
+    std::vector<double> q(airborne.size());
+    for (std::size_t k = 0; k < q.size(); ++k) q[k] = kg_per_m_s(airborne[k], m);
+    BurstDefinition in_si = def;
+    in_si.level = kg_per_m_s(def.level, m);
+    Measured s{find_bursts(f["t_s"], q, in_si, transient, bounds), 0.0, 0.0};
+    s.q = s.bursts.mean_flux;
+    // its standard error from block means (wind/flux.hpp), as the other cases' saturated flux
+    s.q_error = kg_per_m_s(saturated_flux(f["t_s"], airborne, transient).error, m);
+    {
+      AtomicTextFile series(c.out / "series" / (r.label + ".tsv"));
+      series.stream() << "# flux q(t) over A = L_x L_z of the grains more than " << c.scene.measure.flux_above_bed_D
+                      << " D above h0 (airborne) and of all grains, u* = " << r.tag("u_star") << " m/s (u*/u*_t = "
+                      << r.tag("ratio") << "), <eps> = " << r.tag("dissipation") << " m^2/s^3, e = " << r.tag("restitution")
+                      << ", seed " << r.tag("seed") << "; sampled every " << c.scene.measure.flux_interval_s << " s\n"
+                      << "# t_s\tq_airborne_kg_m_s\tq_all_kg_m_s\tq_airborne_dimensionless\n";
+      for (std::size_t k = 0; k < q.size(); ++k)
+        series.stream() << f["t_s"][k] << '\t' << q[k] << '\t' << kg_per_m_s(f["q"][k], m) << '\t' << airborne[k] << '\n';
+      series.commit();
+    }
+    const BurstStatistics& b = s.bursts;
+    const auto mean = [](const std::vector<double>& v) {
+      double sum = 0;
+      for (double x : v) sum += x;
+      return v.empty() ? NAN : sum / double(v.size());
+    };
+    table.stream() << r.label << '\t' << r.tag("u_star") << '\t' << r.tag("ratio") << '\t' << r.tag("dissipation") << '\t'
+                   << r.tag("restitution") << '\t' << s.q << '\t' << b.active_fraction << '\t' << regime_name(b.regime) << '\t'
+                   << b.bursts.size() << '\t' << mean(b.sizes) << '\t' << mean(b.durations) << '\t' << mean(b.waiting_times)
+                   << '\t' << b.observed_s << '\n';
+    for (const Burst& e : b.bursts)
+      events.stream() << r.label << '\t' << e.start_s << '\t' << e.end_s << '\t' << e.size << '\t' << e.peak << '\t'
+                      << e.censored << '\n';
+    by_label[r.label] = s;
+  }
+
+  // The order over every pair of runs of one e: a run with no less wind and no less <eps> (no
+  // tracer counting as 0) than another is in no lower a regime (regime_monotone = 1), over
+  // regime_pairs_compared such pairs. It holds for grids and for points of different grids alike.
+  {
+    int pairs = 0, ordered = 0;
+    for (const PlannedRun& a : runs)
+      for (const PlannedRun& b : runs) {
+        if (&a == &b || a.tag("restitution") != b.tag("restitution")) continue;
+        if (!(a.tag("u_star") <= b.tag("u_star") && a.tag("dissipation") <= b.tag("dissipation"))) continue;
+        ++pairs, ordered += by_label[a.label].bursts.regime <= by_label[b.label].bursts.regime;
+      }
+    values["regime_pairs_compared"] = pairs, values["regime_monotone"] = pairs > 0 && ordered == pairs;
+  }
+
+  // Per grid point: its values under the grid's own naming; per grid: the order along its axes.
+  std::set<std::string> reported;
+  AtomicTextFile map(c.out / "regime_map.tsv");
+  map.stream() << how.str() << "# grid\tu_star_m_s\tratio\tdissipation\trestitution\tq_kg_m_s\tactive_fraction\tregime\n";
+  for (const Grid& g : grids(c)) {
+    const std::vector<Point> points = g.points();
+    std::map<std::string, const Measured*> at;
+    for (const Point& p : points) {
+      const std::string tag = p.tag();
+      const Measured& s = by_label.at(tag + "_seed" + std::to_string(c.scene.seed));
+      at[tag] = &s;
+      const double u = u_star_of(c, p);
+      map.stream() << g.name << '\t' << u << '\t' << u / threshold_u_star(c) << '\t' << p.dissipation << '\t' << p.restitution
+                   << '\t' << s.q << '\t' << s.bursts.active_fraction << '\t' << regime_name(s.bursts.regime) << '\n';
+      if (!reported.insert(tag).second) continue;
+      values["regime_" + tag] = double(s.bursts.regime);
+      values["active_fraction_" + tag] = s.bursts.active_fraction;
+      values["q_kg_m_s_" + tag] = s.q;
+      values["q_error_kg_m_s_" + tag] = s.q_error;
+      values["bursts_" + tag] = double(s.bursts.bursts.size());
+      fit_tails("size", tag, s.bursts.sizes, min_fit, fits, values);
+      fit_tails("waiting", tag, s.bursts.waiting_times, min_fit, fits, values);
+    }
+    map.stream() << "\n\n";
+    // Along each axis with more than one value, at every value of the others: the regime never falls
+    // (regime_order_<axis>_<grid> = 1) and the flux at the last value is above the flux at the first
+    // (flux_grows_with_<axis>_<grid> = 1).
+    const auto along = [&](const std::string& axis, auto vary) {
+      const std::size_t n = axis == "wind" ? g.wind.size() : axis == "dissipation" ? g.dissipation.size() : g.restitution.size();
+      if (n < 2) return;
+      bool ordered = true, grows = true;
+      for (const Point& base : points) {
+        if (vary(base, 0).tag() != base.tag()) continue;  // each line once, from its first value
+        for (std::size_t k = 1; k < n; ++k)
+          ordered = ordered && at[vary(base, k).tag()]->bursts.regime >= at[vary(base, k - 1).tag()]->bursts.regime;
+        grows = grows && at[vary(base, n - 1).tag()]->q > at[base.tag()]->q;
+      }
+      const std::string name = (axis == "wind" ? std::string(g.by_ratio ? "ratio" : "u_star") : axis) + "_" + g.name;
+      values["regime_order_" + name] = ordered, values["flux_grows_with_" + name] = grows;
+    };
+    along("wind", [&](Point p, std::size_t k) { p.wind = g.wind[k]; return p; });
+    along("dissipation", [&](Point p, std::size_t k) { p.dissipation = g.dissipation[k]; return p; });
+    along("restitution", [&](Point p, std::size_t k) { p.restitution = g.restitution[k]; return p; });
+    // The window of <eps> with bursts at each wind of the grid: its lowest and highest intermittent <eps>.
+    if (g.dissipation.size() > 1)
+      for (double w : g.wind) {
+        double low = NAN, high = NAN;
+        for (double eps : g.dissipation) {
+          const Point p{g.by_ratio, w, eps, g.restitution.front()};
+          if (at[p.tag()]->bursts.regime != Regime::intermittent) continue;
+          if (std::isnan(low)) low = eps;
+          high = eps;
+        }
+        const std::string tag = (g.by_ratio ? "r" : "u") + fixed(w, 3) + "_" + g.name;
+        values["burst_window_low_eps_" + tag] = low, values["burst_window_high_eps_" + tag] = high;
+      }
+  }
+  table.commit(), events.commit(), fits.commit(), map.commit();
+  return values;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_case({"intermittent_bursts", "saltation started by turbulent fluctuations alone: bursts (thesis ch. 6)", plan, analyse},
+                  argc, argv);
+}
