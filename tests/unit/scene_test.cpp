@@ -3,6 +3,7 @@
 // leaves nothing behind; `saltation --help` documents every key of the schema.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <sstream>
@@ -142,6 +143,20 @@ TEST(Scene, CanonicalTextHasEveryKeyAndSettingsChangeOnlyTheirOwn) {
   EXPECT_THROW(with_settings(scene(), source, {"wind"}), std::invalid_argument);
   EXPECT_THROW(with_settings(scene(), source, {"nosuch.key=1"}), std::invalid_argument);
   EXPECT_THROW(parse_scene(with_settings(scene(), source, {"contact.nosuch=1"}), source), std::invalid_argument);
+}
+
+// [measure] flux_above_bed_D enters the canonical text only when set: the runs of every scene
+// without it keep their text and their run key (cases/common/run_store.hpp).
+TEST(Scene, AirborneFluxKeyIsWrittenOnlyWhenSet) {
+  const Scene base = parse_scene(scene(), source);
+  EXPECT_TRUE(std::isnan(base.measure.flux_above_bed_D));
+  EXPECT_EQ(canonical_text(base).find("flux_above_bed_D"), std::string::npos);
+  const Scene airborne = parse_scene(with_settings(scene(), source, {"measure.flux_above_bed_D = 1"}), source);
+  EXPECT_EQ(airborne.measure.flux_above_bed_D, 1.0);
+  std::string expected = canonical_text(base), text = canonical_text(airborne);
+  const std::size_t at = text.find("measure.flux_above_bed_D = 1.0\n");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_EQ(text.erase(at, std::string("measure.flux_above_bed_D = 1.0\n").size()), expected);
 }
 
 // A --set value that is neither TOML nor a plain word (a lone quote, a control character: found by
