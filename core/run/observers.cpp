@@ -36,6 +36,7 @@ void FluxSeries::restore(const std::vector<double>& s) {
     throw std::runtime_error("FluxSeries::restore: a state of another shape");
   t_s_.assign(s.begin() + 4, s.begin() + 4 + n), q_.assign(s.begin() + 4 + n, s.begin() + 4 + 2 * n);
   q_above_.assign(s.begin() + 4 + 2 * n, s.end());
+  airborne_ = columns == 3 && n > 0;  // until start reads the scene: state() gives back what it was given
 }
 
 void FluxSeries::after_step(const SceneSteps& s) {

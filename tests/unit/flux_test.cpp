@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
+#include "run/observers.hpp"
 #include "support/tolerances.hpp"
 #include "units.hpp"
 #include "wind/flux.hpp"
@@ -139,6 +141,30 @@ TEST(WindFlux, SaltationStopNeedsAQuietInterval) {
   for (; n < quiet_from + 49; ++n) EXPECT_FALSE(stop.feed(t(n), 5e-5)) << "n = " << n;
   for (n = quiet_from + 51; n < quiet_from + 100; ++n) EXPECT_TRUE(stop.feed(t(n), 0.0)) << "n = " << n;
   EXPECT_EQ(stop.stopped_since(), t(quiet_from));
+}
+
+}  // namespace
+}  // namespace saltation
+
+namespace saltation {
+namespace {
+
+// The flux series' checkpoint state with and without the airborne column ([measure]
+// flux_above_bed_D): what is restored is given back whole, a state of another shape is refused.
+TEST(WindFlux, FluxSeriesStateKeepsTheAirborneColumn) {
+  const std::vector<double> stop = {0.0, 0.0, -1.0};  // SaltationStop: below, stopped, since
+  std::vector<double> plain = stop, airborne = stop;
+  plain.insert(plain.end(), {2.0, 0.0, 0.01, 1e-3, 2e-3});
+  airborne.insert(airborne.end(), {2.0, 0.0, 0.01, 1e-3, 2e-3, 0.0, 5e-4});
+  for (const auto& s : {plain, airborne}) {
+    FluxSeries f;
+    f.restore(s);
+    EXPECT_EQ(f.state(), s);
+  }
+  std::vector<double> odd = airborne;
+  odd.push_back(1.0);
+  FluxSeries f;
+  EXPECT_THROW(f.restore(odd), std::runtime_error);
 }
 
 }  // namespace
