@@ -430,19 +430,27 @@ Grains lattice_bed(const Box& box, int layers, double jostle, std::uint64_t seed
   return g;
 }
 
-TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
-  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
-  const int layers = 6;
-  Grains g = lattice_bed(setup.box, layers, 0.3, 5);
-  const std::size_t bed = g.size();
+// A lattice bed (lattice_bed) with 300 grains of a dilute gas between y_low and y_high above it,
+// their vertical velocities lowered by `down`, so that they fall onto it.
+Grains bed_under_falling_gas(const Box& box, int layers, std::uint64_t bed_seed, std::uint64_t gas_seed, double y_low, double y_high,
+                             double down) {
+  Grains g = lattice_bed(box, layers, 0.3, bed_seed);
   test::GasSpec dilute;
-  dilute.grains = 300, dilute.y_low = 9.0, dilute.y_high = 30.0, dilute.speed = 3.0, dilute.seed = 6;
-  const Grains above = test::random_gas(setup.box, dilute);
+  dilute.grains = 300, dilute.y_low = y_low, dilute.y_high = y_high, dilute.speed = 3.0, dilute.seed = gas_seed;
+  const Grains above = test::random_gas(box, dilute);
   for (std::size_t i = 0; i < above.size(); ++i) {
     g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
     const std::size_t k = g.size() - 1;
-    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - 20.0, g.vz[k] = above.vz[i];  // onto the bed, at ~20 sqrt(g D)
+    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - down, g.vz[k] = above.vz[i];
   }
+  return g;
+}
+
+TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
+  const int layers = 6;
+  Grains g = bed_under_falling_gas(setup.box, layers, 5, 6, 9.0, 30.0, 20.0);  // onto the bed, at ~20 sqrt(g D)
+  const std::size_t bed = g.size() - 300;
   Simulation sim(setup, std::move(g));
   const double h0 = 0.5 + (layers - 1) * 1.09 + 0.5;
   sim.set_bed_height(h0);
@@ -479,15 +487,7 @@ TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
 // and the settled count). Exact equality.
 TEST(PairSearch, SettledBedComesBackTheSameFromACheckpoint) {
   const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
-  Grains g = lattice_bed(setup.box, 6, 0.3, 7);
-  test::GasSpec dilute;
-  dilute.grains = 300, dilute.y_low = 10.0, dilute.y_high = 40.0, dilute.speed = 3.0, dilute.seed = 8;
-  const Grains above = test::random_gas(setup.box, dilute);
-  for (std::size_t i = 0; i < above.size(); ++i) {
-    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
-    const std::size_t k = g.size() - 1;
-    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - 3.0, g.vz[k] = above.vz[i];
-  }
+  Grains g = bed_under_falling_gas(setup.box, 6, 7, 8, 10.0, 40.0, 3.0);
   const Grains start = g;
   Simulation sim(setup, std::move(g));
   sim.set_bed_height(6.45);
