@@ -14,6 +14,7 @@
 #include <map>
 
 #include "common/case_runner.hpp"
+#include "common/chapter7_tables.hpp"
 #include "common/fit.hpp"
 #include "common/saltation_analysis.hpp"
 
@@ -90,61 +91,6 @@ Peak flux_peak(const std::vector<double>& e, const std::vector<double>& q, const
   return p;
 }
 
-
-// The pooled grain count below which a slice's T, sigma_alpha^2, a or E is not used: 200 grain
-// samples give T to ~10% (its relative error is ~sqrt(2/N) for a Gaussian spread).
-constexpr double enough_grains = 200.0;
-
-// T_max of a run above h0 (fig. 7.16) and the height y of that slice from the wall (fig. 7.15's axis).
-struct TemperaturePeak { double value = NAN, y_D = NAN; };
-
-TemperaturePeak temperature_peak(const PlannedRun& r) {
-  TemperaturePeak p;
-  if (!r.record.has_table("granular_profiles")) return p;
-  const Table& t = r.record.table("granular_profiles");
-  const double h0 = r.record.scalar("bed_height_D");
-  const auto &y = t["y_D"], &T = t["temperature"], &n = t["grains_per_sample"];
-  const double per_sample_to_total = r.record.scalar("granular_profile_samples");
-  for (std::size_t k = 0; k < t.rows(); ++k)
-    if (y[k] > h0 && n[k] * per_sample_to_total >= enough_grains && std::isfinite(T[k]) && !(T[k] <= p.value))
-      p.value = T[k], p.y_D = y[k];
-  return p;
-}
-
-// E(y) (eq. 7.5) near the bed: the grain-weighted mean over the slices within 10 D above h0
-// (fig. 7.21a spans the bed's surface region).
-double energy_flux_near_bed(const PlannedRun& r) {
-  if (!r.record.has_table("granular_profiles")) return NAN;
-  const Table& t = r.record.table("granular_profiles");
-  const double h0 = r.record.scalar("bed_height_D");
-  double sum = 0, weight = 0;
-  for (std::size_t k = 0; k < t.rows(); ++k)
-    if (t["y_D"][k] > h0 && t["y_D"][k] <= h0 + 10.0 && std::isfinite(t["energy_flux"][k]))
-      sum += t["energy_flux"][k] * t["grains_per_sample"][k], weight += t["grains_per_sample"][k];
-  return weight > 0 ? sum / weight : NAN;
-}
-
-// The max-height pdf of a run's hops (fig. 7.17) in bins of `width` D from the reference height
-// up, while a bin holds at least 5 hops (Poisson errors then near Gaussian); sigma = sqrt(n)/(N w).
-struct HeightPdf { std::vector<double> h, p, sigma; double hops = 0; };
-
-HeightPdf height_pdf(const PlannedRun& r, double width = 2.0) {
-  HeightPdf pdf;
-  if (!r.record.has_table("hops")) return pdf;
-  const Table& t = r.record.table("hops");
-  const double from = r.record.scalar("hop_reference_D");
-  std::map<long, double> bins;
-  for (std::size_t k = 0; k < t.rows(); ++k) {
-    pdf.hops += t["hops"][k];
-    if (t["max_height_D"][k] >= from) bins[long((t["max_height_D"][k] - from) / width)] += t["hops"][k];
-  }
-  for (const auto& [b, n] : bins) {
-    if (n < 5) break;
-    pdf.h.push_back(from + (double(b) + 0.5) * width), pdf.p.push_back(n / (pdf.hops * width));
-    pdf.sigma.push_back(std::sqrt(n) / (pdf.hops * width));
-  }
-  return pdf;
-}
 
 using Values = std::map<std::string, double>;
 
@@ -270,10 +216,10 @@ void granular_statistics(const CaseContext& c, const std::vector<PlannedRun>& ru
       gran.stream() << '\n';
     }
     gran.stream() << "\n\n";
-    const TemperaturePeak p = temperature_peak(r);
+    const TemperaturePeak p = temperature_peak(r.record);
     const std::string at = "_e" + e_tag(e) + "_theta_" + theta_tag(th);
     values["temperature_max" + at] = p.value, values["temperature_peak_y_D" + at] = p.y_D;
-    values["energy_flux_near_bed" + at] = energy_flux_near_bed(r);
+    values["energy_flux_near_bed" + at] = energy_flux_near_bed(r.record);
     peak_T[std::isnan(e) ? -1.0 : e][th] = p;
   }
   gran.commit();
@@ -313,7 +259,7 @@ std::map<double, double> hop_statistics(const CaseContext& c, const std::vector<
                   << "# theta\te\tmax_height_above_bed_D\thops\tflight_time_s\tflight_time_error_s\n";
   std::map<double, double> soft_bed_top;  // theta -> h* of the e = e_bed run
   for (const PlannedRun& r : runs) {
-    const HeightPdf pdf = height_pdf(r);
+    const HeightPdf pdf = height_pdf(r.record);
     if (pdf.h.size() < 6) continue;
     const double th = r.tag("theta"), e = r.tag("e");
     const std::string at = "_theta_" + theta_tag(th);
