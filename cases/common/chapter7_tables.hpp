@@ -1,12 +1,17 @@
-// What ch. 7's observers' tables say of one run (core/run/granular_profiles.hpp, hops.hpp): the
-// granular temperature's peak, the energy flux near the bed, the hops' max-height pdf. Any case
+// What ch. 7's observers' tables say of one run (core/run/granular_profiles.hpp, hops.hpp,
+// midair_collisions.hpp): the granular temperature's peak, the energy flux near the bed, the hops'
+// max-height pdf, the mid-air collision rate, the hops launched by mid-air collisions. Any case
 // that asks for those measurements reads them here.
 #pragma once
 
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "io/atomic_file.hpp"
 #include "run/run_record.hpp"
 
 namespace saltation::cases {
@@ -29,6 +34,17 @@ inline TemperaturePeak temperature_peak(const RunRecord& record) {
     if (y[k] > h0 && n[k] * per_sample_to_total >= enough_grains && std::isfinite(T[k]) && !(T[k] <= p.value))
       p.value = T[k], p.y_D = y[k];
   return p;
+}
+
+// T_max per class and theta (class -1: mid-air collisions off) as a table: theta, class,
+// T_max, the height y of its slice from the wall.
+inline void write_temperature_peaks(const std::filesystem::path& file, const std::map<double, std::map<double, TemperaturePeak>>& peaks) {
+  AtomicTextFile out(file);
+  out.stream() << "# T_max: the largest T(y) above h0 among slices of >= 200 grain samples, and its height from the wall\n"
+               << "# theta\te\ttemperature_max\ty_D\n";
+  for (const auto& [e, by] : peaks)
+    for (const auto& [th, p] : by) out.stream() << th << '\t' << e << '\t' << p.value << '\t' << p.y_D << '\n';
+  out.commit();
 }
 
 // E(y) (eq. 7.5) near the bed: the grain-weighted mean over the slices within 10 D above h0
@@ -64,6 +80,58 @@ inline HeightPdf height_pdf(const RunRecord& record, double width = 2.0) {
     pdf.sigma.push_back(std::sqrt(n) / (pdf.hops * width));
   }
   return pdf;
+}
+
+// Mid-air collisions per grain and second over the layer from h0 + 1 D up (core/run/
+// midair_collisions.hpp): a collision lasts t_c, so a grain is in one with probability rate t_c;
+// below h0 + 1 D the bed's top grains rest on each other in lasting contacts, which are no
+// collisions. NaN without the table or without grains there.
+inline double midair_collision_rate(const RunRecord& record) {
+  if (!record.has_table("midair_collisions")) return NAN;
+  const Table& t = record.table("midair_collisions");
+  const double h0 = record.scalar("bed_height_D");
+  double contacts = 0, grains = 0;
+  for (std::size_t k = 0; k < t.rows(); ++k)
+    if (t["y_D"][k] > h0 + 1.0) contacts += t["contacts"][k], grains += t["grains"][k];
+  return grains > 0 ? contacts / grains / record.scalar("contact_time_s") : NAN;
+}
+
+// The hops launched by a mid-air collision (core/run/hops.hpp, launches: the grain's last contact
+// before it rose above the reference height was a pair with both centres above h0) and of those
+// with the partner in flight, summed over the max-height bins of the leapers (below the soft bed's
+// top h*, D above h0) and of the saltons (at or above it). All zero when h* is not finite.
+struct LaunchCounts {
+  double hops = 0, midair = 0, from_flight = 0;
+};
+struct LaunchShares {
+  LaunchCounts leapers, saltons;
+};
+
+// Whether the run's hops were told by their launch ([measure] hop_launches = true).
+inline bool has_launches(const RunRecord& record) {
+  return record.has_table("hops") && record.table("hops").has("launched_midair") && record.table("hops").has("launched_from_flight");
+}
+
+inline LaunchShares launch_shares(const RunRecord& record, double soft_bed_top_D) {
+  LaunchShares s;
+  if (!has_launches(record) || !std::isfinite(soft_bed_top_D)) return s;
+  const Table& t = record.table("hops");
+  for (std::size_t b = 0; b < t.rows(); ++b) {
+    if (t["hops"][b] < 1) continue;
+    LaunchCounts& c = t["max_height_D"][b] >= soft_bed_top_D ? s.saltons : s.leapers;
+    c.hops += t["hops"][b], c.midair += t["launched_midair"][b], c.from_flight += t["launched_from_flight"][b];
+  }
+  return s;
+}
+
+// The shares as results: leapers_launched_midair_share<at>, leapers_launched_from_flight_share<at>,
+// and the saltons' (none for a class without hops).
+inline void report_launch_shares(std::map<std::string, double>& values, const std::string& at, const LaunchShares& s) {
+  for (const auto& [name, n] : {std::pair{"leapers", s.leapers}, std::pair{"saltons", s.saltons}}) {
+    if (!(n.hops > 0)) continue;
+    values[std::string(name) + "_launched_midair_share" + at] = n.midair / n.hops;
+    values[std::string(name) + "_launched_from_flight_share" + at] = n.from_flight / n.hops;
+  }
 }
 
 }  // namespace saltation::cases

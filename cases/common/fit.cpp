@@ -79,4 +79,17 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   return {c0, c1, std::sqrt(cov11)};
 }
 
+PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) throw std::runtime_error("fit_power_law: " + std::to_string(x.size()) + " x and " + std::to_string(y.size()) + " y");
+  std::vector<double> lx, ly;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    if (!(x[k] > 0.0 && y[k] > 0.0))
+      throw std::runtime_error("fit_power_law: point " + std::to_string(k) + " (" + std::to_string(x[k]) + ", " + std::to_string(y[k]) +
+                               ") is not positive");
+    lx.push_back(std::log(x[k])), ly.push_back(std::log(y[k]));
+  }
+  const LineFit line = fit_line(lx, ly);
+  return {std::exp(line.intercept), line.slope, line.slope_error};
+}
+
 }  // namespace saltation::cases

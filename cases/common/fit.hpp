@@ -39,4 +39,12 @@ struct LineFit {
 // with fewer than three points (the scatter needs one degree of freedom).
 LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
 
+// A power law y = prefactor x^exponent: the straight line of ln y against ln x (fit_line, so the
+// exponent's error is from the scatter of the points about the line). Throws std::runtime_error
+// with fewer than three points or a point with x or y not positive (no logarithm).
+struct PowerLawFit {
+  double prefactor = 0.0, exponent = 0.0, exponent_error = 0.0;
+};
+PowerLawFit fit_power_law(const std::vector<double>& x, const std::vector<double>& y);
+
 }  // namespace saltation::cases

@@ -130,6 +130,30 @@ inline void report_growth(std::map<std::string, double>& values, const std::stri
   values[key + "_grows_with_theta"] = line.slope > 2.0 * line.slope_error ? 1.0 : 0.0;
 }
 
+// "Falls with x" (sign -1) or "rises with x" (sign +1): the least-squares slope of y against x has
+// that sign by more than twice its standard error (from the scatter about the line). Writes
+// `slope_key` and `test_key` (1 or 0); nothing below three points.
+inline void report_trend(std::map<std::string, double>& values, const std::string& slope_key, const std::string& test_key,
+                         const std::vector<double>& x, const std::vector<double>& y, double sign) {
+  if (x.size() < 3) return;
+  const LineFit line = fit_line(x, y);
+  values[slope_key] = line.slope;
+  values[test_key] = sign * line.slope > 2.0 * line.slope_error;
+}
+
+// A power law y = c x^n over the points with y > 0 (fit.hpp, fit_power_law): writes
+// <name>_exponent<at>, <name>_exponent<at>_error and <name>_prefactor<at>; nothing below three points.
+inline void report_power_law(std::map<std::string, double>& values, const std::string& name, const std::string& at,
+                             const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<double> xs, ys;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (y[k] > 0) xs.push_back(x[k]), ys.push_back(y[k]);
+  if (xs.size() < 3) return;
+  const PowerLawFit law = fit_power_law(xs, ys);
+  values[name + "_exponent" + at] = law.exponent, values[name + "_exponent" + at + "_error"] = law.exponent_error;
+  values[name + "_prefactor" + at] = law.prefactor;
+}
+
 // A run's q~(t) as a two-column file.
 inline void write_flux_series(const std::filesystem::path& file, const PlannedRun& r) {
   AtomicTextFile out(file);

@@ -2,7 +2,9 @@
 // saturated-flux law q = q0 + A (theta - theta_c) sqrt(theta) (thesis ch. 4.1) recovers known
 // parameters, reports errors that are the covariance of its parameters and a chi2 that follows the
 // chi2 distribution, refuses too few points, and says when it has not converged; the straight
-// line's slope and its error from the scatter.
+// line's slope and its error from the scatter; the power law T_max ~ theta^n (fig. 7.16); the
+// maximum of q(e) between grid points (curve_maximum.hpp, fig. 7.8); the hops' max-height laws
+// and the soft bed's top (hop_height_fits.hpp, fig. 7.17).
 #include <gtest/gtest.h>
 
 #include <gsl/gsl_cdf.h>
@@ -14,7 +16,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/curve_maximum.hpp"
 #include "common/fit.hpp"
+#include "common/hop_height_fits.hpp"
 
 namespace saltation::cases {
 namespace {
@@ -171,6 +175,69 @@ TEST(FitLine, NoisySlopeWithinItsErrorAndTheErrorEstimatesTheNoise) {
   const double ratio = f.slope_error / (sigma / std::sqrt(sxx));
   EXPECT_GT(ratio, std::sqrt(gsl_cdf_chisq_Pinv(0.0005, 28.0) / 28.0));
   EXPECT_LT(ratio, std::sqrt(gsl_cdf_chisq_Pinv(0.9995, 28.0) / 28.0));
+}
+
+// T_max = 3 theta^(1/2) on the paper grid: ln T is exactly linear in ln theta, so the exponent and
+// the prefactor come back to rounding (1e-12: a few roundings of logarithms of order 1) and the
+// scatter, hence the error, is zero to the same order. A point at or below zero has no logarithm.
+TEST(FitPowerLaw, RecoversExponentAndPrefactor) {
+  const std::vector<double> theta = {0.10, 0.20, 0.32, 0.44};
+  std::vector<double> T;
+  for (double t : theta) T.push_back(3.0 * std::sqrt(t));
+  const PowerLawFit f = fit_power_law(theta, T);
+  EXPECT_NEAR(f.exponent, 0.5, 1e-12);
+  EXPECT_NEAR(f.prefactor, 3.0, 1e-11);
+  EXPECT_LT(f.exponent_error, 1e-10);
+  EXPECT_THROW(fit_power_law({0.1, 0.2, 0.3}, {1.0, 0.0, 2.0}), std::runtime_error);
+  EXPECT_THROW(fit_power_law({0.1, 0.2}, {1.0, 2.0}), std::runtime_error);
+}
+
+// q(e) = 0.06 - 0.08 (e - 0.72)^2 on the paper's e grid (0.5 ... 1.0), errors 1%: noise-free, so
+// the parabola through the top five points ends at e_max = 0.72 (1e-8: a hundred times the fit's
+// xtol, as NoiseFreeSaturatedFluxRecoversTheParameters). A tail outside those points (q at e = 1.0
+// raised halfway to the top, off the parabola by five errors) leaves the peak where it was, to the
+// same 1e-8; a maximum at the edge of the grid is no interior peak.
+TEST(CurveMaximum, FindsTheInteriorPeakAndIgnoresTheTails) {
+  const std::vector<double> e = {0.5, 0.6, 0.7, 0.75, 0.8, 0.9, 1.0};
+  std::vector<double> q, s;
+  for (double x : e) q.push_back(0.06 - 0.08 * (x - 0.72) * (x - 0.72)), s.push_back(0.0006);
+  const CurveMaximum p = curve_maximum(e, q, s);
+  ASSERT_TRUE(p.found);
+  EXPECT_NEAR(p.x, 0.72, 1e-8);
+  EXPECT_NEAR(p.y, 0.06, 1e-8);
+  std::vector<double> tail = q;
+  tail.back() = 0.5 * (tail.back() + 0.06);
+  const CurveMaximum t = curve_maximum(e, tail, s);
+  ASSERT_TRUE(t.found);
+  EXPECT_NEAR(t.x, 0.72, 1e-8);
+  std::vector<double> rising;
+  for (double x : e) rising.push_back(0.05 + 0.01 * x);
+  EXPECT_FALSE(curve_maximum(e, rising, s).found);
+  EXPECT_FALSE(curve_maximum({0.6, 0.7, 0.8}, {1.0, 2.0, 1.0}, {0.1, 0.1, 0.1}).found);  // too few points
+}
+
+// The thesis' fit with mid-air collisions, 0.6365 e^(-0.15 h) + 0.02 e^(-0.026 h) (fig. 7.17, L4179),
+// as a noise-free pdf in 2 D bins from 1 D to 81 D with 1% errors: the two-exponential fit returns
+// its rates with the faster as l1 (1e-6 relative: the rates are correlated in the fit, so a
+// hundred times looser than the single law's 1e-8), and the soft bed's top
+// ln(0.6365 / 0.02) / (0.15 - 0.026) = 27.9 D (MODEL.md s.5). The one-exponential fit to the
+// thesis' law without collisions, 0.041 e^(-0.052 h), returns 0.052 to 1e-8.
+TEST(HopHeightFits, RecoverTheThesisRatesAndTheSoftBedTop) {
+  HeightPdf two, one;
+  for (double h = 2.0; h <= 80.0; h += 2.0) {
+    const double p2 = 0.6365 * std::exp(-0.15 * h) + 0.02 * std::exp(-0.026 * h), p1 = 0.041 * std::exp(-0.052 * h);
+    two.h.push_back(h), two.p.push_back(p2), two.sigma.push_back(0.01 * p2);
+    one.h.push_back(h), one.p.push_back(p1), one.sigma.push_back(0.01 * p1);
+  }
+  const HopHeightFits f = fit_hop_heights(two);
+  ASSERT_TRUE(f.two.converged);
+  EXPECT_NEAR(f.l1, 0.15, 1e-6 * 0.15);
+  EXPECT_NEAR(f.l2, 0.026, 1e-6 * 0.026);
+  EXPECT_NEAR(f.soft_bed_top, std::log(0.6365 / 0.02) / (0.15 - 0.026), 1e-4);
+  EXPECT_NEAR(f.soft_bed_top, 27.9, 0.05);
+  const HopHeightFits g = fit_hop_heights(one);
+  ASSERT_TRUE(g.one.converged);
+  EXPECT_NEAR(g.parameter(g.one, 1), 0.052, 1e-8);
 }
 
 }  // namespace
