@@ -78,12 +78,12 @@ do for [term in "pngcairo svg"] {
   plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) && $5 >= 1 ? $10 : NaN):4 with lines lw 2 title cls(real(w))
   unset logscale x
 
-  # fig. 7.21a: energy flux (eq. 7.5); Pasini and Jenkins' -1.1
+  # fig. 7.21a: energy flux per area (eq. 7.5 per the slice's volume, README); Pasini and Jenkins' -1.1
   set output dir.'/energy_flux.'.ext
-  set title sprintf("energy flux E(y) at theta = %g (thesis fig. 7.21a: Pasini & Jenkins -1.1)", lt)
-  set xlabel "E"; set ylabel "y - h0 (D)"; set yrange [-5:40]
+  set title sprintf("energy flux per area E(y) at theta = %g (thesis fig. 7.21a: Pasini & Jenkins -1.1)", lt)
+  set xlabel "E / (rho_s (g D)^(3/2))"; set ylabel "y - h0 (D)"; set yrange [-5:40]
   set arrow 2 from -1.1, graph 0 to -1.1, graph 1 nohead dt 2
-  plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) && $5 >= 1 ? $11 : NaN):4 with lines lw 2 title cls(real(w))
+  plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) ? $12 : NaN):4 with lines lw 2 title cls(real(w))
   unset arrow 2; set yrange [*:*]
 
   # fig. 7.16: T_max against theta with our power laws and the thesis' exponents

@@ -98,6 +98,8 @@ saltation_test(checks_test unit unit/checks_test.cpp)
 target_link_libraries(checks_test PRIVATE saltation_cases)
 saltation_test(fit_test unit unit/fit_test.cpp)
 target_link_libraries(fit_test PRIVATE saltation_cases)
+saltation_test(chapter7_tables_test unit unit/chapter7_tables_test.cpp)
+target_link_libraries(chapter7_tables_test PRIVATE saltation_cases)
 saltation_test(run_store_test unit unit/run_store_test.cpp)
 target_link_libraries(run_store_test PRIVATE saltation_cases)
 # The burst detector on a series with known bursts; the tail fits recover seeded laws.

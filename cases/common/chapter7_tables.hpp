@@ -47,9 +47,29 @@ inline void write_temperature_peaks(const std::filesystem::path& file, const std
   out.commit();
 }
 
-// E(y) (eq. 7.5) near the bed: the grain-weighted mean over the slices within 10 D above h0
-// (fig. 7.21a spans the bed's surface region).
-inline double energy_flux_near_bed(const RunRecord& record) {
+// E(y), eq. 7.5, in two readings (the case's README: "E near the bed"). As printed,
+// sum m v_y v^2 / (rho_s (g D)^{3/2} N(y)) with N(y) the slice's grains (L3720-3733) has the unit
+// of a volume; the observer's `energy_flux` makes it a number with the D_mean^3 of the reduced
+// mass unit: the per-grain mean of (m / rho_s D^3) v_y v^2 / (g D)^{3/2}. The thesis calls E "the
+// energy that is transferred per area to the particle bed" (L4129-4130, fig. 7.21a L4199), and
+// rho_s (g D)^{3/2} is the unit of an energy flux per area: per area, E(y) = sum m v_y v^2 /
+// (rho_s (g D)^{3/2} V(y)) per sample, V(y) = slice_D x L_x L_z the slice's volume, which is the
+// per-grain mean times the grains per sample over V(y) in D^3, and needs no D^3 of ours
+// (m / rho_s is the grain's volume). A slice without grains carries no flux (0, not NaN).
+inline std::vector<double> energy_flux_per_area(const RunRecord& record, double bed_area_D2) {
+  std::vector<double> e;
+  if (!record.has_table("granular_profiles")) return e;
+  const Table& t = record.table("granular_profiles");
+  const double slice_D = t.rows() > 1 ? t["y_D"][1] - t["y_D"][0] : 2.0 * t["y_D"][0];
+  for (std::size_t k = 0; k < t.rows(); ++k)
+    e.push_back(t["grains_per_sample"][k] > 0 ? t["energy_flux"][k] * t["grains_per_sample"][k] / (slice_D * bed_area_D2) : 0.0);
+  return e;
+}
+
+// E near the bed (fig. 7.21a spans the bed's surface region), over the slices within 10 D above h0:
+// per grain, the grain-weighted mean of `energy_flux` (a mean over the grains there); per area, the
+// mean over the slices (a flux density: each slice weighs by its height).
+inline double energy_flux_per_grain_near_bed(const RunRecord& record) {
   if (!record.has_table("granular_profiles")) return NAN;
   const Table& t = record.table("granular_profiles");
   const double h0 = record.scalar("bed_height_D");
@@ -58,6 +78,17 @@ inline double energy_flux_near_bed(const RunRecord& record) {
     if (t["y_D"][k] > h0 && t["y_D"][k] <= h0 + 10.0 && std::isfinite(t["energy_flux"][k]))
       sum += t["energy_flux"][k] * t["grains_per_sample"][k], weight += t["grains_per_sample"][k];
   return weight > 0 ? sum / weight : NAN;
+}
+
+inline double energy_flux_per_area_near_bed(const RunRecord& record, double bed_area_D2) {
+  if (!record.has_table("granular_profiles")) return NAN;
+  const Table& t = record.table("granular_profiles");
+  const std::vector<double> e = energy_flux_per_area(record, bed_area_D2);
+  const double h0 = record.scalar("bed_height_D");
+  double sum = 0, slices = 0;
+  for (std::size_t k = 0; k < t.rows(); ++k)
+    if (t["y_D"][k] > h0 && t["y_D"][k] <= h0 + 10.0) sum += e[k], ++slices;
+  return slices > 0 ? sum / slices : NAN;
 }
 
 // The max-height pdf of a run's hops (fig. 7.17) in bins of `width` D from the reference height

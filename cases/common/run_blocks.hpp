@@ -10,6 +10,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "chapter7_tables.hpp"
 #include "run/run_record.hpp"
@@ -36,15 +37,17 @@ inline void write_slice_profiles(std::ostream& out, const std::string& lead, con
 }
 
 // T, T_x, T_y, sigma_alpha^2, a and E per slice (core/run/granular_profiles.hpp, eqs. 7.1, 7.3-7.5):
-// y from the wall (the thesis' axis) and above h0, grains per sample, then the table's columns.
-inline void write_granular_profiles(std::ostream& out, const std::string& lead, const RunRecord& r) {
+// y from the wall (the thesis' axis) and above h0, grains per sample, then the table's columns
+// (its energy_flux: E per grain), then E per area (chapter7_tables.hpp; bed_area_D2 = L_x L_z).
+inline void write_granular_profiles(std::ostream& out, const std::string& lead, const RunRecord& r, double bed_area_D2) {
   const Table& t = r.table("granular_profiles");
   const double h0 = r.scalar("bed_height_D");
+  const std::vector<double> per_area = energy_flux_per_area(r, bed_area_D2);
   for (std::size_t k = 0; k < t.rows(); ++k) {
     out << lead << t["y_D"][k] << '\t' << t["y_D"][k] - h0;
     for (const char* name : {"grains_per_sample", "temperature", "temperature_x", "temperature_y", "alignment_rad2", "anisotropy", "energy_flux"})
       out << '\t' << t[name][k];
-    out << '\n';
+    out << '\t' << per_area[k] << '\n';
   }
   out << "\n\n";
 }

@@ -16,7 +16,6 @@
 #include "common/case_runner.hpp"
 #include "common/chapter7_tables.hpp"
 #include "common/curve_maximum.hpp"
-#include "common/fit.hpp"
 #include "common/flux_by_height.hpp"
 #include "common/hop_height_fits.hpp"
 #include "common/run_blocks.hpp"
@@ -165,21 +164,24 @@ void layer_against_e(const CaseContext& c, const std::vector<PlannedRun>& runs, 
   }
 }
 
-// 5. T(y), sigma_alpha^2, a(y), E(y) per run (figs. 7.13-7.15, 7.21a); T_max against theta with
-// power laws (fig. 7.16): T_max = c theta^n (report_power_law, saltation_analysis.hpp).
+// 5. T(y), sigma_alpha^2, a(y), E(y) per run (figs. 7.13-7.15, 7.21a; E per area, the thesis' words
+// L4129, is the target's: README); T_max = c theta^n against theta (fig. 7.16, report_power_law).
 void granular_statistics(const CaseContext& c, const std::vector<PlannedRun>& runs, Values& values) {
+  const double bed_area = c.scene.setup.box.bed_area();  // L_x L_z, D^2
   AtomicTextFile gran(c.out / "granular_profiles.tsv");
-  gran.stream() << "# granular_profiles per run (core/run/granular_profiles.hpp; T and E in rho_s D^3 g D, (g D)^(3/2) units);\n"
-                << "# blocks separated by blank lines; e = -1: mid-air collisions off; y from the wall and above h0\n"
-                << "# theta\te\ty_D\ty_above_bed_D\tgrains_per_sample\ttemperature\ttemperature_x\ttemperature_y\talignment_rad2\tanisotropy\tenergy_flux\n";
+  gran.stream() << "# granular_profiles per run (core/run/granular_profiles.hpp; T in rho_s D^3 g D; E (eq. 7.5) per grain in rho_s D^3\n"
+                << "# (g D)^(3/2), per area in rho_s (g D)^(3/2): chapter7_tables.hpp); blocks by run; e = -1: off; y from the wall and above h0\n"
+                << "# theta\te\ty_D\ty_above_bed_D\tgrains_per_sample\ttemperature\ttemperature_x\ttemperature_y\talignment_rad2\tanisotropy"
+                   "\tenergy_flux_per_grain\tenergy_flux_per_area\n";
   std::map<double, std::map<double, TemperaturePeak>> peak_T;  // e (-1: off) -> theta -> T_max
   for (const PlannedRun& r : runs) {
     if (!r.record.has_table("granular_profiles")) continue;
-    write_granular_profiles(gran.stream(), run_columns(gran.stream(), r), r.record);
+    write_granular_profiles(gran.stream(), run_columns(gran.stream(), r), r.record, bed_area);
     const TemperaturePeak p = temperature_peak(r.record);
     const std::string at = at_e_theta(r);
     values["temperature_max" + at] = p.value, values["temperature_peak_y_D" + at] = p.y_D;
-    values["energy_flux_near_bed" + at] = energy_flux_near_bed(r.record);
+    values["energy_flux_near_bed" + at] = energy_flux_per_area_near_bed(r.record, bed_area);
+    values["energy_flux_per_grain_near_bed" + at] = energy_flux_per_grain_near_bed(r.record);
     peak_T[e_column(r.tag("e"))][r.tag("theta")] = p;
   }
   gran.commit();
