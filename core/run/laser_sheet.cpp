@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "../io/atomic_file.hpp"
 #include "../io/png.hpp"
@@ -78,9 +79,9 @@ fs::path LaserSheetCamera::frame_file(const fs::path& frames_dir, std::uint64_t 
 }
 
 void LaserSheetCamera::start(const SceneSteps& s) {
-  every_ = s.steps_in(sheet_.interval_s);
-  fs::create_directories(dir_);
-  {
+  every_ = s.steps_in(sheet_.interval_s), dt_s_ = s.dt_s();
+  if (!dir_.empty() && !described_) {
+    fs::create_directories(dir_);
     const Material& m = s.scene().material;
     AtomicTextFile out(dir_ / "sheet.tsv");
     out.stream().precision(10);
@@ -100,8 +101,9 @@ void LaserSheetCamera::start(const SceneSteps& s) {
                  << "rows\t" << frame_.rows << "\n"
                  << "D_mean_m\t" << m.diameter_mean_m << "\n";
     out.commit();
+    described_ = true;
   }
-  if (s.sim().steps() == 0) shoot(s, 0);
+  if (s.sim().steps() == 0 && white_.empty()) shoot(s, 0);
 }
 
 void LaserSheetCamera::after_step(const SceneSteps& s) {
@@ -111,7 +113,40 @@ void LaserSheetCamera::after_step(const SceneSteps& s) {
 
 void LaserSheetCamera::shoot(const SceneSteps& s, std::uint64_t k) {
   render_laser_sheet(s.sim().grains(), s.sim().box(), s.bed_height(), sheet_, frame_);
-  write_grey_png(frame_file(dir_, k), frame_.columns, frame_.rows, frame_.grey);
+  // Frame k in its place: a resumed run's first frame follows its checkpoint's last one (a run
+  // resumed without the series, as the scene runner's, leaves the frames before it as NaN).
+  if (white_.size() <= k) white_.resize(k + 1, NAN);
+  white_[k] = static_cast<double>(frame_.lit());
+  if (!dir_.empty()) write_grey_png(frame_file(dir_, k), frame_.columns, frame_.rows, frame_.grey);
+}
+
+std::vector<double> LaserSheetCamera::sheet_numbers() const {
+  return {sheet_.interval_s, sheet_.z_D, sheet_.thickness_D, sheet_.x_from_D, sheet_.x_to_D,
+          sheet_.y_from_D,   sheet_.y_to_D, sheet_.pixel_D};
+}
+
+std::vector<double> LaserSheetCamera::state() const {
+  std::vector<double> s = sheet_numbers();
+  s.insert(s.end(), white_.begin(), white_.end());
+  return s;
+}
+
+bool LaserSheetCamera::films(const std::vector<double>& state) const {
+  const std::vector<double> mine = sheet_numbers();
+  return state.size() >= mine.size() && std::equal(mine.begin(), mine.end(), state.begin());
+}
+
+void LaserSheetCamera::restore(const std::vector<double>& state) {
+  if (!films(state)) throw std::invalid_argument("laser sheet: the checkpoint's series was filmed with another sheet");
+  white_.assign(state.begin() + static_cast<std::ptrdiff_t>(sheet_numbers().size()), state.end());
+}
+
+void LaserSheetCamera::record(RunRecord& r) const {
+  Table& t = r.tables["laser_sheet"];
+  t = Table{};
+  std::vector<double>& time = t.add("t_s");
+  for (std::size_t k = 0; k < white_.size(); ++k) time.push_back(static_cast<double>(k * every_) * dt_s_);
+  t.add("white_pixels") = white_;
 }
 
 std::unique_ptr<LaserSheetCamera> laser_sheet_camera(const Scene& scene, const fs::path& output_directory) {

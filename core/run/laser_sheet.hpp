@@ -16,11 +16,17 @@
 // image a camera's threshold would make of a bright grain, with no grey edge to depend on.
 //
 // Frames every [measure] laser_sheet_interval_s (steps_in of it: frame k is the state after step
-// k * every, at t_k = k * every * dt), written as 8-bit grey PNG (io/png.hpp) to
-// <output>/laser_sheet/frame_NNNNNN.png via a .partial file, then renamed; frame 0 is the state
-// at t = 0. The number is the step's, so a resumed run continues the numbering (and rewrites, with
-// the same pixels, the frames written after its checkpoint). laser_sheet/sheet.tsv says what the
-// frames show (the window, the pixel, the exact interval). No sheet asked for: no observer, no cost.
+// k * every, at t_k = k * every * dt); frame 0 is the state at t = 0. Each frame's white pixels
+// n_k are kept as a series (table `laser_sheet`: t_s, white_pixels): the count the tunnel's
+// pipeline (tools/video/video_bursts.hpp) takes from a frame, since a frame here is binary already
+// (255 > 0.06 x 255, 0 not). With a frames directory the frames are also written as 8-bit grey PNG
+// (io/png.hpp) to <frames>/frame_NNNNNN.png via a .partial file, then renamed, with sheet.tsv
+// saying what they show (the window, the pixel, the exact interval); without one, only the series
+// (a paper run of 30 s is 750 frames: the series is a few kB, the frames megabytes). The number is
+// the step's, so a resumed run continues the numbering (and rewrites, with the same pixels, the
+// frames written after its checkpoint); the series goes through the checkpoint (state, restore)
+// with the sheet it was filmed with, so a resumed run continues it, sample for sample. No sheet
+// asked for: no observer, no cost.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +37,7 @@
 #include "../box.hpp"
 #include "../grains.hpp"
 #include "../io/scene.hpp"
+#include "run_record.hpp"
 #include "scene_steps.hpp"
 
 namespace saltation {
@@ -54,18 +61,31 @@ double lit_radius(double r, double dz, double thickness);
 
 class LaserSheetCamera : public Observer {
  public:
-  // Frames into `frames_dir` (created at start).
+  // Frames into `frames_dir` (created at start); an empty path: the series only, no file.
   LaserSheetCamera(const MeasureSetup::LaserSheet& sheet, std::filesystem::path frames_dir);
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
+  // The sheet (its 8 numbers) and the white pixels of every frame so far.
+  std::vector<double> state() const override;
+  // std::invalid_argument for the state of another sheet (films(state) is false).
+  void restore(const std::vector<double>& state) override;
+  // Whether `state` is this sheet's: a checkpoint's series continues only under the same sheet.
+  bool films(const std::vector<double>& state) const;
+  // Table `laser_sheet`: t_s, white_pixels, one row a frame.
+  void record(RunRecord& r) const;
+  const std::vector<double>& white_pixels() const { return white_; }
   static std::filesystem::path frame_file(const std::filesystem::path& frames_dir, std::uint64_t k);
 
  private:
+  std::vector<double> sheet_numbers() const;
   void shoot(const SceneSteps& s, std::uint64_t k);
   MeasureSetup::LaserSheet sheet_;
   std::filesystem::path dir_;
   std::uint64_t every_ = 1;
+  double dt_s_ = 0.0;
+  bool described_ = false;  // sheet.tsv written (start runs again at every piece of a run)
   SheetFrame frame_;
+  std::vector<double> white_;  // n_k of frame k
 };
 
 // The camera a scene asks for ([measure] laser_sheet_interval_s > 0), into <output>/laser_sheet;
