@@ -35,6 +35,7 @@ saltation_test(case_runner_test unit unit/case_runner_test.cpp)
 target_compile_definitions(case_runner_test PRIVATE CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>"
                            SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(case_runner_test jump_metastability_2d)
+target_link_libraries(case_runner_test PRIVATE saltation_video)  # the laser sheet's frames through the tunnel's pipeline
 # A case's plan for other runners: --list-runs, --only-runs, --gather, cases/common/sweep.sh's local
 # processes and its Slurm job scripts (--dry-run) and gather check, without a Slurm.
 saltation_test(sweep_test unit unit/sweep_test.cpp)

@@ -25,6 +25,7 @@
 #include "io/checkpoint.hpp"
 #include "io/provenance.hpp"
 #include "run/interrupt.hpp"
+#include "run/laser_sheet.hpp"
 #include "run/granular_profiles.hpp"
 #include "run/hops.hpp"
 #include "run/midair_collisions.hpp"
@@ -161,13 +162,63 @@ struct CheckpointPolicy {
 };
 std::mutex hdf5_turn;
 
+// The laser sheet's camera on a run (core/run/laser_sheet.hpp), from its scene ([measure]
+// laser_sheet_*: part of its key, the series kept in its record) or from the case's preset (its
+// `laser_sheet` parameter, the same settings: not part of the run's key, so the kept run stays the
+// run every case shares, and the series is kept beside it in `series`, under the key of the scene
+// with the sheet). Its frames go to `frames` when asked for (--laser-sheet-frames), else none.
+struct Filming {
+  MeasureSetup::LaserSheet sheet;
+  bool in_key = false;
+  std::string key;   // the scene's key with the sheet (the series file's)
+  fs::path series;   // <hash>.laser_sheet.tsv in the run store; empty when in_key
+  fs::path frames;   // <hash>.frames/; empty: no frames
+};
+
+// The frames a directory holds (frame_NNNNNN.png), and whether they are a finished run's:
+// sheet.tsv and one frame per sample of its series.
+std::size_t frames_in(const fs::path& dir) {
+  std::size_t n = 0;
+  if (fs::is_directory(dir))
+    for (const auto& f : fs::directory_iterator(dir))
+      n += f.path().filename().string().rfind("frame_", 0) == 0 && f.path().extension() == ".png";
+  return n;
+}
+bool frames_complete(const fs::path& dir, std::size_t samples) {
+  return fs::exists(dir / "sheet.tsv") && frames_in(dir) == samples;
+}
+
+// The preset's camera settings (its `laser_sheet` array), each a [measure] laser_sheet_* setting:
+// nothing else may be set outside a run's key.
+std::vector<std::string> camera_settings(const CaseContext& ctx) {
+  std::vector<std::string> settings;
+  if (!ctx.parameters.contains("laser_sheet")) return settings;
+  const std::string where = "preset " + ctx.preset + " of " + ctx.case_name + ": 'laser_sheet'";
+  const auto* list = ctx.parameters["laser_sheet"].as_array();
+  if (!list) throw std::invalid_argument(where + " must be an array of settings \"measure.laser_sheet_<key> = value\"");
+  for (const auto& node : *list) {
+    const auto text = node.value<std::string>();
+    if (!text || text->find_first_not_of(' ') == std::string::npos ||
+        text->compare(text->find_first_not_of(' '), 20, "measure.laser_sheet_") != 0)
+      throw std::invalid_argument(where + ": '" + (text ? *text : std::string("(not a string)")) +
+                                  "' is not a setting measure.laser_sheet_<key> = value (the camera may set nothing else, "
+                                  "for it does not enter the run's key)");
+    settings.push_back(*text);
+  }
+  return settings;
+}
+
 // One run: the scene's steps with the flux and profile observers, then the core's tallies. It
 // continues from its checkpoint when one of this run exists (the same key; with any_build, from
 // another build too: the user vouches that the physics did not change), and refuses a corrupted
 // one (CorruptCheckpoint); nothing when it stopped with a checkpoint, at stop_after_steps or on
 // SIGTERM or SIGINT (interrupt.hpp).
+// With a camera (`film`), its series goes through the checkpoint last, with its sheet: a checkpoint
+// without this sheet's series (or, with frames asked for, without the frames up to it) is started
+// over rather than continued with a series that would lack its beginning.
 std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs::path& checkpoint, const std::string& key,
-                                 const CheckpointPolicy& policy, bool any_build, const Provenance& provenance) {
+                                 const CheckpointPolicy& policy, bool any_build, const Provenance& provenance,
+                                 const Filming* film) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   // Ch. 7's measurements, only when the scene asks for them (observers that do not exist cost nothing),
@@ -179,6 +230,8 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   if (scene.measure.granular_profiles) measured.push_back(&granular.emplace());
   if (scene.measure.hops_interval_s > 0.0) measured.push_back(&hops.emplace());
   if (scene.measure.midair_collision_counts) measured.push_back(&collisions.emplace());
+  std::optional<LaserSheetCamera> camera;
+  if (film) camera.emplace(film->sheet, film->frames);
   std::optional<Checkpoint> resumed;
   {
     std::lock_guard<std::mutex> hold(hdf5_turn);
@@ -188,9 +241,23 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
       const std::string owner = read_checkpoint_fingerprint(checkpoint);
       const bool same = any_build ? key_without_build(owner) == key_without_build(key) : owner == key;
       if (same) resumed = read_checkpoint(checkpoint);
-      if (resumed && resumed->observer_states.size() != 3 + measured.size()) resumed.reset();  // not the case runner's
+      // 3 + measured states, and a camera's last (which a run without the camera passes over)
+      const std::size_t n = 3 + measured.size();
+      if (resumed && resumed->observer_states.size() != n && resumed->observer_states.size() != n + 1)
+        resumed.reset();  // not the case runner's
+      if (resumed && camera) {
+        const auto& states = resumed->observer_states;
+        const bool filmed = states.size() == n + 1 && camera->films(states.back());
+        const std::size_t samples = filmed ? states.back().size() - (camera->state().size()) : 0;
+        if (!filmed || (!film->frames.empty() && frames_in(film->frames) < samples)) {
+          std::fprintf(stderr, "  %s: its checkpoint holds no %s of this laser sheet: started over\n", scene.source_name.c_str(),
+                       filmed ? "frames" : "series");
+          resumed.reset();
+        }
+      }
     }
   }
+  if (camera && !resumed && !film->frames.empty()) fs::remove_all(film->frames);  // an earlier attempt's
   SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
   FluxSeries flux;
   ProfileMean profiles;
@@ -201,11 +268,13 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     flux.restore(resumed->observer_states[0]), profiles.restore(resumed->observer_states[1]);
     wall_before = resumed->observer_states[2].at(0);
     for (std::size_t k = 0; k < measured.size(); ++k) measured[k]->restore(resumed->observer_states[3 + k]);
+    if (camera) camera->restore(resumed->observer_states.back());
     std::fprintf(stderr, "  %s: continued from its checkpoint at %.2f of %.2f s\n", scene.source_name.c_str(),
                  steps.time_s(), scene.duration_s);
   }
   std::vector<Observer*> observers = {&flux, &profiles};
   observers.insert(observers.end(), measured.begin(), measured.end());
+  if (camera) observers.push_back(&*camera);
   const std::uint64_t total = steps.total_steps(), first = steps.sim().steps(), chunk = 4096;
   auto last_checkpoint = clock::now();
   const auto save = [&] {
@@ -216,6 +285,7 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
                  .scene_fingerprint = key,
                  .observer_states = {flux.state(), profiles.state(), {wall}}};
     for (const Observer* o : measured) c.observer_states.push_back(o->state());
+    if (camera) c.observer_states.push_back(camera->state());
     std::lock_guard<std::mutex> hold(hdf5_turn);
     write_checkpoint(checkpoint, c, &provenance);
     std::fprintf(stderr, "  %s: %.2f of %.2f s, checkpoint written\n", scene.source_name.c_str(), steps.time_s(), scene.duration_s);
@@ -247,6 +317,7 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
   if (granular) granular->record(r);
   if (hops) hops->record(r);
   if (collisions) collisions->record(r);
+  if (camera) camera->record(r);
   record_tallies(steps.sim(), r);
   r.scalars["wall_seconds"] = wall_before + std::chrono::duration<double>(clock::now() - start).count();
   return r;
@@ -328,6 +399,13 @@ void write_received(const fs::path& reference, const std::vector<Reference>& row
 
 }  // namespace
 
+MeasureSetup::LaserSheet preset_laser_sheet(const CaseContext& c) {
+  const std::vector<std::string> settings = camera_settings(c);
+  if (settings.empty()) return {};
+  const std::string source = "cases/" + c.case_name + "/scene.toml [" + c.preset + "] laser_sheet";
+  return parse_scene(with_settings(c.scene_text, source, settings), source).measure.laser_sheet;
+}
+
 int run_case(const Case& c, int argc, char** argv) {
   const fs::path root = SALTATION_SOURCE_DIR;
   CLI::App app{c.name + ": " + c.summary};
@@ -335,6 +413,7 @@ int run_case(const Case& c, int argc, char** argv) {
   std::string run_store = "build/runs";
   std::string results_dir;
   bool check_only = false, fresh = false, any_build = false, write_reference = false, no_figures = false;
+  bool laser_sheet_frames = false;
   // One run per CPU this process may use (thread_count.hpp), not per CPU of the machine.
   auto workers = static_cast<unsigned>(default_thread_count());
   std::vector<std::string> settings_cli, parameters_cli;
@@ -366,6 +445,10 @@ int run_case(const Case& c, int argc, char** argv) {
   app.add_flag("--write-reference", write_reference,
                "also write <reference>/<preset>.tsv.received with this run's values, for a person to review and rename");
   app.add_flag("--no-figures", no_figures, "do not run gnuplot on plots/" + c.name + ".gp");
+  app.add_flag("--laser-sheet-frames", laser_sheet_frames,
+               "with a laser sheet (the preset's `laser_sheet`, or the scene's [measure] laser_sheet_*), also keep its "
+               "PNG frames, <run-store>/<hash>.frames/ (a frame a sample: megabytes a run); without, its white-pixel "
+               "series only");
   // The plan as a unit of work for other runners (cases/common/sweep.sh: local processes, a Slurm
   // job array): list it, run a part of it into the run store, analyse what the store holds.
   bool list_runs = false, gather = false;
@@ -436,16 +519,50 @@ int run_case(const Case& c, int argc, char** argv) {
         if (batch.empty()) break;
         std::vector<Scene> scenes;
         std::vector<std::string> keys;
+        std::vector<std::optional<Filming>> films;
         std::vector<std::size_t> pending;
+        const std::vector<std::string> camera = camera_settings(ctx);
         for (std::size_t k = 0; k < batch.size(); ++k) {
           const CaseContext& base = batch[k].scene_from.empty() ? ctx : ctx.of(batch[k].scene_from);
           const std::string source = "cases/" + base.case_name + "/scene.toml [" + preset + "] run " + batch[k].label;
-          Scene s = parse_scene(with_settings(base.scene_text, source, batch[k].settings), source);
-          s.bed_store = bed_store;
-          s.progress = false;
+          const auto scene_of = [&](const std::vector<std::string>& settings) {
+            Scene s = parse_scene(with_settings(base.scene_text, source, settings), source);
+            s.bed_store = bed_store;
+            s.progress = false;
+            return s;
+          };
+          Scene s = scene_of(batch[k].settings);
           keys.push_back(run_key(s));
           kept_as.push_back(kept_run_file(run_store, keys.back()));
-          const auto kept = fresh ? std::nullopt : load_run(kept_as.back(), keys.back(), any_build);
+          std::optional<Filming>& film = films.emplace_back();
+          if (s.measure.laser_sheet.on()) {  // the scene's own sheet: in the key, its series in the record
+            if (!camera.empty())
+              throw std::invalid_argument("run " + batch[k].label + ": its scene has a laser sheet ([measure] laser_sheet_*) "
+                                          "and the preset one too ('laser_sheet'): give one of them");
+            film = Filming{s.measure.laser_sheet, true, keys.back(), {}, {}};
+            if (laser_sheet_frames) film->frames = fs::path(kept_as.back()).replace_extension(".frames");
+          } else if (!camera.empty()) {  // the preset's: its series beside the kept run
+            std::vector<std::string> settings = batch[k].settings;
+            settings.insert(settings.end(), camera.begin(), camera.end());
+            const Scene filmed = scene_of(settings);
+            Scene unfilmed = filmed;  // the camera changes no other setting of the run
+            unfilmed.measure.laser_sheet = {};
+            if (canonical_text(unfilmed) != canonical_text(s))
+              throw std::invalid_argument("preset " + preset + ": 'laser_sheet' changes more of run " + batch[k].label +
+                                          " than its laser sheet");
+            film = Filming{filmed.measure.laser_sheet, false, run_key(filmed), {}, {}};
+            film->series = kept_run_file(run_store, film->key).replace_extension(".laser_sheet.tsv");
+            if (laser_sheet_frames) film->frames = fs::path(film->series).replace_extension("").replace_extension(".frames");
+          }
+          auto kept = fresh ? std::nullopt : load_run(kept_as.back(), keys.back(), any_build);
+          if (kept && film && !film->in_key) {  // the run is kept; the camera's series must be too
+            const auto series = load_run(film->series, film->key, any_build);
+            if (series && series->tables.count("laser_sheet")) kept->tables["laser_sheet"] = series->table("laser_sheet");
+            else kept.reset();
+          }
+          if (kept && film && !film->frames.empty() &&
+              !(kept->tables.count("laser_sheet") && frames_complete(film->frames, kept->table("laser_sheet").rows())))
+            kept.reset();  // frames asked for and not (all) there: the run is filmed again
           if (kept) batch[k].record = *kept;
           else pending.push_back(k);
           scenes.push_back(std::move(s));
@@ -505,13 +622,23 @@ int run_case(const Case& c, int argc, char** argv) {
           const fs::path checkpoint = fs::path(kept).replace_extension(".checkpoint.h5");
           if (fresh) fs::remove(checkpoint);
           const Provenance run_provenance = provenance_of(scenes[k], c.name, build);  // on the worker's one thread
-          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build, run_provenance);
+          const Filming* film = films[k] ? &*films[k] : nullptr;
+          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build, run_provenance, film);
           if (!record) {
             ++interrupted;
             return false;
           }
           batch[k].record = *record;
-          save_run(kept, keys[k], batch[k].record, provenance_comments(run_provenance, /*with_scene=*/false));
+          const std::string comments = provenance_comments(run_provenance, /*with_scene=*/false);
+          if (film && !film->in_key) {  // the series under the key with the sheet, the run as every case shares it
+            RunRecord series, run = *record;
+            series.tables["laser_sheet"] = record->table("laser_sheet");
+            run.tables.erase("laser_sheet");
+            save_run(film->series, film->key, series, comments);
+            save_run(kept, keys[k], run, comments);
+          } else {
+            save_run(kept, keys[k], batch[k].record, comments);
+          }
           fs::remove(checkpoint);
           return true;
         }, c.name + "/" + preset + " stage " + std::to_string(stage + 1));

@@ -5,7 +5,15 @@
 // A case is a directory cases/<name>/ with
 //   scene.toml    the case's model, a scene file in the scene schema (`saltation --help`);
 //   presets.toml  one table per preset (ci, paper, thesis): `set = ["section.key = value", ...]`
-//                 overlays the scene, the other keys are the case's own plan parameters;
+//                 overlays the scene, the other keys are the case's own plan parameters, but for
+//                 `laser_sheet = ["measure.laser_sheet_<key> = value", ...]`, the runner's: a
+//                 laser-sheet camera (core/run/laser_sheet.hpp) on every run that does not enter
+//                 its key: the kept run stays the one every case shares, and the camera's
+//                 white-pixel series (table `laser_sheet` of the record: t_s, white_pixels) is
+//                 kept beside it (<run-store>/<hash>.laser_sheet.tsv, under the key of the scene
+//                 with the sheet), through checkpoints too; its PNG frames only with
+//                 --laser-sheet-frames (<hash>.frames/). A run kept without the series is run
+//                 again to film it (a scene's own [measure] laser_sheet_* films it in its key);
 //   main.cpp      the plan (which runs, each a list of settings over the preset's scene) and the
 //                 analysis (the values of results.tsv), then `return run_case(the_case, argc, argv)`.
 // Its thesis targets and regression references are in reference/<name>/ (targets.tsv,
@@ -75,6 +83,10 @@ struct Case {
   // starts from this case's scene and preset settings. Empty: cases/<name>/scene.toml.
   std::string scene_from = {};
 };
+
+// The preset's laser sheet (its `laser_sheet` settings over the case's scene, resolved as a run's
+// would be: defaults, the frame's window); off (interval_s = 0) when the preset films nothing.
+MeasureSetup::LaserSheet preset_laser_sheet(const CaseContext& c);
 
 // The case's program: parses the command line (--help lists it and the exit codes) and returns
 // the exit status of exit_codes.hpp: 0 when every run ran and the regression gate passed, 1 when

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "support/damage.hpp"
+#include "video_bursts.hpp"
 #include "support/program.hpp"
 #include "support/temp_dir.hpp"
 
@@ -107,6 +108,83 @@ TEST(CaseRunner, AnInterruptedRunContinuesFromItsCheckpointToTheSameRun) {
   const std::string whole = kept("whole"), pieces = kept("pieces");
   EXPECT_GT(whole.size(), 1000u);
   EXPECT_EQ(whole, pieces);
+}
+
+// The preset's laser sheet (case_runner.hpp: `laser_sheet`) films a run without entering its key:
+// the kept run has the file name and the numbers of the same run unfilmed (the camera changes
+// nothing it films), and the series kept beside it is, stopped at a checkpoint and continued, the
+// series of an uninterrupted run, one sample a frame with none repeated or lost; with
+// --laser-sheet-frames its PNG frames, through the tunnel's pipeline (tools/video: grey, binary at
+// 0.06, white pixels), count what the series says, frame by frame. A second invocation reuses the
+// filmed run; a run kept unfilmed is filmed again. The 2D run of the test above, a frame every 0.01 s.
+TEST(CaseRunner, ThePresetsLaserSheetFilmsARunOutsideItsKeyAndAcrossACheckpoint) {
+  test::TempDir dir("case-runner-camera");
+  const std::string params =
+      "--preset ci --workers 1 --no-figures --bed-store " + (dir.path() / "beds").string() +
+      " --param sweep=[0.1] series=[] grain_check=[] bed_height_check=[] perturbed_of_theta_c=[] settling_of_theta_c=[]"
+      " transient_s=0.1";
+  const std::string camera = " 'laser_sheet=[\"measure.laser_sheet_interval_s = 0.01\"]'";
+  const std::string plain = params + " --set scene.duration_s=0.3", filmed = params + camera + " --set scene.duration_s=0.3";
+  const auto store = [&](const char* name) { return " --run-store " + (dir.path() / name).string() + " --out " + (dir.path() / name / "out").string(); };
+  // The camera may set nothing but the sheet (it is outside the run's key): an error naming it.
+  EXPECT_EQ(run(params + " 'laser_sheet=[\"wind.shields = 0.2\"]'" + store("bad"), dir.path() / "bad.log"), 2);
+  EXPECT_NE(text(dir.path() / "bad.log").find("'wind.shields = 0.2' is not a setting measure.laser_sheet_<key> = value"),
+            std::string::npos) << text(dir.path() / "bad.log");
+  ASSERT_EQ(run(plain + store("plain"), dir.path() / "plain.log"), 0) << text(dir.path() / "plain.log");
+  ASSERT_EQ(run(filmed + store("whole"), dir.path() / "whole.log"), 0) << text(dir.path() / "whole.log");
+  ASSERT_EQ(run(filmed + store("pieces") + " --stop-after-steps 20000", dir.path() / "first.log"), 3) << text(dir.path() / "first.log");
+  ASSERT_EQ(run(filmed + store("pieces"), dir.path() / "second.log"), 0) << text(dir.path() / "second.log");
+  EXPECT_NE(text(dir.path() / "second.log").find("continued from its checkpoint"), std::string::npos)
+      << "continued, not started over:\n" << text(dir.path() / "second.log");
+  ASSERT_EQ(run(filmed + store("frames") + " --laser-sheet-frames", dir.path() / "frames.log"), 0) << text(dir.path() / "frames.log");
+  const auto file = [&](const char* name, const std::string& ending, bool directory = false) {
+    std::vector<fs::path> found;
+    for (const auto& f : fs::directory_iterator(dir.path() / name)) {
+      const std::string p = f.path().string();
+      if (p.ends_with(ending) && f.is_directory() == directory && !(ending == ".tsv" && p.ends_with(".laser_sheet.tsv")))
+        found.push_back(f.path());
+    }
+    EXPECT_EQ(found.size(), 1u) << name << ": " << ending;
+    return found.empty() ? fs::path() : found[0];
+  };
+  const auto numbers = [&](const fs::path& f) {  // the file without its wall time and provenance
+    std::istringstream in(text(f));
+    std::string kept;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("scalar\twall_seconds", 0) != 0 && line.rfind("# provenance: ", 0) != 0) kept += line + "\n";
+    return kept;
+  };
+  EXPECT_EQ(file("whole", ".tsv").filename(), file("plain", ".tsv").filename()) << "the camera is not in the run's key";
+  EXPECT_EQ(numbers(file("whole", ".tsv")), numbers(file("plain", ".tsv")));
+  EXPECT_EQ(numbers(file("whole", ".laser_sheet.tsv")), numbers(file("pieces", ".laser_sheet.tsv")));
+  EXPECT_EQ(numbers(file("whole", ".laser_sheet.tsv")), numbers(file("frames", ".laser_sheet.tsv")));
+
+  // The series: t_s and white_pixels, one row per 0.01 s from 0 to 0.3 s.
+  std::istringstream in(text(file("pieces", ".laser_sheet.tsv")));
+  std::vector<double> t, white;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("table\tlaser_sheet\t", 0) == 0) {
+      std::size_t rows = std::stoul(line.substr(18));
+      EXPECT_NE(line.find("\tt_s\twhite_pixels"), std::string::npos) << line;
+      for (double a, b; rows-- && in >> a >> b;) t.push_back(a), white.push_back(b);
+    }
+  // Frame k at step k x (0.01 s in whole steps): the interval within half a step (dt < 1e-4 s) of
+  // 0.01 s, the times its multiples to rounding, with no frame repeated or skipped, to the end.
+  ASSERT_GE(t.size(), 30u);
+  EXPECT_NEAR(t[1], 0.01, 1e-4);
+  for (std::size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], double(k) * t[1], 1e-12) << "frame " << k;
+  EXPECT_GT(t.back() + t[1], 0.3 - 1e-4) << "the run was filmed to its end";
+  double lit = 0;
+  for (double w : white) lit += w;
+  EXPECT_GT(lit, 0) << "grains in flight are seen";
+  const video::WhiteSeries counted = video::count_white(video::frame_files(file("frames", ".frames", true).string()), 0.06);
+  EXPECT_EQ(counted.white, white);
+
+  ASSERT_EQ(run(filmed + store("whole"), dir.path() / "again.log"), 0) << text(dir.path() / "again.log");
+  EXPECT_NE(text(dir.path() / "again.log").find("reusing 1 of 1"), std::string::npos) << text(dir.path() / "again.log");
+  ASSERT_EQ(run(filmed + store("plain"), dir.path() / "refilm.log"), 0) << text(dir.path() / "refilm.log");
+  EXPECT_EQ(text(dir.path() / "refilm.log").find("reusing"), std::string::npos) << "a run kept unfilmed is filmed again";
+  EXPECT_EQ(numbers(file("plain", ".laser_sheet.tsv")), numbers(file("whole", ".laser_sheet.tsv")));
 }
 
 // A run's checkpoint damaged (one NaN in grains/y) is refused, exit 4, not resumed into NaN; a
