@@ -115,4 +115,24 @@ LikelihoodRatio vuong_test(const std::vector<double>& x, const TailFit& power_la
   return r;
 }
 
+namespace {
+double law_code(const std::string& favoured) { return favoured == "power_law" ? 1.0 : favoured == "exponential" ? -1.0 : 0.0; }
+}  // namespace
+
+void fit_tails(const std::string& what, const std::string& tag, const std::vector<double>& x, std::size_t min_samples,
+               AtomicTextFile& out, std::map<std::string, double>& values) {
+  if (x.size() < min_samples) return;
+  const double xmin = power_law_xmin(x, std::max<std::size_t>(min_samples / 2, 5));
+  const TailFit pl = fit_power_law(x, xmin), ex = fit_exponential(x, xmin);
+  const LikelihoodRatio lr = vuong_test(x, pl, ex);
+  out.stream() << tag << '\t' << what << '\t' << x.size() << '\t' << xmin << '\t' << pl.n << '\t' << pl.parameter << '\t'
+               << pl.error << '\t' << pl.ks_distance << '\t' << ex.parameter << '\t' << ex.error << '\t' << ex.ks_distance
+               << '\t' << lr.log_ratio << '\t' << lr.statistic << '\t' << lr.p_value << '\t' << lr.favoured << '\n';
+  const std::string k = what + "_";
+  values[k + "power_alpha_" + tag] = pl.parameter, values[k + "power_alpha_error_" + tag] = pl.error;
+  values[k + "exponential_rate_" + tag] = ex.parameter, values[k + "xmin_" + tag] = xmin;
+  values[k + "tail_n_" + tag] = double(pl.n), values[k + "vuong_z_" + tag] = lr.statistic;
+  values[k + "law_" + tag] = law_code(lr.favoured);
+}
+
 }  // namespace saltation::cases

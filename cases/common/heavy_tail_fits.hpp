@@ -11,8 +11,11 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
+
+#include "io/atomic_file.hpp"
 
 namespace saltation::cases {
 
@@ -44,5 +47,14 @@ struct LikelihoodRatio {
 // Vuong's test of the two fits on the same tail (the same xmin; throws otherwise).
 LikelihoodRatio vuong_test(const std::vector<double>& x, const TailFit& power_law, const TailFit& exponential,
                            double significance = 0.05);
+
+// Both fits and the test on one sample of a run (`what`: "size" or "waiting"), when it holds at
+// least min_samples values (xmin by power_law_xmin with a tail of at least min_samples / 2, 5 at
+// least): a row of a fits table (tag, what, samples, xmin, tail_n, alpha, its error, KS, lambda,
+// its error, KS, log ratio, Vuong's z, p, favoured) and the values <what>_power_alpha_<tag>,
+// _power_alpha_error_, _exponential_rate_, _xmin_, _tail_n_, _vuong_z_ and _law_ (-1 exponential,
+// 0 neither, +1 power law).
+void fit_tails(const std::string& what, const std::string& tag, const std::vector<double>& x, std::size_t min_samples,
+               AtomicTextFile& out, std::map<std::string, double>& values);
 
 }  // namespace saltation::cases

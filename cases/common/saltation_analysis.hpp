@@ -113,6 +113,27 @@ inline SaltationLayer saltation_layer(const PlannedRun& r, double diameter_m, do
   return l;
 }
 
+// The mean of a sample, NaN when it is empty (a run with no burst has no mean size).
+inline double mean_of(const std::vector<double>& v) {
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? NAN : sum / double(v.size());
+}
+
+// The array of numbers `key` of a table of presets.toml (a grid's axis, say); std::invalid_argument
+// naming `where` and the key when it is absent or holds anything else.
+inline std::vector<double> numbers_in(const toml::table& t, const std::string& key, const std::string& where) {
+  std::vector<double> v;
+  const auto* a = t[key].as_array();
+  if (!a) throw std::invalid_argument(where + ": '" + key + "' must be an array of numbers");
+  for (const auto& x : *a) {
+    const auto d = x.value<double>();
+    if (!d) throw std::invalid_argument(where + ": '" + key + "' must hold numbers");
+    v.push_back(*d);
+  }
+  return v;
+}
+
 inline double median(std::vector<double> v) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());

@@ -65,18 +65,6 @@ struct Grid {
   }
 };
 
-std::vector<double> numbers_of(const toml::table& t, const std::string& key, const std::string& where) {
-  std::vector<double> v;
-  const auto* a = t[key].as_array();
-  if (!a) throw std::invalid_argument(where + ": '" + key + "' must be an array of numbers");
-  for (const auto& x : *a) {
-    const auto d = x.value<double>();
-    if (!d) throw std::invalid_argument(where + ": '" + key + "' must hold numbers");
-    v.push_back(*d);
-  }
-  return v;
-}
-
 std::vector<Grid> grids(const CaseContext& c) {
   std::vector<Grid> out;
   const auto* list = c.parameters["grid"].as_array();
@@ -91,9 +79,9 @@ std::vector<Grid> grids(const CaseContext& c) {
     g.by_ratio = t->contains("ratio");
     if (g.by_ratio == t->contains("u_star"))
       throw std::invalid_argument(where + " " + g.name + ": give either u_star (m/s) or ratio (u*/u*_t)");
-    g.wind = numbers_of(*t, g.by_ratio ? "ratio" : "u_star", where + " " + g.name);
-    g.dissipation = numbers_of(*t, "dissipation", where + " " + g.name);
-    g.restitution = t->contains("restitution") ? numbers_of(*t, "restitution", where + " " + g.name)
+    g.wind = numbers_in(*t, g.by_ratio ? "ratio" : "u_star", where + " " + g.name);
+    g.dissipation = numbers_in(*t, "dissipation", where + " " + g.name);
+    g.restitution = t->contains("restitution") ? numbers_in(*t, "restitution", where + " " + g.name)
                                                : std::vector<double>{c.scene.setup.contact.restitution_bed};
     for (double w : g.wind)
       if (!(w > 0.0 && w < 10.0)) throw std::invalid_argument(where + " " + g.name + ": wind " + exact(w) + " outside (0, 10)");
@@ -134,30 +122,10 @@ double kg_per_m_s(double q_dimensionless, const Material& m) {
   return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
 }
 
-// -1 exponential, 0 neither, +1 power law
-double law_code(const std::string& favoured) { return favoured == "power_law" ? 1.0 : favoured == "exponential" ? -1.0 : 0.0; }
-
 struct Measured {
   BurstStatistics bursts;
   double q = 0.0, q_error = 0.0;  // time mean after the transient and its block standard error, kg/(m s)
 };
-
-// The fits of one sample (burst sizes or waiting times) into fits.tsv and the values.
-void fit_tails(const std::string& what, const std::string& tag, const std::vector<double>& x, std::size_t min_samples,
-               AtomicTextFile& out, std::map<std::string, double>& values) {
-  if (x.size() < min_samples) return;
-  const double xmin = power_law_xmin(x, std::max<std::size_t>(min_samples / 2, 5));
-  const TailFit pl = fit_power_law(x, xmin), ex = fit_exponential(x, xmin);
-  const LikelihoodRatio lr = vuong_test(x, pl, ex);
-  out.stream() << tag << '\t' << what << '\t' << x.size() << '\t' << xmin << '\t' << pl.n << '\t' << pl.parameter << '\t'
-               << pl.error << '\t' << pl.ks_distance << '\t' << ex.parameter << '\t' << ex.error << '\t' << ex.ks_distance
-               << '\t' << lr.log_ratio << '\t' << lr.statistic << '\t' << lr.p_value << '\t' << lr.favoured << '\n';
-  const std::string k = what + "_";
-  values[k + "power_alpha_" + tag] = pl.parameter, values[k + "power_alpha_error_" + tag] = pl.error;
-  values[k + "exponential_rate_" + tag] = ex.parameter, values[k + "xmin_" + tag] = xmin;
-  values[k + "tail_n_" + tag] = double(pl.n), values[k + "vuong_z_" + tag] = lr.statistic;
-  values[k + "law_" + tag] = law_code(lr.favoured);
-}
 
 std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
   std::map<std::string, double> values;
@@ -212,14 +180,9 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       series.commit();
     }
     const BurstStatistics& b = s.bursts;
-    const auto mean = [](const std::vector<double>& v) {
-      double sum = 0;
-      for (double x : v) sum += x;
-      return v.empty() ? NAN : sum / double(v.size());
-    };
     table.stream() << r.label << '\t' << r.tag("u_star") << '\t' << r.tag("ratio") << '\t' << r.tag("dissipation") << '\t'
                    << r.tag("restitution") << '\t' << s.q << '\t' << b.active_fraction << '\t' << regime_name(b.regime) << '\t'
-                   << b.bursts.size() << '\t' << mean(b.sizes) << '\t' << mean(b.durations) << '\t' << mean(b.waiting_times)
+                   << b.bursts.size() << '\t' << mean_of(b.sizes) << '\t' << mean_of(b.durations) << '\t' << mean_of(b.waiting_times)
                    << '\t' << b.observed_s << '\n';
     for (const Burst& e : b.bursts)
       events.stream() << r.label << '\t' << e.start_s << '\t' << e.end_s << '\t' << e.size << '\t' << e.peak << '\t'
