@@ -13,11 +13,11 @@ add_custom_target(physics_fingerprint
   BYPRODUCTS ${fingerprint_source}
   COMMENT "physics fingerprint")
 add_library(saltation_cases common/checks.cpp common/fit.cpp common/run_store.cpp common/case_runner.cpp
-            common/bursts.cpp common/heavy_tail_fits.cpp
+            common/bursts.cpp common/heavy_tail_fits.cpp common/instrument_bursts.cpp
             ${fingerprint_source})
 add_dependencies(saltation_cases physics_fingerprint)
 target_include_directories(saltation_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(saltation_cases PUBLIC saltation_core saltation_build_info CLI11::CLI11)
+target_link_libraries(saltation_cases PUBLIC saltation_core saltation_video saltation_build_info CLI11::CLI11)
 # The runner finds a case's scene, presets, references and plot script from the project's root.
 target_compile_definitions(saltation_cases PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

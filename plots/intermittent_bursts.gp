@@ -12,6 +12,12 @@ level = system("awk '/^# a burst/ {for (i = 1; i <= NF; ++i) if ($i == \"(q\") {
 about(l) = system("awk -F'\t' '$1 == \"".l."\" {printf \"u* = %.3f m/s (u*/u*_t = %.2f), <eps> = %g, e = %g: %s, %.0f%% of the time\", $2, $3, $4, $5, $8, 100*$7}' ".dir."/bursts.tsv")
 grids = system("awk -F'\t' '!/^#/ && NF > 1 {print $1}' ".dir."/regime_map.tsv | uniq | tr '\n' ' '")
 
+# the runs the preset filmed with its laser sheet (instrument_vs_detector.tsv, laser_sheet/<label>.tsv)
+filmed = system("test -f ".dir."/instrument_vs_detector.tsv && awk -F'\t' '!/^#/ && $2 == \"detector\" {print $1}' ".dir."/instrument_vs_detector.tsv | tr '\n' ' '")
+nf = words(filmed)
+rules = system("test -f ".dir."/instrument_vs_detector.tsv && awk -F'\t' '!/^#/ && $2 != \"detector\" && !seen[$2]++ {print $2}' ".dir."/instrument_vs_detector.tsv | tr '\n' ' '")
+instrument(l, r) = system("awk -F'\t' '$1 == \"".l."\" && $2 == \"".r."\" {printf \"%.0f%% of the time, %d bursts\", 100*$5, $6}' ".dir."/instrument_vs_detector.tsv")
+
 do for [term in "pngcairo svg"] {
   ext = (term eq "svg") ? "svg" : "png"
   # figs. 6.1-6.3, 6.5: the flux series, one panel per run with a tracer, the burst level dashed
@@ -31,6 +37,41 @@ do for [term in "pngcairo svg"] {
   }
   unset multiplot
   set format y "%g"; set ytics autofreq
+
+  # the tunnel's instrument against the detector: the sheet's white pixels (left) and the airborne
+  # flux (right) of each filmed run, the bursts of each rule as bands under the curves (top band:
+  # the detector; then each jump rule of instrument_vs_detector.tsv)
+  if (nf > 0) {
+    h = 330*nf
+    if (term eq "svg") { set terminal svg size 1000,h dynamic } else { set terminal pngcairo size 1000,h }
+    set termoption noenhanced
+    set output dir.'/instrument_vs_detector.'.ext
+    set multiplot layout nf,1 title "the tunnel's instrument (laser sheet, white pixels every 0.04 s) against the flux detector"
+    set xlabel "t (s)"; set ylabel "white pixels"; set y2label "q airborne (kg/(m s))"; set y2tics; set ytics nomirror
+    set key below horizontal; set format y2 "%.0e"
+    nr = words(rules)
+    do for [i = 1:nf] {
+      l = word(filmed, i)
+      f = dir.'/laser_sheet/'.l.'.tsv'
+      set yrange [*:*]; set y2range [*:*]  # stats sees only the points inside the ranges set
+      stats f using 2 nooutput
+      top = STATS_max > 0 ? STATS_max : 1
+      stats f using 4 nooutput
+      qtop = STATS_max > 0 ? STATS_max : 1
+      band = 0.07
+      set yrange [-(nr + 1.5)*band*top:1.05*top]; set y2range [-(nr + 1.5)*band*qtop:1.05*qtop]
+      set ytics 0, (top > 400 ? 200 : top > 150 ? 50 : 20); set y2tics 0, qtop/2
+      set title about(l)
+      plot f using 1:2 with steps lw 1.5 lc rgb "black" title "white pixels", \
+           f using 1:4 axes x1y2 with steps lw 1.5 lc rgb "blue" title "q", \
+           f using 1:(column(5 + nr) > 0 ? -band*top : 1/0) with points pt 5 ps 0.7 lc rgb "blue" title "detector", \
+           for [j = 1:nr] f using 1:(column(4 + j) > 0 ? -(j + 1)*band*top : 1/0) with points pt 5 ps 0.7 lc j + 2 \
+             title word(rules, j).": ".instrument(l, word(rules, j))
+    }
+    unset multiplot
+    set yrange [*:*]; set y2range [*:*]; unset y2tics; unset y2label; set ytics mirror autofreq; set format y2 "%g"
+    set key default
+  }
 
   if (term eq "svg") { set terminal svg size 800,560 dynamic } else { set terminal pngcairo size 800,560 }
   set termoption noenhanced

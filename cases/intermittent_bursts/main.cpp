@@ -16,17 +16,22 @@
 // it is in (none, intermittent, continuous), the saturated flux, and for a run with enough bursts
 // the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
 // (cases/common/heavy_tail_fits.hpp). Per grid: whether the regimes and the flux rise along each
-// of its axes. `--help` lists the options (cases/common/case_runner.hpp).
+// of its axes. With the preset's laser sheet (laser_sheet, instrument_jumps_px), the wind tunnel's
+// instrument on the same runs beside the detector (cases/common/instrument_bursts.hpp). `--help`
+// lists the options (cases/common/case_runner.hpp).
 #include <algorithm>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "common/bursts.hpp"
 #include "common/case_runner.hpp"
 #include "common/heavy_tail_fits.hpp"
+#include "common/instrument_bursts.hpp"
 #include "common/saltation_analysis.hpp"
+#include "run/laser_sheet.hpp"
 
 using namespace saltation;
 using namespace saltation::cases;
@@ -153,6 +158,12 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
                    "Vuong's z > 0 favours the power law; favoured at 5%\n"
                 << "# label\tquantity\tsamples\txmin\ttail_n\talpha\talpha_error\tks_power\tlambda\tlambda_error\tks_exp\t"
                    "log_ratio\tvuong_z\tp_value\tfavoured\n";
+  // The tunnel's instrument on the runs the preset films (its laser_sheet, case_runner.hpp), in
+  // blocks of 0.2 s for the correlation (docs/video_bursts.md: a few hops' time).
+  std::optional<InstrumentComparison> instrument;
+  if (const MeasureSetup::LaserSheet sheet = preset_laser_sheet(c); sheet.on())
+    instrument.emplace(c.out, instrument_rules(c.numbers("instrument_jumps_px"), blank_frame(sheet).grey.size(), sheet.pixel_D),
+                       transient, std::max<std::size_t>(1, std::size_t(std::lround(0.2 / sheet.interval_s))), how.str());
   for (const PlannedRun& r : runs) {
     // The airborne flux (more than flux_above_bed_D above h0, scene.toml): the bursts, the regime and
     // the mean flux; the flux of all grains, which the shaken bed swings about, only in the series file.
@@ -188,6 +199,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       events.stream() << r.label << '\t' << e.start_s << '\t' << e.end_s << '\t' << e.size << '\t' << e.peak << '\t'
                       << e.censored << '\n';
     by_label[r.label] = s;
+    if (instrument) instrument->add(r.label, r.label.substr(0, r.label.rfind("_seed")), r.record, f["t_s"], q, b, values);
   }
 
   // The order over every pair of runs of one e: a run with no less wind and no less <eps> (no
@@ -262,6 +274,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       }
   }
   table.commit(), events.commit(), fits.commit(), map.commit();
+  if (instrument) instrument->commit();
   return values;
 }
 
