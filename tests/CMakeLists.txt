@@ -104,6 +104,9 @@ target_link_libraries(run_store_test PRIVATE saltation_cases)
 # The burst detector on a series with known bursts; the tail fits recover seeded laws.
 saltation_test(bursts_test unit unit/bursts_test.cpp)
 target_link_libraries(bursts_test PRIVATE saltation_cases)
+# The tunnel's instrument on a run's laser-sheet series beside the flux detector
+saltation_test(instrument_bursts_test unit unit/instrument_bursts_test.cpp)
+target_link_libraries(instrument_bursts_test PRIVATE saltation_cases)
 saltation_test(heavy_tail_fits_test unit unit/heavy_tail_fits_test.cpp)
 target_link_libraries(heavy_tail_fits_test PRIVATE saltation_cases)
 
