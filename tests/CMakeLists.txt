@@ -35,6 +35,7 @@ saltation_test(case_runner_test unit unit/case_runner_test.cpp)
 target_compile_definitions(case_runner_test PRIVATE CASE_BINARY="$<TARGET_FILE:jump_metastability_2d>"
                            SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(case_runner_test jump_metastability_2d)
+target_link_libraries(case_runner_test PRIVATE saltation_video)  # the laser sheet's frames through the tunnel's pipeline
 # A case's plan for other runners: --list-runs, --only-runs, --gather, cases/common/sweep.sh's local
 # processes and its Slurm job scripts (--dry-run) and gather check, without a Slurm.
 saltation_test(sweep_test unit unit/sweep_test.cpp)
@@ -105,6 +106,9 @@ target_link_libraries(run_store_test PRIVATE saltation_cases)
 # The burst detector on a series with known bursts; the tail fits recover seeded laws.
 saltation_test(bursts_test unit unit/bursts_test.cpp)
 target_link_libraries(bursts_test PRIVATE saltation_cases)
+# The tunnel's instrument on a run's laser-sheet series beside the flux detector
+saltation_test(instrument_bursts_test unit unit/instrument_bursts_test.cpp)
+target_link_libraries(instrument_bursts_test PRIVATE saltation_cases)
 saltation_test(heavy_tail_fits_test unit unit/heavy_tail_fits_test.cpp)
 target_link_libraries(heavy_tail_fits_test PRIVATE saltation_cases)
 

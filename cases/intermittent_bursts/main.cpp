@@ -16,17 +16,22 @@
 // it is in (none, intermittent, continuous), the saturated flux, and for a run with enough bursts
 // the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
 // (cases/common/heavy_tail_fits.hpp). Per grid: whether the regimes and the flux rise along each
-// of its axes. `--help` lists the options (cases/common/case_runner.hpp).
+// of its axes. With the preset's laser sheet (laser_sheet, instrument_jumps_px), the wind tunnel's
+// instrument on the same runs beside the detector (cases/common/instrument_bursts.hpp). `--help`
+// lists the options (cases/common/case_runner.hpp).
 #include <algorithm>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "common/bursts.hpp"
 #include "common/case_runner.hpp"
 #include "common/heavy_tail_fits.hpp"
+#include "common/instrument_bursts.hpp"
 #include "common/saltation_analysis.hpp"
+#include "run/laser_sheet.hpp"
 
 using namespace saltation;
 using namespace saltation::cases;
@@ -65,18 +70,6 @@ struct Grid {
   }
 };
 
-std::vector<double> numbers_of(const toml::table& t, const std::string& key, const std::string& where) {
-  std::vector<double> v;
-  const auto* a = t[key].as_array();
-  if (!a) throw std::invalid_argument(where + ": '" + key + "' must be an array of numbers");
-  for (const auto& x : *a) {
-    const auto d = x.value<double>();
-    if (!d) throw std::invalid_argument(where + ": '" + key + "' must hold numbers");
-    v.push_back(*d);
-  }
-  return v;
-}
-
 std::vector<Grid> grids(const CaseContext& c) {
   std::vector<Grid> out;
   const auto* list = c.parameters["grid"].as_array();
@@ -91,9 +84,9 @@ std::vector<Grid> grids(const CaseContext& c) {
     g.by_ratio = t->contains("ratio");
     if (g.by_ratio == t->contains("u_star"))
       throw std::invalid_argument(where + " " + g.name + ": give either u_star (m/s) or ratio (u*/u*_t)");
-    g.wind = numbers_of(*t, g.by_ratio ? "ratio" : "u_star", where + " " + g.name);
-    g.dissipation = numbers_of(*t, "dissipation", where + " " + g.name);
-    g.restitution = t->contains("restitution") ? numbers_of(*t, "restitution", where + " " + g.name)
+    g.wind = numbers_in(*t, g.by_ratio ? "ratio" : "u_star", where + " " + g.name);
+    g.dissipation = numbers_in(*t, "dissipation", where + " " + g.name);
+    g.restitution = t->contains("restitution") ? numbers_in(*t, "restitution", where + " " + g.name)
                                                : std::vector<double>{c.scene.setup.contact.restitution_bed};
     for (double w : g.wind)
       if (!(w > 0.0 && w < 10.0)) throw std::invalid_argument(where + " " + g.name + ": wind " + exact(w) + " outside (0, 10)");
@@ -134,30 +127,10 @@ double kg_per_m_s(double q_dimensionless, const Material& m) {
   return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
 }
 
-// -1 exponential, 0 neither, +1 power law
-double law_code(const std::string& favoured) { return favoured == "power_law" ? 1.0 : favoured == "exponential" ? -1.0 : 0.0; }
-
 struct Measured {
   BurstStatistics bursts;
   double q = 0.0, q_error = 0.0;  // time mean after the transient and its block standard error, kg/(m s)
 };
-
-// The fits of one sample (burst sizes or waiting times) into fits.tsv and the values.
-void fit_tails(const std::string& what, const std::string& tag, const std::vector<double>& x, std::size_t min_samples,
-               AtomicTextFile& out, std::map<std::string, double>& values) {
-  if (x.size() < min_samples) return;
-  const double xmin = power_law_xmin(x, std::max<std::size_t>(min_samples / 2, 5));
-  const TailFit pl = fit_power_law(x, xmin), ex = fit_exponential(x, xmin);
-  const LikelihoodRatio lr = vuong_test(x, pl, ex);
-  out.stream() << tag << '\t' << what << '\t' << x.size() << '\t' << xmin << '\t' << pl.n << '\t' << pl.parameter << '\t'
-               << pl.error << '\t' << pl.ks_distance << '\t' << ex.parameter << '\t' << ex.error << '\t' << ex.ks_distance
-               << '\t' << lr.log_ratio << '\t' << lr.statistic << '\t' << lr.p_value << '\t' << lr.favoured << '\n';
-  const std::string k = what + "_";
-  values[k + "power_alpha_" + tag] = pl.parameter, values[k + "power_alpha_error_" + tag] = pl.error;
-  values[k + "exponential_rate_" + tag] = ex.parameter, values[k + "xmin_" + tag] = xmin;
-  values[k + "tail_n_" + tag] = double(pl.n), values[k + "vuong_z_" + tag] = lr.statistic;
-  values[k + "law_" + tag] = law_code(lr.favoured);
-}
 
 std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
   std::map<std::string, double> values;
@@ -185,6 +158,12 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
                    "Vuong's z > 0 favours the power law; favoured at 5%\n"
                 << "# label\tquantity\tsamples\txmin\ttail_n\talpha\talpha_error\tks_power\tlambda\tlambda_error\tks_exp\t"
                    "log_ratio\tvuong_z\tp_value\tfavoured\n";
+  // The tunnel's instrument on the runs the preset films (its laser_sheet, case_runner.hpp), in
+  // blocks of 0.2 s for the correlation (docs/video_bursts.md: a few hops' time).
+  std::optional<InstrumentComparison> instrument;
+  if (const MeasureSetup::LaserSheet sheet = preset_laser_sheet(c); sheet.on())
+    instrument.emplace(c.out, instrument_rules(c.numbers("instrument_jumps_px"), blank_frame(sheet).grey.size(), sheet.pixel_D),
+                       transient, std::max<std::size_t>(1, std::size_t(std::lround(0.2 / sheet.interval_s))), how.str());
   for (const PlannedRun& r : runs) {
     // The airborne flux (more than flux_above_bed_D above h0, scene.toml): the bursts, the regime and
     // the mean flux; the flux of all grains, which the shaken bed swings about, only in the series file.
@@ -212,19 +191,15 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       series.commit();
     }
     const BurstStatistics& b = s.bursts;
-    const auto mean = [](const std::vector<double>& v) {
-      double sum = 0;
-      for (double x : v) sum += x;
-      return v.empty() ? NAN : sum / double(v.size());
-    };
     table.stream() << r.label << '\t' << r.tag("u_star") << '\t' << r.tag("ratio") << '\t' << r.tag("dissipation") << '\t'
                    << r.tag("restitution") << '\t' << s.q << '\t' << b.active_fraction << '\t' << regime_name(b.regime) << '\t'
-                   << b.bursts.size() << '\t' << mean(b.sizes) << '\t' << mean(b.durations) << '\t' << mean(b.waiting_times)
+                   << b.bursts.size() << '\t' << mean_of(b.sizes) << '\t' << mean_of(b.durations) << '\t' << mean_of(b.waiting_times)
                    << '\t' << b.observed_s << '\n';
     for (const Burst& e : b.bursts)
       events.stream() << r.label << '\t' << e.start_s << '\t' << e.end_s << '\t' << e.size << '\t' << e.peak << '\t'
                       << e.censored << '\n';
     by_label[r.label] = s;
+    if (instrument) instrument->add(r.label, r.label.substr(0, r.label.rfind("_seed")), r.record, f["t_s"], q, b, values);
   }
 
   // The order over every pair of runs of one e: a run with no less wind and no less <eps> (no
@@ -299,6 +274,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       }
   }
   table.commit(), events.commit(), fits.commit(), map.commit();
+  if (instrument) instrument->commit();
   return values;
 }
 
