@@ -1,21 +1,8 @@
 # One directory per thesis result (case_runner.hpp): cases/<name>/main.cpp, scene.toml,
 # presets.toml, README.md; reference/<name>/; plots/<name>.gp. The shared runner and analysis
 # helpers are the library saltation_cases.
-# The physics fingerprint of this build, part of every kept run's key (cmake/physics_fingerprint.cmake):
-# recomputed at every build, rewritten only when it changes.
-set(fingerprint_source ${CMAKE_BINARY_DIR}/generated/physics_fingerprint.cpp)
-string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
-add_custom_target(physics_fingerprint
-  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DOUT=${fingerprint_source}
-          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-          "-DFLAGS=${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}"
-          -P ${CMAKE_SOURCE_DIR}/cmake/physics_fingerprint.cmake
-  BYPRODUCTS ${fingerprint_source}
-  COMMENT "physics fingerprint")
 add_library(saltation_cases common/checks.cpp common/fit.cpp common/run_store.cpp common/case_runner.cpp
-            common/bursts.cpp common/heavy_tail_fits.cpp
-            ${fingerprint_source})
-add_dependencies(saltation_cases physics_fingerprint)
+            common/bursts.cpp common/heavy_tail_fits.cpp)
 target_include_directories(saltation_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(saltation_cases PUBLIC saltation_core saltation_build_info CLI11::CLI11)
 # The runner finds a case's scene, presets, references and plot script from the project's root.

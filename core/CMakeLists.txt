@@ -37,7 +37,22 @@ set(SALTATION_CORE_SOURCES
   turbulence/turbulence_field.cpp
 
 )
+# The physics fingerprint of this build (physics_fingerprint.hpp, cmake/physics_fingerprint.cmake),
+# generated into a source of the core: a settled bed records it, every kept run of a case has it
+# in its key. Recomputed at every build, rewritten only when it changes.
+set(fingerprint_source ${CMAKE_BINARY_DIR}/generated/physics_fingerprint.cpp)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+add_custom_target(physics_fingerprint
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DOUT=${fingerprint_source}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DFLAGS=${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/physics_fingerprint.cmake
+  BYPRODUCTS ${fingerprint_source}
+  COMMENT "physics fingerprint")
+list(APPEND SALTATION_CORE_SOURCES ${fingerprint_source})
+
 add_library(saltation_core ${SALTATION_CORE_SOURCES})
+add_dependencies(saltation_core physics_fingerprint)
 target_include_directories(saltation_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(saltation_core PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus PNG::PNG)
@@ -50,6 +65,8 @@ set_source_files_properties(contact/time_step.cpp simulation.cpp PROPERTIES COMP
 add_library(saltation_core_bare EXCLUDE_FROM_ALL ${SALTATION_CORE_SOURCES})
 target_include_directories(saltation_core_bare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(saltation_core_bare PUBLIC SALTATION_OPTIONAL_PHYSICS=0)
+# The same fingerprint: the same sources, and what it compiles out is what the scenes switch off.
+add_dependencies(saltation_core_bare physics_fingerprint)
 target_link_libraries(saltation_core_bare PUBLIC Eigen3::Eigen GSL::gsl HDF5::HDF5 OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus PNG::PNG)
 

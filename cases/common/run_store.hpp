@@ -13,15 +13,15 @@
 #include <optional>
 #include <string>
 
+#include "physics_fingerprint.hpp"
 #include "run/run_record.hpp"
 
 namespace saltation::cases {
 
-// A fingerprint of what decides a run's numbers: the core's and the case runner's sources, the
-// compiler, its flags and the processor (cmake/physics_fingerprint.cmake; generated at build
-// time). Part of every key, so that a run kept by a build that may compute differently is never
-// reused; the same in every case program of one build, so that the cases share runs.
-std::string physics_fingerprint();
+// The build's physics fingerprint (core/physics_fingerprint.hpp) is part of every key, so that a
+// run kept by a build that may compute differently is never reused; it is the same in every case
+// program of one build, so that the cases share runs.
+using saltation::physics_fingerprint;
 
 // The file of a run in the store: the hash of its key without the build token, so that a run of
 // another build is found (and replaced, or reused with any_build).
