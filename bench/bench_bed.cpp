@@ -84,9 +84,9 @@ int main(int argc, char** argv) {
       recipe.grains = BedRecipe::grains_for_layers(box, 12);
       recipe.seed = 1;
       SettleReport report;
-      grains = settled_bed(recipe, bed_store, report);
-      std::cerr << "standard bed: " << grains.size() << (report.from_store ? " grains from " : " grains settled into ")
-                << bed_store << "\n";
+      const BedStore store{.directory = bed_store};
+      grains = settled_bed(recipe, store, report);
+      std::cerr << "standard bed: " << grains.size() << " grains " << describe(report, store) << "\n";
     }
     if (replicate > 1) grains = replicate_along_x(grains, box, replicate);
   } catch (const std::exception& e) {

@@ -124,34 +124,89 @@ Grains settle_bed(const BedRecipe& r, SettleReport& report, const std::function<
 }
 
 namespace {
-std::string hash_name(const std::string& key, int dimension) {
+namespace fs = std::filesystem;
+
+// bed-<dim>d-<16 hex digits of the recipe's hash>: the start of the name of every bed of a recipe,
+// whichever build settled it.
+std::string recipe_stem(const std::string& key, int dimension) {
   Fnv1a h;
   h.add(key);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "bed-%dd-%016llx.h5", dimension, static_cast<unsigned long long>(h.value()));
+  std::snprintf(buf, sizeof buf, "bed-%dd-%016llx", dimension, static_cast<unsigned long long>(h.value()));
   return buf;
+}
+
+struct StoredBed {
+  fs::path file;
+  std::string physics;  // "": a bed from before beds recorded their build
+  fs::file_time_type settled;
+};
+
+// The store's beds of this recipe (the recipe they record checked, not only its hash), the one
+// settled first first. A bed file is written once and renamed into place (commit_partial), so
+// its modification time is when it was settled; the name breaks ties, so the order is a rule.
+std::vector<StoredBed> beds_of_recipe(const fs::path& directory, const std::string& stem, const std::string& key) {
+  std::vector<StoredBed> found;
+  if (!fs::is_directory(directory)) return found;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory)) {
+    const std::string name = entry.path().filename().string();
+    // <stem>.h5 (no build recorded) or <stem>-<fingerprint>.h5; not a .partial being written.
+    if (!name.starts_with(stem) || !name.ends_with(".h5")) continue;
+    const std::string build = name.substr(stem.size(), name.size() - stem.size() - 3);
+    if (!build.empty() && build[0] != '-') continue;
+    auto f = h5::open_file(entry.path());
+    if (h5::read_attribute_string(f.id(), "recipe") != key) continue;  // another recipe of the same hash
+    found.push_back({entry.path(),
+                     h5::attribute_exists(f.id(), "physics") ? h5::read_attribute_string(f.id(), "physics") : "",
+                     entry.last_write_time()});
+  }
+  std::sort(found.begin(), found.end(), [](const StoredBed& a, const StoredBed& b) {
+    return a.settled != b.settled ? a.settled < b.settled : a.file < b.file;
+  });
+  return found;
+}
+
+std::string of_physics(const std::string& physics) {
+  return physics.empty() ? "of a physics not recorded (settled before beds recorded their build)" : "of physics " + physics;
 }
 }  // namespace
 
-Grains settled_bed(const BedRecipe& r, const std::filesystem::path& store, SettleReport& report,
+Grains settled_bed(const BedRecipe& r, const BedStore& store, SettleReport& report,
                    const std::function<void(double, double)>& progress) {
+  if (store.build.empty() || store.build.find_first_not_of("0123456789abcdefghijklmnopqrstuvwxyz") != std::string::npos)
+    throw std::invalid_argument("bed store " + store.directory.string() + ": the physics fingerprint \"" + store.build +
+                                "\" is not one: expected lower-case letters and digits (physics_fingerprint.hpp)");
   const std::string key = r.key();
-  const std::filesystem::path path = store / hash_name(key, r.setup.box.dimension);
-  if (std::filesystem::exists(path)) {
-    auto f = h5::open_file(path);
-    if (h5::read_attribute_string(f.id(), "recipe") == key) {
-      report.from_store = true;
-      report.time = h5::read_attribute_double(f.id(), "settle_time");
-      report.kinetic_energy_per_grain = h5::read_attribute_double(f.id(), "kinetic_energy_per_grain");
-      return read_grains(f.id());
-    }
+  const std::string stem = recipe_stem(key, r.setup.box.dimension);
+  const std::vector<StoredBed> found = beds_of_recipe(store.directory, stem, key);
+  const StoredBed* reuse = nullptr;
+  for (const StoredBed& b : found)
+    if (b.physics == store.build && !reuse) reuse = &b;
+  if (store.any_build && !found.empty()) reuse = &found.front();
+  report = SettleReport{};
+  if (reuse) {
+    report.from_store = true;
+    report.file = reuse->file;
+    report.physics = reuse->physics;
+    auto f = h5::open_file(reuse->file);
+    report.time = h5::read_attribute_double(f.id(), "settle_time");
+    report.kinetic_energy_per_grain = h5::read_attribute_double(f.id(), "kinetic_energy_per_grain");
+    for (const StoredBed& b : found)
+      if (&b != reuse) report.other_physics.push_back(b.physics);
+    return read_grains(f.id());
   }
+  const fs::path path = store.directory / (stem + "-" + store.build + ".h5");
+  for (const StoredBed& b : found)
+    if (b.file != path) report.other_physics.push_back(b.physics);  // kept beside this build's bed
   Grains g = settle_bed(r, report, progress);
-  std::filesystem::create_directories(store);
+  report.file = path;
+  report.physics = store.build;
+  fs::create_directories(store.directory);
   {
     auto f = h5::create_file(partial_path(path));
     write_grains(f.id(), g, /*memory_order=*/false);
     h5::write_attribute(f.id(), "recipe", key);
+    h5::write_attribute(f.id(), "physics", store.build);
     h5::write_attribute(f.id(), "settle_time", report.time);
     h5::write_attribute(f.id(), "kinetic_energy_per_grain", report.kinetic_energy_per_grain);
   }
@@ -160,6 +215,24 @@ Grains settled_bed(const BedRecipe& r, const std::filesystem::path& store, Settl
   // run and every later one start from the same state.
   auto f = h5::open_file(path);
   return read_grains(f.id());
+}
+
+std::string describe(const SettleReport& report, const BedStore& store) {
+  std::ostringstream s;
+  if (report.from_store) {
+    s << "reused from " << report.file.string();
+    if (report.physics != store.build)
+      s << ", " << of_physics(report.physics) << " (this build is " << store.build << "; any build's bed allowed)";
+    return s.str();
+  }
+  s << "settled " << (report.other_physics.empty() ? "" : "afresh ") << "into " << report.file.string() << " in "
+    << report.time << " time units";
+  if (!report.other_physics.empty()) {
+    s << " (the store's " << (report.other_physics.size() == 1 ? "bed of this recipe is " : "beds of this recipe are ");
+    for (std::size_t k = 0; k < report.other_physics.size(); ++k) s << (k ? ", " : "") << of_physics(report.other_physics[k]);
+    s << (report.other_physics.size() == 1 ? ", " : "; ") << "this build is " << store.build << ")";
+  }
+  return s.str();
 }
 
 double packing_fraction(const Grains& g, const Box& box, double y_low, double y_high) {

@@ -212,7 +212,7 @@ const std::vector<Key>& schema() {
        [](S s) { return integer_text(s.bed_seed_or_scene()); }},
       {"bed", "file", "string", "", "file: grain file (diameter x y z per line, '# box:' header)",
        [](Scene& s, N n, W w) { s.bed_file = text(n, w); }, [](S s) { return quoted(s.bed_file.string()); }},
-      {"bed", "store", "string", "\"build/beds\"", "generate: where settled beds are kept and reused",
+      {"bed", "store", "string", "\"build/beds\"", "generate: where settled beds are kept, by recipe and build, and reused by the build that settled them",
        [](Scene& s, N n, W w) { s.bed_store = text(n, w); }, none},
       {"bed", "settle_kinetic_energy", "number", "1e-3", "generate: settled below this kinetic energy per grain, m g D",
        [](Scene& s, N n, W w) { s.settle_kinetic_energy = number_in(n, w, 1e-12, 1.0, "1e-12 to 1"); },

@@ -73,20 +73,19 @@ void write_header(std::ostream& log, const Scene& s, std::size_t grains, std::ui
 
 }  // namespace
 
-Grains initial_grains(const Scene& scene, std::ostream& log) {
+Grains initial_grains(const Scene& scene, std::ostream& log, bool any_builds_bed) {
   using B = Scene::BedSource;
   Grains g;
   if (scene.bed_source == B::generate) {
     SettleReport report;
     const BedRecipe recipe = scene.bed_recipe();
+    const BedStore store{.directory = scene.bed_store, .any_build = any_builds_bed};
     Progress progress("settling bed", recipe.time_limit, scene.progress);
-    g = settled_bed(recipe, scene.bed_store, report, [&](double t, double ke) {
+    g = settled_bed(recipe, store, report, [&](double t, double ke) {
       progress.update(t, 0);
       (void)ke;
     });
-    log << "  bed: " << g.size() << " grains " << (report.from_store ? "reused from " : "settled into ")
-        << scene.bed_store.string() << (report.from_store ? "" : " in " + std::to_string(report.time) + " time units")
-        << "\n";
+    log << "  bed: " << g.size() << " grains " << describe(report, store) << "\n";
   } else if (scene.bed_source == B::file) {
     GrainFile file;
     try {

@@ -30,9 +30,10 @@ struct RunSummary {
   int signal = 0;                    // the signal that stopped it (interrupt.hpp), or 0
 };
 
-// The grains a scene starts from: a settled bed (generated or reused from the bed store), a grain
-// file, or the explicit [[grain]] list. Throws std::invalid_argument on inconsistent input.
-Grains initial_grains(const Scene& scene, std::ostream& log);
+// The grains a scene starts from: a settled bed (generated, or reused from the bed store when this
+// build settled it; with `any_builds_bed`, whichever build did: bed.hpp, BedStore), a grain file,
+// or the explicit [[grain]] list. Throws std::invalid_argument on inconsistent input.
+Grains initial_grains(const Scene& scene, std::ostream& log, bool any_builds_bed = false);
 
 // Stops with a checkpoint at the end of the step during which SIGTERM or SIGINT arrived, when
 // the program has called stop_on_signals() (interrupt.hpp).

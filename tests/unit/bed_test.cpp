@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "bed.hpp"
+#include "io/hdf5.hpp"
+#include "support/damage.hpp"
 #include "support/same_grains.hpp"
 #include "support/temp_dir.hpp"
 
@@ -110,17 +114,17 @@ TEST(Bed, SettledBedLiesInsideTheBox) {
     }
 }
 
-// settled_bed keeps the bed in the store under a name derived from the recipe: the second call
-// reads it (from_store) and hands back exactly the grains of the first; a different recipe does
-// not pick it up.
+// settled_bed keeps the bed in the store under a name derived from the recipe and the build: the
+// second call reads it (from_store) and hands back exactly the grains of the first; a different
+// recipe does not pick it up.
 TEST(Bed, StoreReusesTheSettledBed) {
   test::TempDir store("bed-store");
   const BedRecipe r = recipe(2, 20.0, 5.0, 3);
   SettleReport first, second, other;
-  const Grains a = settled_bed(r, store.path(), first);
+  const Grains a = settled_bed(r, {store.path()}, first);
   EXPECT_FALSE(first.from_store);
   ASSERT_EQ(std::distance(std::filesystem::directory_iterator(store.path()), {}), 1) << "one bed file in the store";
-  const Grains b = settled_bed(r, store.path(), second);
+  const Grains b = settled_bed(r, {store.path()}, second);
   EXPECT_TRUE(second.from_store);
   EXPECT_EQ(second.time, first.time);
   ASSERT_EQ(a.size(), r.grains);
@@ -130,10 +134,98 @@ TEST(Bed, StoreReusesTheSettledBed) {
 
   BedRecipe changed = r;
   changed.seed = 4;
-  const Grains c = settled_bed(changed, store.path(), other);
+  const Grains c = settled_bed(changed, {store.path()}, other);
   EXPECT_FALSE(other.from_store);
   EXPECT_NE(c.x, a.x);
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(store.path()), {}), 2);
+}
+
+std::ptrdiff_t files_in(const std::filesystem::path& directory) {
+  return std::distance(std::filesystem::directory_iterator(directory), {});
+}
+
+// A bed records the physics fingerprint of the build that settled it, and a build reuses only its
+// own: another build's bed of the same recipe (marked here by one grain moved, so that a bed read
+// from it shows) is not reused but kept, this build settles its own beside it and reuses that one
+// the next time, and the log says which it did. A bed from before beds recorded their build is no
+// build's. With any_build the store's first bed of the recipe is reused, whichever build settled
+// it, and nothing is settled.
+TEST(Bed, StoreReusesOnlyABedOfThisBuildUnlessAnyBuildIsAllowed) {
+  namespace fs = std::filesystem;
+  test::TempDir store("bed-store-builds");
+  const BedRecipe r = recipe(2, 20.0, 5.0, 3);
+  const BedStore older{.directory = store.path(), .build = "00000000000000aa"};
+  const BedStore newer{.directory = store.path(), .build = "00000000000000bb"};
+  SettleReport settled, read;
+  const Grains unmarked = settled_bed(r, older, settled);
+  ASSERT_FALSE(settled.from_store);
+  const fs::path older_file = settled.file;
+  EXPECT_TRUE(older_file.filename().string().ends_with("-00000000000000aa.h5")) << older_file;
+  // Grain 0 moved by half a diameter, inside the box.
+  const double marked_x = unmarked.x[0] + (unmarked.x[0] < 0.5 * r.setup.box.length ? 0.5 : -0.5);
+  // The mark leaves the file's time, when it was settled, as it was (the store's order, bed.hpp).
+  const auto settled_at = fs::last_write_time(older_file);
+  test::set_value(older_file, "x", 0, marked_x);
+  fs::last_write_time(older_file, settled_at);
+  const Grains marked = settled_bed(r, older, read);
+  ASSERT_TRUE(read.from_store);
+  ASSERT_EQ(marked.x[0], marked_x) << "the older build reads its own bed, mark included";
+
+  SettleReport fresh;
+  const Grains own = settled_bed(r, newer, fresh);
+  EXPECT_FALSE(fresh.from_store) << "another build's bed is not reused";
+  EXPECT_EQ(own.x[0], unmarked.x[0]) << "settled afresh: the same code settles the same bed, without the mark";
+  EXPECT_EQ(fresh.physics, newer.build);
+  EXPECT_EQ(fresh.other_physics, std::vector<std::string>{older.build});
+  EXPECT_NE(fresh.file, older_file);
+  EXPECT_TRUE(fs::exists(older_file)) << "the other build's bed is kept beside this build's";
+  EXPECT_EQ(files_in(store.path()), 2);
+  const std::string log = describe(fresh, newer);
+  EXPECT_NE(log.find("settled afresh into " + fresh.file.string()), std::string::npos) << log;
+  EXPECT_NE(log.find("(the store's bed of this recipe is of physics 00000000000000aa, this build is 00000000000000bb)"),
+            std::string::npos) << log;
+
+  SettleReport again;
+  const Grains own_again = settled_bed(r, newer, again);
+  EXPECT_TRUE(again.from_store) << "a build reuses its own bed";
+  EXPECT_EQ(again.physics, newer.build);
+  EXPECT_EQ(again.file, fresh.file);
+  test::expect_same_grains(own, own_again, "this build's bed, reused");
+  EXPECT_EQ(describe(again, newer), "reused from " + fresh.file.string());
+
+  // Any build's bed: the first settled (the older build's, marked), read, not settled.
+  const BedStore any{.directory = store.path(), .build = "00000000000000cc", .any_build = true};
+  SettleReport reused;
+  const Grains g = settled_bed(r, any, reused);
+  EXPECT_TRUE(reused.from_store);
+  EXPECT_EQ(reused.physics, older.build);
+  test::expect_same_grains(g, marked, "the first bed of the recipe, of another build");
+  EXPECT_EQ(files_in(store.path()), 2) << "nothing settled";
+  EXPECT_NE(describe(reused, any).find("of physics 00000000000000aa (this build is 00000000000000cc; any build's bed allowed)"),
+            std::string::npos) << describe(reused, any);
+
+  // A bed from before beds recorded their build: named by its recipe alone, no `physics`.
+  std::string legacy_name = older_file.filename().string();
+  legacy_name.erase(legacy_name.find("-00000000000000aa"), 17);
+  const fs::path legacy = store.path() / legacy_name;
+  fs::rename(older_file, legacy);
+  {
+    h5::Handle f(H5Fopen(legacy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    ASSERT_GE(H5Adelete(f.id(), "physics"), 0);
+  }
+  fs::last_write_time(legacy, settled_at);
+  const BedStore another{.directory = store.path(), .build = "00000000000000dd"};
+  SettleReport beside_legacy;
+  settled_bed(r, another, beside_legacy);
+  EXPECT_FALSE(beside_legacy.from_store) << "a bed of no recorded build is not this build's";
+  EXPECT_EQ(beside_legacy.other_physics, (std::vector<std::string>{"", newer.build})) << "the first settled first";
+  EXPECT_NE(describe(beside_legacy, another).find("of a physics not recorded"), std::string::npos);
+  SettleReport legacy_reused;
+  const BedStore any_of_legacy{.directory = store.path(), .build = "00000000000000dd", .any_build = true};
+  test::expect_same_grains(settled_bed(r, any_of_legacy, legacy_reused), marked, "the recipe's first bed, of no build");
+  EXPECT_EQ(legacy_reused.physics, "");
+
+  EXPECT_THROW(settled_bed(r, BedStore{.directory = store.path(), .build = "../x"}, read), std::invalid_argument);
 }
 
 }  // namespace

@@ -145,7 +145,7 @@ TEST(WindGrid, PackingRuleReadsSlabsOneDiameterThick) {
 
 Grains settled(const BedRecipe& recipe, const test::TempDir& store) {
   SettleReport report;
-  return settled_bed(recipe, store.path(), report);
+  return settled_bed(recipe, {store.path()}, report);
 }
 
 BedRecipe small_bed_3d(std::uint64_t seed) {

@@ -435,7 +435,7 @@ TEST(WindBedHeight, NearTheSurfaceOfASettledBed) {
   test::TempDir store("wind-bed");
   SettleReport report;
   const BedRecipe recipe = small_bed_2d();
-  const Grains g = settled_bed(recipe, store.path(), report);
+  const Grains g = settled_bed(recipe, {store.path()}, report);
   const Box& box = recipe.setup.box;
   const double surface = surface_height(g, box);
   const Material m;
@@ -488,7 +488,7 @@ TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
   test::TempDir store("wind-checkpoint");
   SettleReport report;
   const BedRecipe recipe = small_bed_2d();
-  Grains bed = settled_bed(recipe, store.path(), report);
+  Grains bed = settled_bed(recipe, {store.path()}, report);
   for (std::size_t i = 0; i < bed.size(); ++i)
     if (bed.y[i] > 4.5 && i % 3 == 0) bed.vx[i] = 20.0, bed.vy[i] = 15.0;  // a splash
   WindSetup w = wind_with_shields(0.1);
