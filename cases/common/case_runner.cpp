@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <optional>
@@ -161,13 +162,23 @@ struct CheckpointPolicy {
 };
 std::mutex hdf5_turn;
 
+// Whether the checkpoint beside a run's file is this run's (the same key; with any_build, of the
+// same scene by another build too: the user vouches that the physics did not change). Only whose
+// it is is read: CorruptCheckpoint when even that cannot be.
+bool is_this_runs_checkpoint(const fs::path& checkpoint, const std::string& key, bool any_build) {
+  if (!fs::exists(checkpoint)) return false;
+  const std::string owner = read_checkpoint_fingerprint(checkpoint);
+  return any_build ? key_without_build(owner) == key_without_build(key) : owner == key;
+}
+
 // One run: the scene's steps with the flux and profile observers, then the core's tallies. It
-// continues from its checkpoint when one of this run exists (the same key; with any_build, from
-// another build too: the user vouches that the physics did not change), and refuses a corrupted
-// one (CorruptCheckpoint); nothing when it stopped with a checkpoint, at stop_after_steps or on
-// SIGTERM or SIGINT (interrupt.hpp).
-std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs::path& checkpoint, const std::string& key,
-                                 const CheckpointPolicy& policy, bool any_build, const Provenance& provenance) {
+// continues from its checkpoint when one of this run exists (is_this_runs_checkpoint), and
+// refuses a corrupted one (CorruptCheckpoint); otherwise it starts from `bed()`, asked for only
+// then. Nothing when it stopped with a checkpoint, at stop_after_steps or on SIGTERM or SIGINT
+// (interrupt.hpp).
+std::optional<RunRecord> run_one(const Scene& scene, const std::function<const Grains&()>& bed, const fs::path& checkpoint,
+                                 const std::string& key, const CheckpointPolicy& policy, bool any_build,
+                                 const Provenance& provenance) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   // Ch. 7's measurements, only when the scene asks for them (observers that do not exist cost nothing),
@@ -184,14 +195,10 @@ std::optional<RunRecord> run_one(const Scene& scene, const Grains& bed, const fs
     std::lock_guard<std::mutex> hold(hdf5_turn);
     // Another run's checkpoint (another build's, say) is started over, as it always was, and only
     // this run's is read whole, so that a damaged one is refused rather than resumed.
-    if (fs::exists(checkpoint)) {
-      const std::string owner = read_checkpoint_fingerprint(checkpoint);
-      const bool same = any_build ? key_without_build(owner) == key_without_build(key) : owner == key;
-      if (same) resumed = read_checkpoint(checkpoint);
-      if (resumed && resumed->observer_states.size() != 3 + measured.size()) resumed.reset();  // not the case runner's
-    }
+    if (is_this_runs_checkpoint(checkpoint, key, any_build)) resumed = read_checkpoint(checkpoint);
+    if (resumed && resumed->observer_states.size() != 3 + measured.size()) resumed.reset();  // not the case runner's
   }
-  SceneSteps steps(scene, resumed ? resumed->state.grains : bed, !resumed);
+  SceneSteps steps(scene, resumed ? resumed->state.grains : bed(), !resumed);
   FluxSeries flux;
   ProfileMean profiles;
   double wall_before = 0.0;
@@ -269,12 +276,16 @@ class FileLock {
   int fd_;
 };
 
-// The bed a scene starts from, settled (or read) once per recipe in the main thread (HDF5 is not
-// called from the workers). Under the bed store's lock: the tasks of a job array or the local
-// processes that start together (--only-runs) would otherwise settle the same bed at once into
-// one partial file; with the lock, the first settles and keeps it, the others read it.
+// The bed a scene starts from, settled (or read) once per recipe and store: a process is one
+// build, and the store keeps each build's beds apart (bed.hpp, BedStore); with `any_build`, a bed
+// of any build's (--reuse-beds-of-any-build). Under the bed store's lock: the tasks of a job
+// array or the local processes that start together (--only-runs) would otherwise settle the same
+// bed at once into one partial file; with the lock, the first settles and keeps it, the others
+// read it. Not thread-safe: the main thread asks before the workers start, a worker under
+// hdf5_turn.
 class Beds {
  public:
+  explicit Beds(bool any_build) : any_build_(any_build) {}
   const Grains& of(const Scene& scene) {
     const std::string key = scene.bed_source == Scene::BedSource::generate ? scene.bed_recipe().key() + scene.bed_store.string()
                                                                             : canonical_text(scene);
@@ -286,13 +297,14 @@ class Beds {
         fs::create_directories(scene.bed_store);
         hold.emplace(scene.bed_store / ".settling.lock");
       }
-      it = beds_.emplace(key, initial_grains(scene, log)).first;
+      it = beds_.emplace(key, initial_grains(scene, log, any_build_)).first;
       std::cerr << log.str();
     }
     return it->second;
   }
 
  private:
+  bool any_build_;
   std::map<std::string, Grains> beds_;
 };
 
@@ -334,14 +346,16 @@ int run_case(const Case& c, int argc, char** argv) {
   std::string preset = "ci", out_dir, reference_dir = (root / "reference" / c.name).string(), bed_store = "build/beds";
   std::string run_store = "build/runs";
   std::string results_dir;
-  bool check_only = false, fresh = false, any_build = false, write_reference = false, no_figures = false;
+  bool check_only = false, fresh = false, any_build = false, any_builds_bed = false, write_reference = false,
+       no_figures = false;
   // One run per CPU this process may use (thread_count.hpp), not per CPU of the machine.
   auto workers = static_cast<unsigned>(default_thread_count());
   std::vector<std::string> settings_cli, parameters_cli;
   app.add_option("--preset", preset, "a preset of cases/" + c.name + "/presets.toml (ci, paper, thesis)");
   app.add_option("--out", out_dir, "output directory (default build/cases/" + c.name + "/<preset>)");
   app.add_option("--reference", reference_dir, "directory of targets.tsv and <preset>.tsv");
-  app.add_option("--bed-store", bed_store, "where settled beds are kept");
+  app.add_option("--bed-store", bed_store, "where settled beds are kept, each under its recipe and the physics "
+                 "fingerprint of the build that settled it; a build reuses its own, and settles its own beside another's");
   app.add_option("--run-store", run_store, "where runs are kept, shared by every case and preset (resume, reuse)");
   app.add_option("--workers", workers, "runs at a time (each on one thread)")->check(CLI::Range(1u, 1024u));
   app.add_option("--set", settings_cli,
@@ -359,8 +373,13 @@ int run_case(const Case& c, int argc, char** argv) {
                  "stop each run with a checkpoint after this many steps of this invocation, exit 3 (for tests of resuming)");
   app.add_flag("--fresh", fresh, "run every run again, ignoring the ones kept in the run store");
   app.add_flag("--reuse-runs-of-any-build", any_build,
-               "reuse kept runs and continue checkpoints even if another build computed them: for a changed "
-               "analysis, or a change of the code that leaves the physics as it was (you vouch for it)");
+               "reuse kept runs and continue checkpoints even if another build computed them, and start the runs "
+               "not yet begun from any build's bed (--reuse-beds-of-any-build): for a changed analysis, or a change "
+               "of the code that leaves the physics as it was (you vouch for it)");
+  app.add_flag("--reuse-beds-of-any-build", any_builds_bed,
+               "start the runs from the bed store's bed of their recipe even if another build settled it (the first "
+               "settled, when several builds did), instead of settling this build's own: for runs on the same bed "
+               "as another build's (you vouch that the settling did not change)");
   app.add_flag("--check-only", check_only, "re-check results.tsv in --results (default --out) without running");
   app.add_option("--results", results_dir, "with --check-only: the directory holding results.tsv");
   app.add_flag("--write-reference", write_reference,
@@ -393,6 +412,7 @@ int run_case(const Case& c, int argc, char** argv) {
   }
   stop_on_signals();
   policy.every_s = 60.0 * checkpoint_minutes;
+  any_builds_bed = any_builds_bed || any_build;
   if (out_dir.empty()) out_dir = "build/cases/" + c.name + "/" + preset;
   const bool custom = !settings_cli.empty() || !parameters_cli.empty();
   // The provenance line of the case's tables (each kept run carries its own, with its scene).
@@ -428,7 +448,7 @@ int run_case(const Case& c, int argc, char** argv) {
       std::set<std::string> not_met = only;
       if (!list_runs)
         std::cerr << c.name << ", preset " << preset << (custom ? " (custom)" : "") << "; outputs in " << ctx.out.string() << "\n";
-      Beds beds;
+      Beds beds(any_builds_bed);
       std::vector<PlannedRun> runs;
       std::vector<fs::path> kept_as;
       for (int stage = 0;; ++stage) {
@@ -492,8 +512,21 @@ int run_case(const Case& c, int argc, char** argv) {
           std::cerr << "reusing " << reused << " of " << batch.size() << " runs kept in "
                     << run_store << " (--fresh to run them again)"
                     << (any_build ? "; --reuse-runs-of-any-build: they may come from another build" : "") << "\n";
+        // The beds, settled or read here, in the main thread, for the runs that start afresh; a run
+        // that continues from its checkpoint needs none, so a continued sweep settles nothing.
+        // (A corrupted checkpoint is refused by its run; one that turns out not to be this
+        // runner's asks for its bed from its worker, under hdf5_turn.)
         std::vector<const Grains*> bed(batch.size(), nullptr);
-        for (std::size_t k : pending) bed[k] = &beds.of(scenes[k]);
+        for (std::size_t k : pending) {
+          const fs::path checkpoint = fs::path(kept_as[kept_as.size() - batch.size() + k]).replace_extension(".checkpoint.h5");
+          bool continues = false;
+          try {
+            continues = !fresh && is_this_runs_checkpoint(checkpoint, keys[k], any_build);
+          } catch (const CorruptCheckpoint&) {
+            continues = true;  // refused by run_one, with its message
+          }
+          if (!continues) bed[k] = &beds.of(scenes[k]);
+        }
         std::atomic<std::size_t> interrupted{0}, not_started{0};
         run_all(pending.size(), workers, [&](std::size_t q) {
           if (stop_requested()) {  // SIGTERM or SIGINT: the runs in progress checkpoint, no new one starts
@@ -505,7 +538,12 @@ int run_case(const Case& c, int argc, char** argv) {
           const fs::path checkpoint = fs::path(kept).replace_extension(".checkpoint.h5");
           if (fresh) fs::remove(checkpoint);
           const Provenance run_provenance = provenance_of(scenes[k], c.name, build);  // on the worker's one thread
-          const auto record = run_one(scenes[k], *bed[k], checkpoint, keys[k], policy, any_build, run_provenance);
+          const auto bed_of_run = [&]() -> const Grains& {
+            if (bed[k]) return *bed[k];
+            std::lock_guard<std::mutex> hold(hdf5_turn);
+            return beds.of(scenes[k]);
+          };
+          const auto record = run_one(scenes[k], bed_of_run, checkpoint, keys[k], policy, any_build, run_provenance);
           if (!record) {
             ++interrupted;
             return false;

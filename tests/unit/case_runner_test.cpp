@@ -144,5 +144,66 @@ TEST(CaseRunner, ADamagedCheckpointIsRefusedAndAnotherBuildsIsStartedOver) {
   EXPECT_FALSE(fs::exists(checkpoint)) << "the completed run removes the checkpoint beside its file";
 }
 
+// A run continued from its checkpoint starts from the checkpoint's grains, not from a bed, so the
+// runner settles none for it: with the bed store emptied, the continued run completes and the
+// store stays empty. A bed of another build (this build's own, its recorded physics and its name
+// made another's) is not reused: the runner settles its own beside it and says so; with
+// --reuse-beds-of-any-build, or --reuse-runs-of-any-build, it starts from the other build's bed.
+// (--stop-after-steps 1: each invocation only needs its bed; --fresh: and it does need one.)
+TEST(CaseRunner, AContinuedRunSettlesNoBedAndAnotherBuildsBedIsNotReused) {
+  test::TempDir dir("case-runner-beds");
+  const fs::path beds = dir.path() / "beds";
+  const std::string custom =
+      "--preset ci --workers 1 --no-figures --bed-store " + beds.string() + " --run-store " +
+      (dir.path() / "runs").string() + " --out " + (dir.path() / "out").string() +
+      " --param sweep=[0.1] series=[] grain_check=[] bed_height_check=[] perturbed_of_theta_c=[] settling_of_theta_c=[]"
+      " transient_s=0.1 --set scene.duration_s=0.3";
+  ASSERT_EQ(run(custom + " --stop-after-steps 2000", dir.path() / "first.log"), 3) << text(dir.path() / "first.log");
+  EXPECT_NE(text(dir.path() / "first.log").find("bed: "), std::string::npos) << text(dir.path() / "first.log");
+  fs::remove_all(beds);
+  ASSERT_EQ(run(custom, dir.path() / "continued.log"), 0) << text(dir.path() / "continued.log");
+  const std::string continued = text(dir.path() / "continued.log");
+  EXPECT_NE(continued.find("continued from its checkpoint"), std::string::npos) << continued;
+  EXPECT_EQ(continued.find("bed: "), std::string::npos) << continued;
+  EXPECT_FALSE(fs::exists(beds)) << "a continued run settles no bed";
+
+  const auto bed_files = [&] {
+    std::vector<fs::path> found;
+    for (const auto& f : fs::directory_iterator(beds))
+      if (f.path().extension() == ".h5") found.push_back(f.path());
+    return found;
+  };
+  const std::string once = custom + " --fresh --stop-after-steps 1";
+  ASSERT_EQ(run(once, dir.path() / "own.log"), 3) << text(dir.path() / "own.log");
+  ASSERT_EQ(bed_files().size(), 1u);
+  const fs::path own = bed_files()[0];
+  const std::string name = own.filename().string();  // bed-2d-<recipe>-<this build>.h5
+  const std::string build = name.substr(name.rfind('-') + 1, name.size() - name.rfind('-') - 4);
+  ASSERT_EQ(build.size(), 16u) << name;
+  const fs::path other = beds / (name.substr(0, name.rfind('-') + 1) + "0000000000000000.h5");
+  const auto settled_at = fs::last_write_time(own);  // kept: the store orders its beds by when they were settled
+  test::set_attribute(own, "physics", "0000000000000000");
+  fs::rename(own, other);
+  fs::last_write_time(other, settled_at);
+
+  ASSERT_EQ(run(once, dir.path() / "afresh.log"), 3) << text(dir.path() / "afresh.log");
+  const std::string afresh = text(dir.path() / "afresh.log");
+  EXPECT_NE(afresh.find("settled afresh into " + own.string()), std::string::npos) << afresh;
+  EXPECT_NE(afresh.find("(the store's bed of this recipe is of physics 0000000000000000, this build is " + build + ")"),
+            std::string::npos) << afresh;
+  EXPECT_EQ(bed_files().size(), 2u) << "this build's bed beside the other's";
+
+  for (const char* option : {" --reuse-beds-of-any-build", " --reuse-runs-of-any-build"}) {
+    ASSERT_EQ(run(once + option, dir.path() / "any.log"), 3) << option << "\n" << text(dir.path() / "any.log");
+    const std::string any = text(dir.path() / "any.log");
+    EXPECT_NE(any.find("reused from " + other.string() + ", of physics 0000000000000000 (this build is " + build +
+                       "; any build's bed allowed)"), std::string::npos) << option << "\n" << any;
+    EXPECT_EQ(bed_files().size(), 2u) << option;
+  }
+  ASSERT_EQ(run(once, dir.path() / "again.log"), 3) << text(dir.path() / "again.log");
+  const std::string again = text(dir.path() / "again.log");
+  EXPECT_NE(again.find("reused from " + own.string() + "\n"), std::string::npos) << again;
+}
+
 }  // namespace
 }  // namespace saltation
