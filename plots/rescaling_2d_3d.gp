@@ -6,8 +6,8 @@ set datafile commentschars "#"
 set termoption noenhanced
 
 result(key) = system("awk -F'\t' '$1 == \"".key."\" {print $2}' ".dir."/results.tsv")
-value(key, fallback) = (result(key) ne "" && result(key) ne "nan") ? real(result(key)) : fallback
-kc = value("concentration_factor", 0.62); kv = value("mean_vx_factor", 0.79)
+result_or(key, fallback) = (result(key) ne "" && result(key) ne "nan") ? real(result(key)) : fallback
+kc = result_or("concentration_factor", 0.62); kv = result_or("mean_vx_factor", 0.79)
 es = system("awk -F'\t' '!/^#/ && $1 == \"3d\" {print $2 + 0}' ".dir."/saturated_flux.tsv | sort -u | tr '\n' ' '")
 
 do for [term in "pngcairo svg"] {
@@ -39,6 +39,6 @@ do for [term in "pngcairo svg"] {
   set title "saturated flux (thesis figs. 4.16, 4.17): 3D (filled), 2D x the fitted factor (open)"
   set xlabel "theta"; set ylabel "q~"; set key top left; set logscale xy
   plot for [e in es] dir.'/saturated_flux.tsv' using (strcol(1) eq "3d" && $2 == real(e) && $6 == 1 ? $3 : NaN):4:5 with yerrorbars pt 7 title "3D e = ".e, \
-       for [e in es] '' using (strcol(1) eq "2d_disk" && $2 == real(e) && $6 == 1 ? $3 : NaN):(value("flux_factor_e".e, 1)*$4) with points pt 6 ps 1.5 title sprintf("2D e = %s x %.3g", e, value("flux_factor_e".e, NaN))
+       for [e in es] '' using (strcol(1) eq "2d_disk" && $2 == real(e) && $6 == 1 ? $3 : NaN):(result_or("flux_factor_e".e, 1)*$4) with points pt 6 ps 1.5 title sprintf("2D e = %s x %.3g", e, result_or("flux_factor_e".e, NaN))
   unset logscale xy
 }
