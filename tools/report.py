@@ -9,7 +9,7 @@ figures, the thesis check (check.tsv), the regression check (results.tsv against
 reference/<name>/<set>.tsv by the gate's rule, Check::pass in cases/common/checks.cpp), the cost
 (results.tsv's cost_*, runs.tsv) and the provenance (the tables' comment lines, the folder's
 README, its git log). Then each case's speed-accuracy trade (results/trade/trade.tsv) and the
-benchmark figures of README.md's "Benchmarks" section. A case with no results says so.
+benchmark figures of docs/benchmarks.md. A case with no results says so.
 
 A script in the page marks every figure that fails to load and counts them in #figure-status
 (tests/report/report_test.py reads it in headless Chromium). Python 3 standard library only.
@@ -293,10 +293,13 @@ def summary_row(root, s):
             e(s.values.get("cost_particle_steps", "–")), e(s.values.get("cost_run_seconds", "–"))]
 
 
-def readme_section(root, title):
-    text = (root / "README.md").read_text()
-    match = re.search(rf"^## {re.escape(title)}\n(.*?)(?=^## )", text, re.S | re.M)
-    return markdown(match.group(1)) if match else f"<p class='none'>README.md has no section {e(title)}</p>"
+def benchmarks(root):
+    """docs/benchmarks.md without its title: the speed figures against LAMMPS and their protocol."""
+    path = root / "docs" / "benchmarks.md"
+    if not path.exists():
+        return "<p class='none'>docs/benchmarks.md is missing</p>"
+    lines = path.read_text().splitlines()
+    return markdown("\n".join(lines[1:] if lines and lines[0].startswith("# ") else lines), top=2)
 
 
 def page(root, out, fresh_dir):
@@ -328,8 +331,7 @@ def page(root, out, fresh_dir):
                         + html_table(["set", "source", "thesis", "regression", "particle-steps", "run seconds"],
                                      rows, cell=lambda c: c))
     body += ["<h2>Overview</h2>"] + overview + sections
-    body += ["<h2 id='benchmarks'>Benchmarks against LAMMPS (README.md, section Benchmarks)</h2>",
-             readme_section(root, "Benchmarks")]
+    body += ["<h2 id='benchmarks'>Benchmarks against LAMMPS (docs/benchmarks.md)</h2>", benchmarks(root)]
     return ("<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>saltation results</title>"
             f"<style>{STYLE}</style><script>{CHECK_SCRIPT}</script></head><body>\n" + "\n".join(body)
             + "\n</body></html>\n")

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The report page (tools/report.py), built from the committed results and loaded in headless
 Chromium: every figure loads (the page's own script counts them into #figure-status once the
-page has loaded), every case has its section and every committed result set appears.
+page has loaded), every case has its section, every committed result set appears, and the
+benchmark section shows every table of docs/benchmarks.md.
 
     report_test.py --root SRC --out DIR                      # the page as written
     report_test.py --root SRC --out DIR --break-one-figure   # one figure overwritten with garbage:
@@ -83,6 +84,16 @@ def main():
         folder = results.parent.relative_to(args.root).as_posix()
         if folder not in text:
             failures.append(f"committed result set {folder}/ does not appear")
+    # The benchmark figures: the section after #benchmarks (the page's last) holds as many tables as
+    # docs/benchmarks.md, whose every table has one separator row ("| --- |").
+    bench_tables = sum(1 for line in (args.root / "docs" / "benchmarks.md").read_text().splitlines()
+                       if line.startswith("| ---"))
+    written = page.read_text()
+    shown = written[written.find("id='benchmarks'"):].count("<table") if "id='benchmarks'" in written else 0
+    if bench_tables == 0 or shown != bench_tables:
+        failures.append(f"the benchmark section shows {shown} of docs/benchmarks.md's {bench_tables} tables")
+    else:
+        print(f"benchmarks: {shown} tables from docs/benchmarks.md")
     print(f"{len(cases)} cases: {' '.join(cases)}")
     if failures:
         sys.exit("FAIL:\n  " + "\n  ".join(failures))
