@@ -10,7 +10,7 @@
 # build's they are another realization, and the comparison is printed, not failed. With
 # --in-process-store DIR (a run store that holds the in-process runner's paper runs, e.g.
 # build/runs), also: every run of the Slurm sweep is in DIR under the same file with the same key.
-# paper: hours (~2 core-hours, README, "Running on a cluster"); ci: minutes. Root; the daemons
+# paper: hours (~2 core-hours, docs/cluster.md); ci: minutes. Root; the daemons
 # are stopped at the end, whatever happens. A task that fails is resubmitted (twice at most):
 # only what is missing runs again.
 #   tests/cluster/preset_sweep.sh [--preset P] [--build DIR] [--in-process-store DIR] [--check-runs N]
