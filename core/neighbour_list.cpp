@@ -313,7 +313,7 @@ void NeighbourList::list_settled_pairs(const Grains& grains, const Box& box) {
   settled_cells_.first = 0, settled_cells_.end = static_cast<std::uint32_t>(settled_);
   index_range(settled_cells_, make_grid(y_ref.data(), 0, settled_, grains.radius, box), x_ref, y_ref, z_ref, cells_);
   settled_start_.assign(settled_ + 1, 0);
-  Search search{x_ref.data(), y_ref.data(), z_ref.data(), grains.radius.data(), skin_, box.length, box.width_periodic(),
+  Search search{x_ref.data(), y_ref.data(), z_ref.data(), grains.radius.data(), settled_skin_, box.length, box.width_periodic(),
                 settled_partners_};
   for (std::uint32_t i = 0; i < settled_; ++i) {
     search.half(settled_cells_, i, cells_[i]);
@@ -342,7 +342,9 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
                 found_[part]};
   for (auto i = static_cast<std::uint32_t>(std::max(begin, settled_)); i < end; ++i) {
     const std::size_t before = search.count;
+    search.skin = settled_reach();  // with the settled bed, each of its grains allowed settled_skin/2
     search.whole(settled_cells_, i);
+    search.skin = skin_;
     search.half(active_cells_, i, cells_[i]);
     start[i + 1] = static_cast<std::uint32_t>(search.count - before);  // a count until finish_pairs
   }
@@ -387,6 +389,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   const std::size_t n = grains.size();
   const double classic = 0.25 * skin_ * skin_;  // (skin/2)^2
   allowance2.assign(n, classic);
+  std::fill_n(allowance2.begin(), settled_, 0.25 * settled_skin_ * settled_skin_);
   // Each grain's listed partners, counted (saturating: only 0 .. few_partners matter).
   // A settled grain has three or more among the settled (choose_settled_bed), and its list holds
   // no other grain: the pairs listed at the others give theirs.
@@ -506,7 +509,9 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       const double g = std::sqrt(dx * dx + dy * dy + dz * dz) - ri - radius[j];
       gap = std::min(gap, j == i ? far : g);
     }
-    if (gap > skin_) allowance2[i] = 0.25 * gap * gap;  // G_i >= skin for an unlisted grain
+    // G_i >= skin for an unlisted grain. A settled grain unlisted with i is (skin + s)/2 >= s
+    // away at least (settled_reach), so G_i / 2 + s/2 still fits in its gap.
+    if (gap > skin_) allowance2[i] = 0.25 * gap * gap;
   }
 }
 
@@ -514,7 +519,8 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 // grain it is not listed with, G_s to one whose gap is searched too (slot != ~0u), G_o to one with
 // the classic skin/2, and a_i = min(G_s / 2, G_o - skin/2). Safe for every unlisted pair: two
 // searched grains may move G_s,i / 2 + G_s,k / 2 <= their gap, a searched and a classic one
-// G_o - skin/2 + skin/2 <= theirs. Against the bed (classic grains) a grain in flight is then
+// G_o - skin/2 + skin/2 <= theirs; to a settled grain, allowed s/2 (settled_skin), the gap
+// G_settled counts as G_settled - s/2. Against the bed (classic grains) a grain in flight is then
 // allowed nearly its whole gap instead of half of it; as it climbed from the bed, the halves
 // made a rebuild at every 1.5-fold of its height.
 // G_s comes in as `gap_searched`, from the searched grains alone (set_allowances). For G_o the
@@ -529,13 +535,16 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
                                          double gap_searched) const {
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
-  const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_;
+  const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_, half_settled = 0.5 * settled_skin_;
   constexpr double far = std::numeric_limits<double>::infinity();
-  double gap_other = far;  // G_o so far
-  const auto seen = [&] { return std::min(0.5 * gap_searched, gap_other - half_skin); };
-  // The classic grains of range r, shell by shell around cell c: on return, no grain of r unseen
-  // can lower a_i below seen(), or gap_other holds a lower bound of the unseen grains' gaps.
-  const auto search_range = [&](const CellRange& r, const Grid::Cell& c) {
+  // G_o so far, to the other classic grains and to the settled ones, which are allowed
+  // settled_skin/2 each: a_i = min(G_s / 2, G_o - skin/2, G_settled - settled_skin/2).
+  double gap_other = far, gap_settled = far;
+  const auto seen = [&] { return std::min({0.5 * gap_searched, gap_other - half_skin, gap_settled - half_settled}); };
+  // The classic grains of range r (each allowed `half`), shell by shell around cell c: on
+  // return, no grain of r unseen can lower a_i below seen(), or `gap` holds a lower bound of the
+  // unseen grains' gaps.
+  const auto search_range = [&](const CellRange& r, const Grid::Cell& c, double& gap, double half) {
     const Grid& g = r.grid;
     const auto [ix, iy, iz] = c;
     // The offsets that reach each cell once: [-(n - 1) / 2, n / 2] across a periodic direction,
@@ -552,11 +561,11 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
         for (std::uint32_t j = r.cell_start[cell], j_end = r.cell_start[cell + 1]; j < j_end; ++j) {
           if (slot[j] != ~0u) continue;  // a searched grain: in gap_searched (set_allowances)
           const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
-          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = gap_other + ri + radius[j];
+          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = gap + ri + radius[j];
           // The square root only for a grain nearer than the best so far (few: the cells near i
           // hold the bed's grains, most of them farther).
           if (d2 < beaten * beaten && std::find(listed, listed + listed_count, j) == listed + listed_count)
-            gap_other = std::min(gap_other, std::sqrt(d2) - ri - radius[j]);
+            gap = std::min(gap, std::sqrt(d2) - ri - radius[j]);
         }
       }
     };
@@ -575,22 +584,22 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
       // Every grain not yet seen lies beyond shell s in a direction with cells left, at least s
       // cells from c (a grain above or below r's cells, in its top or bottom row, only farther):
       // its gap is at least `unseen`, and a classic one could lower a_i to no less than
-      // unseen - skin/2.
+      // unseen - half.
       double reach = far;
       if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
       if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
       if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
       const double unseen = reach - ri - r_max;
-      if (seen() <= unseen - half_skin) return;
+      if (seen() <= unseen - half) return;
       if (unseen >= gap_reach) {  // the unseen grains count as at that gap: less than theirs, so still safe
-        gap_other = std::min(gap_other, unseen);
+        gap = std::min(gap, unseen);
         return;
       }
       if (reach == far) return;  // every cell seen
     }
   };
-  search_range(active_cells_, cells_[i]);
-  // The settled bed, its grains all with the classic skin/2 (G_o): a grain above its top grain
+  search_range(active_cells_, cells_[i], gap_other, half_skin);
+  // The settled bed, its grains all allowed settled_skin/2 (G_settled): a grain above its top grain
   // is at least its height above it away from every one, which stands for their gaps (less than
   // theirs, so safe). Scanned shell by shell instead, a grain a few D above the bed surface
   // searched many cells of the settled bed wholly below it: 16% of the step at theta = 0.44,
@@ -598,9 +607,9 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
   if (settled_ > 0) {
     const double above = yi - settled_top_ - ri - r_max;
     if (above > 0.0)
-      gap_other = std::min(gap_other, above);
+      gap_settled = std::min(gap_settled, above);
     else
-      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi));
+      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi), gap_settled, half_settled);
   }
   return seen();
 }

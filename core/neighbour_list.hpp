@@ -25,12 +25,21 @@
 // gives. A grain's pairs with the settled bed are listed at it, not at the settled grain, so that
 // the settled grains' lists do not change. The bed below h0 had been rebuilt with the grains in
 // flight every ~8.5 steps at theta = 0.44, half of the step (bench/JOURNAL.md).
+// The settled grains hardly move, and their pairs among themselves are listed within a smaller
+// skin s (settled_skin: a resting bed's, or the scene's when smaller), each allowed s/2; a pair
+// of a settled grain with another within (skin + s)/2 (settled_reach). The rule still holds
+// pair by pair: two settled grains unlisted are s apart, a settled and a classic one
+// (skin + s)/2 = s/2 + skin/2, and a searched grain counts its gap G to a settled one as G - s/2
+// (searched_allowance). A settled grain that moves s/2 sets off a rebuild, which chooses the bed
+// afresh. At theta = 0.44 the pairs in the bed's 0.4 D skin had made the pair kernel half of the
+// step, on 1.4 times the resting bed's pairs (bench/JOURNAL.md).
 //
 // The search is exact: it finds the same pairs as brute force over all periodic images
 // (tests/unit/neighbour_list_test.cpp). Cells span only the height the grains occupy, so a tall
 // empty domain costs nothing.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <utility>
@@ -46,7 +55,7 @@ namespace saltation {
 // kernel reads through the list: list.first, list.second, ...
 class NeighbourList : public PairTables {
  public:
-  explicit NeighbourList(double skin = 0.1) : skin_(skin) {}
+  explicit NeighbourList(double skin = 0.1) : skin_(skin), settled_skin_(std::min(skin, resting_skin)) {}
 
   // Sorts the grains by cell (permuting every per-grain array) and lists the pairs. The order
   // depends only on the positions, so rebuilding from the same state gives the same list.
@@ -82,6 +91,14 @@ class NeighbourList : public PairTables {
   static bool needs_rebuild(double largest_excess2) { return largest_excess2 > 0.0; }
 
   double skin() const { return skin_; }
+  // The settled grains' pairs among themselves are listed within this smaller skin, and each
+  // settled grain is allowed half of it; a grain's pairs with the settled bed within the mean of
+  // the two skins (see the header's note on the settled bed).
+  double settled_skin() const { return settled_skin_; }
+  double settled_reach() const { return 0.5 * (skin_ + settled_skin_); }
+  // A resting bed's skin (the scenes' default, SimulationSetup::neighbour_skin): the settled
+  // bed's, or the scene's when that is smaller.
+  static constexpr double resting_skin = 0.1;
   std::size_t pair_count() const { return partners.size(); }
   std::uint64_t builds() const { return builds_; }
 
@@ -142,7 +159,7 @@ class NeighbourList : public PairTables {
   };
   struct Search;  // the cell search (neighbour_list.cpp)
 
-  double skin_;
+  double skin_, settled_skin_;
   std::uint64_t builds_ = 0, whole_builds_ = 0;
   double settle_below_ = -std::numeric_limits<double>::infinity();
   std::size_t settled_ = 0;

@@ -325,15 +325,24 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
 }
 
 // The pairs that the list must hold, by brute force at its reference positions (which may be of
-// several builds, NeighbourList::settle_below): the searched grains have at most two partners
-// within the skin; the list holds the skin's pairs and those of searched grains within the
-// reach. `flying`, if given, gets the count of pairs listed for the reach alone.
+// several builds, NeighbourList::settle_below): two settled grains within the settled skin, a
+// settled grain and another within the settled reach, two others within the skin; the searched
+// grains have at most two partners so listed; the list holds those pairs and those of searched
+// grains within the flight reach. `flying`, if given, gets the count of pairs listed for the
+// flight reach alone.
 test::PairSet pairs_by_the_rule(const Simulation& sim, std::size_t* flying = nullptr) {
   const NeighbourList& list = sim.neighbours();
   Grains at_reference = sim.grains();
   at_reference.x = list.x_ref, at_reference.y = list.y_ref, at_reference.z = list.z_ref;
   const Box& box = sim.box();
-  const test::PairSet skin_pairs = test::brute_force_pairs(at_reference, box, list.skin());
+  test::PairSet skin_pairs;
+  const std::size_t settled = list.settled();  // the grains [0, settled) in memory order
+  for (std::size_t i = 0; i < at_reference.size(); ++i)
+    for (std::size_t j = i + 1; j < at_reference.size(); ++j) {
+      const double skin = j < settled ? list.settled_skin() : i < settled ? list.settled_reach() : list.skin();
+      if (test::separation(at_reference, box, i, j) - at_reference.radius[i] - at_reference.radius[j] < skin)
+        skin_pairs.insert(test::ordered(at_reference.id[i], at_reference.id[j]));
+    }
   std::map<std::uint32_t, int> count;
   for (const auto& [a, b] : skin_pairs) ++count[a], ++count[b];
   test::PairSet expected = skin_pairs;
@@ -410,7 +419,7 @@ TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
 // below it are settled (NeighbourList::settle_below), and rebuilds set off by the others keep
 // them. At every step the list must equal the rule by brute force at its reference positions
 // (of two builds: the settled bed's and the last one), hold every pair in contact, and
-// most rebuilds must have kept the bed, or the test would not exercise it. Exact: counts and
+// tens of rebuilds must have kept the bed, or the test would not exercise it. Exact: counts and
 // set equality, no tolerance.
 Grains lattice_bed(const Box& box, int layers, double jostle, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -478,7 +487,76 @@ TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
   // (later, impacts may have pressed more grains below it).
   EXPECT_EQ(settled_first, bed * 4 / layers) << "the bed's lowest four layers, settled";
   EXPECT_GT(list.builds(), 20u);
-  EXPECT_LT(2 * list.whole_builds(), list.builds()) << "most rebuilds should keep the settled bed, of " << list.builds();
+  // The settled grains are allowed settled_skin/2 = 0.05 D each, and the impacts push the
+  // lattice's settled layers (weightless, their grains not in contact): about a third of the
+  // rebuilds keep the bed here, enough to check the rule at tens of them.
+  EXPECT_GT(list.builds() - list.whole_builds(), 20u) << "rebuilds that kept the settled bed, of " << list.builds();
+}
+
+// The settled grains' pairs among themselves are listed within the settled skin s alone, and
+// each settled grain is allowed s/2 (neighbour_list.hpp). Two settled grains of a lattice bed at
+// rest, z neighbours 0.143 D apart (beyond s = 0.1: not listed together), creep towards each
+// other; the list must be rebuilt, the bed chosen afresh, at the first step at which one has
+// moved beyond s/2 (and not before), so that they are listed before they touch: allowed the
+// scene's skin/2 = 0.15 each, they would touch unlisted. A grain flying above sets off the
+// rebuilds that settle the bed and then keep it; the creep starts once the bed is settled (set
+// through a state). Every pair in contact must be listed at every step, the list equal the rule
+// at every build, and the two creepers must touch. Exact: counts, and the displacement at the
+// whole build within one step's creep above s/2.
+TEST(PairSearch, SettledGrainCreepingPastHalfTheSettledSkinIsCaught) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
+  const int layers = 6;
+  const double h0 = 0.5 + (layers - 1) * 1.09 + 0.5;
+  Grains g = lattice_bed(setup.box, layers, 0.0, 1);
+  const std::size_t bed = g.size();
+  g.add(1.0, 3.0, h0 + 5.0, 4.0);  // the flyer: allowed about half its 4.5 D gap to the bed
+  g.vx[bed] = 50.0;  // a rebuild every ~45 steps
+  // Two z neighbours in the second layer (lattice_bed: ids by layer, x, then z).
+  const int nz = static_cast<int>(setup.box.width / 1.09), nx = static_cast<int>(setup.box.length / 1.09);
+  const auto a = static_cast<std::uint32_t>(nx * nz + 5 * nz + 2), b = a + 1;
+  Simulation sim(setup, std::move(g));
+  sim.set_bed_height(h0);
+  const NeighbourList& list = sim.neighbours();
+  ASSERT_DOUBLE_EQ(list.settled_skin(), NeighbourList::resting_skin);
+  for (int s = 0; s < 2000 && list.settled() == 0; ++s) sim.step();
+  ASSERT_GT(list.settled(), 0u) << "the flyer set off no rebuild";
+  const double step_creep = 0.0005;  // D a step: 100 steps to s/2, 143 to touch
+  Simulation::State state = sim.state();
+  {
+    const auto by_id = state.grains.order_by_id();
+    ASSERT_LT(by_id[a], list.settled()) << "the creepers should be settled";
+    ASSERT_LT(by_id[b], list.settled());
+    state.grains.vz[by_id[a]] = step_creep / sim.dt(), state.grains.vz[by_id[b]] = -step_creep / sim.dt();
+  }
+  sim.restore(state);
+  const double start_z = state.grains.z[state.grains.order_by_id()[a]], half = 0.5 * list.settled_skin();
+  std::uint64_t builds = list.builds(), whole = list.whole_builds(), kept = 0;
+  std::size_t unequal = 0, missed = 0, contacts_checked = 0, touching = 0;
+  bool caught = false;
+  for (int s = 0; s < 300; ++s) {
+    sim.step();
+    const auto by_id = sim.grains().order_by_id();
+    const double moved = std::abs(sim.grains().z[by_id[a]] - start_z);
+    if (!caught && list.whole_builds() != whole) {
+      caught = true;
+      EXPECT_GT(moved, half) << "the bed chosen afresh before a settled grain had moved s/2";
+      EXPECT_LE(moved, half + step_creep * (1.0 + 1e-6)) << "the bed chosen afresh a step late";
+    } else if (!caught) {
+      EXPECT_LE(moved, half) << "a settled grain beyond s/2 at step " << s << " with the bed kept";
+      kept += list.builds() != builds;
+    }
+    const test::PairSet listed = test::listed_pairs(list, sim.grains()).pairs;
+    if (list.builds() != builds) unequal += listed != pairs_by_the_rule(sim), builds = list.builds();
+    for (const auto& p : test::brute_force_pairs(sim.grains(), sim.box(), 0.0)) {
+      missed += !listed.count(p), ++contacts_checked;
+      touching += p == test::ordered(a, b);
+    }
+  }
+  EXPECT_TRUE(caught) << "the settled bed was never chosen afresh";
+  EXPECT_GT(kept, 0u) << "no rebuild kept the settled bed while the creepers crept";
+  EXPECT_EQ(unequal, 0u) << "builds at which the list was not the rule's";
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(touching, 0u) << "the creepers never touched: the test proves nothing";
 }
 
 // A checkpoint of a state whose settled bed is of an earlier build than the other grains'
