@@ -431,60 +431,49 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       const double room = box.periodic_z() ? std::min(Lx - dx, Lz - dz) : Lx - dx;
       return 0.5 * (room - radius[i] - radius[j]);
     };
-    // The pairs of searched grains closer than flight_reach, i < j, from the searched grains
-    // alone (few: the bed's are not among them), by x column of cells: memory order is x
-    // slowest, so each grain's candidates are the next ones up to `columns` columns on, and
-    // the first ones again across the periodic edge.
+    // One pass over the pairs of searched grains (few: the bed's are not among them), by x
+    // column of cells: memory order is x slowest, so each grain's candidates are the next ones up
+    // to `far_columns` columns on, and the first ones again across the periodic edge. It finds
+    // - the pairs closer than flight_reach, i < j, listed together (`extra`), and
+    // - G_s, each searched grain's gap to the nearest searched grain it is not listed with, out to
+    //   gap_reach: one farther (more than `far_columns` columns off) counts as at that gap (less
+    //   than its own: safe). Searched with the cells, the gap to a searched grain could take half
+    //   of it, and the shells had to reach twice as far for the classic grains too
+    //   (searched_allowance).
     std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    std::vector<double> gap_s(searched.size(), far);
     // The searched grains are never settled (three partners or more): their cells are the active range's.
     const Grid& grid = active_cells_.grid;
-    const int columns = static_cast<int>(std::ceil((2.0 * r_max + flight_reach) / grid.cell_x));
-    const bool all = 2 * columns + 1 >= grid.nx;  // every pair of searched grains, each once
-    const auto try_pair = [&](std::uint32_t i, std::uint32_t j) {
-      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
-      const double listed_reach = radius[i] + radius[j] + flight_reach;
-      if (dx * dx + dy * dy + dz * dz < listed_reach * listed_reach) extra.emplace_back(std::min(i, j), std::max(i, j));
-    };
-    for (std::size_t k = 0; k < searched.size(); ++k) {
-      const std::uint32_t i = searched[k];
-      const int ix = cells_[i].ix;
-      for (std::size_t m = k + 1; m < searched.size() && (all || cells_[searched[m]].ix <= ix + columns); ++m) try_pair(i, searched[m]);
-      if (!all && ix + columns >= grid.nx)
-        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + columns - grid.nx; ++m) try_pair(i, searched[m]);
-    }
-    // Within the skin they are listed already: at i, or at j for a pair across the periodic x
-    // edge (the half stencil lists it at the grain of the last column, which may be the later).
-    const auto listed_at = [&](std::uint32_t a, std::uint32_t b) {
-      return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
-    };
-    std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
-    // G_s, each searched grain's gap to the nearest searched grain it is not listed with, among
-    // the searched grains alone, by x column as the pairs above, out to gap_reach: one farther
-    // (more than `far_columns` columns off) counts as at that gap (less than its own: safe).
-    // Searched with the cells, the gap to a searched grain could take half of it, and the shells
-    // had to reach twice as far for the classic grains too (searched_allowance).
-    std::vector<double> gap_s(searched.size(), far);
     const int far_columns = static_cast<int>(std::ceil((2.0 * r_max + gap_reach) / grid.cell_x));
-    const bool every = 2 * far_columns + 1 >= grid.nx;
-    const auto try_gap = [&](std::size_t k, std::size_t m) {
+    const bool every = 2 * far_columns + 1 >= grid.nx;  // every pair of searched grains, each once
+    const auto try_pair = [&](std::size_t k, std::size_t m) {
       const std::uint32_t i = searched[k], j = searched[m];
       const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
       const double d2 = dx * dx + dy * dy + dz * dz, listed_reach = radius[i] + radius[j] + flight_reach;
-      // Closer than flight_reach they are listed together (above), and share no gap; nor do partners.
-      if (d2 < listed_reach * listed_reach) return;
+      // Closer than flight_reach they are listed together, and share no gap; nor do partners.
+      if (d2 < listed_reach * listed_reach) {
+        extra.emplace_back(std::min(i, j), std::max(i, j));
+        return;
+      }
       if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) return;
       const double gap = std::sqrt(d2) - radius[i] - radius[j];
       gap_s[k] = std::min(gap_s[k], gap), gap_s[m] = std::min(gap_s[m], gap);
     };
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const int ix = cells_[searched[k]].ix;
-      for (std::size_t m = k + 1; m < searched.size() && (every || cells_[searched[m]].ix <= ix + far_columns); ++m) try_gap(k, m);
+      for (std::size_t m = k + 1; m < searched.size() && (every || cells_[searched[m]].ix <= ix + far_columns); ++m) try_pair(k, m);
       if (!every && ix + far_columns >= grid.nx)
-        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + far_columns - grid.nx; ++m) try_gap(k, m);
+        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + far_columns - grid.nx; ++m) try_pair(k, m);
     }
     // Beyond the window: x apart by more than far_columns whole columns.
     if (!every)
       for (double& g : gap_s) g = std::min(g, far_columns * grid.cell_x - 2.0 * r_max);
+    // Within the skin they are listed already: at i, or at j for a pair across the periodic x
+    // edge (the half stencil lists it at the grain of the last column, which may be the later).
+    const auto listed_at = [&](std::uint32_t a, std::uint32_t b) {
+      return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
+    };
+    std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
     std::vector<double> allowance(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
