@@ -474,10 +474,14 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
     };
     std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
+    // The highest classic grain of the active range (searched_allowance).
+    double classic_top = -far;
+    for (std::size_t i = settled_; i < n; ++i)
+      if (slot[i] == ~0u) classic_top = std::max(classic_top, y[i]);
     std::vector<double> allowance(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
-      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max, gap_s[k]);
+      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max, gap_s[k], classic_top);
       for (std::uint8_t p = 0; p < known[k]; ++p) allowance[k] = std::min(allowance[k], image_room(i, partners_of[k][p]));
     }
     for (const auto& [i, j] : extra) {
@@ -521,7 +525,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 // are the brute force's.
 double NeighbourList::searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
                                          const std::uint32_t* listed, std::size_t listed_count, double r_max,
-                                         double gap_searched) const {
+                                         double gap_searched, double classic_top) const {
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
   const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_, half_settled = 0.5 * settled_skin_;
@@ -532,14 +536,37 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
   const auto seen = [&] { return std::min({0.5 * gap_searched, gap_other - half_skin, gap_settled - half_settled}); };
   // The classic grains of range r (each allowed `half`), shell by shell around cell c: on
   // return, no grain of r unseen can lower a_i below seen(), or `gap` holds a lower bound of the
-  // unseen grains' gaps.
-  const auto search_range = [&](const CellRange& r, const Grid::Cell& c, double& gap, double half) {
+  // unseen grains' gaps. `floor`: a lower bound of every classic grain's gap in r.
+  const auto search_range = [&](const CellRange& r, const Grid::Cell& c, double& gap, double half, double floor) {
     const Grid& g = r.grid;
     const auto [ix, iy, iz] = c;
     // The offsets that reach each cell once: [-(n - 1) / 2, n / 2] across a periodic direction,
     // the grid's own rows in y.
     const int x_low = (g.nx - 1) / 2, x_high = g.nx / 2, z_low = (g.nz - 1) / 2, z_high = g.nz / 2;
     const int y_low = iy, y_high = g.ny - 1 - iy;
+    // Beyond the shells' first `s` cells in a direction with cells left (see below).
+    const auto reach_after = [&](int s) {
+      double reach = far;
+      if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
+      if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
+      if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
+      return reach;
+    };
+    // The shells' loop below as it goes with no classic grain found: if it stops (returns) at a
+    // shell before which every classic grain is farther than `unseen` (the floor above it), a
+    // grain found would have changed neither the stop nor the result (it would lower a_i to no
+    // less than unseen - half, and the stop comes where seen() is at most that, or where `gap`
+    // takes `unseen`): the same bits with no cell scanned. A grain in flight far above the bed's
+    // top had scanned ~(2 gap_reach / cell)^2 columns of empty cells for it (bench/JOURNAL.md).
+    for (int s = 0;; ++s) {
+      const double reach = reach_after(s), unseen = reach - ri - r_max;
+      if (reach == far || floor <= unseen) break;  // every cell to be seen, or a grain may be nearer: scan
+      if (seen() <= unseen - half) return;
+      if (unseen >= gap_reach) {
+        gap = std::min(gap, unseen);
+        return;
+      }
+    }
     const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {  // cells (dx, dy, dz_from..dz_to)
       const int jx = (ix + dx + g.nx) % g.nx, jy = iy + dy;
       // The cells of one (jx, jy) are one run of grains (z fastest): most are empty high up.
@@ -574,11 +601,7 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
       // cells from c (a grain above or below r's cells, in its top or bottom row, only farther):
       // its gap is at least `unseen`, and a classic one could lower a_i to no less than
       // unseen - half.
-      double reach = far;
-      if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
-      if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
-      if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
-      const double unseen = reach - ri - r_max;
+      const double reach = reach_after(s), unseen = reach - ri - r_max;
       if (seen() <= unseen - half) return;
       if (unseen >= gap_reach) {  // the unseen grains count as at that gap: less than theirs, so still safe
         gap = std::min(gap, unseen);
@@ -587,7 +610,8 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
       if (reach == far) return;  // every cell seen
     }
   };
-  search_range(active_cells_, cells_[i], gap_other, half_skin);
+  // Every classic grain of the active range lies at or below classic_top.
+  search_range(active_cells_, cells_[i], gap_other, half_skin, yi - classic_top - ri - r_max);
   // The settled bed, its grains all allowed settled_skin/2 (G_settled): a grain above its top grain
   // is at least its height above it away from every one, which stands for their gaps (less than
   // theirs, so safe). Scanned shell by shell instead, a grain a few D above the bed surface
@@ -598,7 +622,7 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
     if (above > 0.0)
       gap_settled = std::min(gap_settled, above);
     else
-      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi), gap_settled, half_settled);
+      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi), gap_settled, half_settled, above);
   }
   return seen();
 }

@@ -115,7 +115,7 @@ class NeighbourList : public PairTables {
   void set_allowances(const Grains& grains, const Box& box);
   double searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
                             const std::uint32_t* listed, std::size_t listed_count, double r_max,
-                            double gap_searched) const;
+                            double gap_searched, double classic_top) const;
   bool settled_grain_moved(const Grains& grains) const;
   void choose_settled_bed(Grains& grains, const Box& box);
   void sort_by_cells(Grains& grains, const Box& box, const std::vector<std::uint8_t>& settling);
