@@ -26,7 +26,7 @@
 // the settled grains' lists do not change. The bed below h0 had been rebuilt with the grains in
 // flight every ~8.5 steps at theta = 0.44, half of the step (bench/JOURNAL.md).
 // The settled grains hardly move, and their pairs among themselves are listed within a smaller
-// skin s (settled_skin: a resting bed's, or the scene's when smaller), each allowed s/2; a pair
+// skin s (settled_skin: a resting bed's, or a quarter of the scene's), each allowed s/2; a pair
 // of a settled grain with another within (skin + s)/2 (settled_reach). The rule still holds
 // pair by pair: two settled grains unlisted are s apart, a settled and a classic one
 // (skin + s)/2 = s/2 + skin/2, and a searched grain counts its gap G to a settled one as G - s/2
@@ -55,7 +55,7 @@ namespace saltation {
 // kernel reads through the list: list.first, list.second, ...
 class NeighbourList : public PairTables {
  public:
-  explicit NeighbourList(double skin = 0.1) : skin_(skin), settled_skin_(std::min(skin, resting_skin)) {}
+  explicit NeighbourList(double skin = 0.1) : skin_(skin), settled_skin_(std::min(skin, std::max(resting_skin, 0.25 * skin))) {}
 
   // Sorts the grains by cell (permuting every per-grain array) and lists the pairs. The order
   // depends only on the positions, so rebuilding from the same state gives the same list.
@@ -96,8 +96,11 @@ class NeighbourList : public PairTables {
   // the two skins (see the header's note on the settled bed).
   double settled_skin() const { return settled_skin_; }
   double settled_reach() const { return 0.5 * (skin_ + settled_skin_); }
-  // A resting bed's skin (the scenes' default, SimulationSetup::neighbour_skin): the settled
-  // bed's, or the scene's when that is smaller.
+  // The settled bed's skin: a resting bed's (the scenes' default, SimulationSetup::neighbour_skin),
+  // or a quarter of the scene's when that is more, or the scene's when that is less. A wide skin
+  // is a scene's of fast grains, whose impacts move the settled grains more: with the 2D scene's
+  // 0.6 D, 0.1 D had chosen the bed afresh at a sixth of the builds and cost 3%, 0.15 D none
+  // (bench/JOURNAL.md).
   static constexpr double resting_skin = 0.1;
   std::size_t pair_count() const { return partners.size(); }
   std::uint64_t builds() const { return builds_; }
