@@ -313,7 +313,7 @@ void NeighbourList::list_settled_pairs(const Grains& grains, const Box& box) {
   settled_cells_.first = 0, settled_cells_.end = static_cast<std::uint32_t>(settled_);
   index_range(settled_cells_, make_grid(y_ref.data(), 0, settled_, grains.radius, box), x_ref, y_ref, z_ref, cells_);
   settled_start_.assign(settled_ + 1, 0);
-  Search search{x_ref.data(), y_ref.data(), z_ref.data(), grains.radius.data(), skin_, box.length, box.width_periodic(),
+  Search search{x_ref.data(), y_ref.data(), z_ref.data(), grains.radius.data(), settled_skin_, box.length, box.width_periodic(),
                 settled_partners_};
   for (std::uint32_t i = 0; i < settled_; ++i) {
     search.half(settled_cells_, i, cells_[i]);
@@ -342,7 +342,9 @@ void NeighbourList::search_pairs(const Grains& grains, const Box& box, std::size
                 found_[part]};
   for (auto i = static_cast<std::uint32_t>(std::max(begin, settled_)); i < end; ++i) {
     const std::size_t before = search.count;
+    search.skin = settled_reach();  // with the settled bed, each of its grains allowed settled_skin/2
     search.whole(settled_cells_, i);
+    search.skin = skin_;
     search.half(active_cells_, i, cells_[i]);
     start[i + 1] = static_cast<std::uint32_t>(search.count - before);  // a count until finish_pairs
   }
@@ -387,6 +389,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   const std::size_t n = grains.size();
   const double classic = 0.25 * skin_ * skin_;  // (skin/2)^2
   allowance2.assign(n, classic);
+  std::fill_n(allowance2.begin(), settled_, 0.25 * settled_skin_ * settled_skin_);
   // Each grain's listed partners, counted (saturating: only 0 .. few_partners matter).
   // A settled grain has three or more among the settled (choose_settled_bed), and its list holds
   // no other grain: the pairs listed at the others give theirs.
@@ -428,64 +431,57 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       const double room = box.periodic_z() ? std::min(Lx - dx, Lz - dz) : Lx - dx;
       return 0.5 * (room - radius[i] - radius[j]);
     };
-    // The pairs of searched grains closer than flight_reach, i < j, from the searched grains
-    // alone (few: the bed's are not among them), by x column of cells: memory order is x
-    // slowest, so each grain's candidates are the next ones up to `columns` columns on, and
-    // the first ones again across the periodic edge.
+    // One pass over the pairs of searched grains (few: the bed's are not among them), by x
+    // column of cells: memory order is x slowest, so each grain's candidates are the next ones up
+    // to `far_columns` columns on, and the first ones again across the periodic edge. It finds
+    // - the pairs closer than flight_reach, i < j, listed together (`extra`), and
+    // - G_s, each searched grain's gap to the nearest searched grain it is not listed with, out to
+    //   gap_reach: one farther (more than `far_columns` columns off) counts as at that gap (less
+    //   than its own: safe). Searched with the cells, the gap to a searched grain could take half
+    //   of it, and the shells had to reach twice as far for the classic grains too
+    //   (searched_allowance).
     std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    std::vector<double> gap_s(searched.size(), far);
     // The searched grains are never settled (three partners or more): their cells are the active range's.
     const Grid& grid = active_cells_.grid;
-    const int columns = static_cast<int>(std::ceil((2.0 * r_max + flight_reach) / grid.cell_x));
-    const bool all = 2 * columns + 1 >= grid.nx;  // every pair of searched grains, each once
-    const auto try_pair = [&](std::uint32_t i, std::uint32_t j) {
-      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
-      const double listed_reach = radius[i] + radius[j] + flight_reach;
-      if (dx * dx + dy * dy + dz * dz < listed_reach * listed_reach) extra.emplace_back(std::min(i, j), std::max(i, j));
-    };
-    for (std::size_t k = 0; k < searched.size(); ++k) {
-      const std::uint32_t i = searched[k];
-      const int ix = cells_[i].ix;
-      for (std::size_t m = k + 1; m < searched.size() && (all || cells_[searched[m]].ix <= ix + columns); ++m) try_pair(i, searched[m]);
-      if (!all && ix + columns >= grid.nx)
-        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + columns - grid.nx; ++m) try_pair(i, searched[m]);
-    }
-    // Within the skin they are listed already: at i, or at j for a pair across the periodic x
-    // edge (the half stencil lists it at the grain of the last column, which may be the later).
-    const auto listed_at = [&](std::uint32_t a, std::uint32_t b) {
-      return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
-    };
-    std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
-    // G_s, each searched grain's gap to the nearest searched grain it is not listed with, among
-    // the searched grains alone, by x column as the pairs above, out to gap_reach: one farther
-    // (more than `far_columns` columns off) counts as at that gap (less than its own: safe).
-    // Searched with the cells, the gap to a searched grain could take half of it, and the shells
-    // had to reach twice as far for the classic grains too (searched_allowance).
-    std::vector<double> gap_s(searched.size(), far);
     const int far_columns = static_cast<int>(std::ceil((2.0 * r_max + gap_reach) / grid.cell_x));
-    const bool every = 2 * far_columns + 1 >= grid.nx;
-    const auto try_gap = [&](std::size_t k, std::size_t m) {
+    const bool every = 2 * far_columns + 1 >= grid.nx;  // every pair of searched grains, each once
+    const auto try_pair = [&](std::size_t k, std::size_t m) {
       const std::uint32_t i = searched[k], j = searched[m];
       const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
       const double d2 = dx * dx + dy * dy + dz * dz, listed_reach = radius[i] + radius[j] + flight_reach;
-      // Closer than flight_reach they are listed together (above), and share no gap; nor do partners.
-      if (d2 < listed_reach * listed_reach) return;
+      // Closer than flight_reach they are listed together, and share no gap; nor do partners.
+      if (d2 < listed_reach * listed_reach) {
+        extra.emplace_back(std::min(i, j), std::max(i, j));
+        return;
+      }
       if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) return;
       const double gap = std::sqrt(d2) - radius[i] - radius[j];
       gap_s[k] = std::min(gap_s[k], gap), gap_s[m] = std::min(gap_s[m], gap);
     };
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const int ix = cells_[searched[k]].ix;
-      for (std::size_t m = k + 1; m < searched.size() && (every || cells_[searched[m]].ix <= ix + far_columns); ++m) try_gap(k, m);
+      for (std::size_t m = k + 1; m < searched.size() && (every || cells_[searched[m]].ix <= ix + far_columns); ++m) try_pair(k, m);
       if (!every && ix + far_columns >= grid.nx)
-        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + far_columns - grid.nx; ++m) try_gap(k, m);
+        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + far_columns - grid.nx; ++m) try_pair(k, m);
     }
     // Beyond the window: x apart by more than far_columns whole columns.
     if (!every)
       for (double& g : gap_s) g = std::min(g, far_columns * grid.cell_x - 2.0 * r_max);
+    // Within the skin they are listed already: at i, or at j for a pair across the periodic x
+    // edge (the half stencil lists it at the grain of the last column, which may be the later).
+    const auto listed_at = [&](std::uint32_t a, std::uint32_t b) {
+      return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
+    };
+    std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
+    // The highest classic grain of the active range (searched_allowance).
+    double classic_top = -far;
+    for (std::size_t i = settled_; i < n; ++i)
+      if (slot[i] == ~0u) classic_top = std::max(classic_top, y[i]);
     std::vector<double> allowance(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
-      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max, gap_s[k]);
+      allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max, gap_s[k], classic_top);
       for (std::uint8_t p = 0; p < known[k]; ++p) allowance[k] = std::min(allowance[k], image_room(i, partners_of[k][p]));
     }
     for (const auto& [i, j] : extra) {
@@ -506,7 +502,9 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       const double g = std::sqrt(dx * dx + dy * dy + dz * dz) - ri - radius[j];
       gap = std::min(gap, j == i ? far : g);
     }
-    if (gap > skin_) allowance2[i] = 0.25 * gap * gap;  // G_i >= skin for an unlisted grain
+    // G_i >= skin for an unlisted grain. A settled grain unlisted with i is (skin + s)/2 >= s
+    // away at least (settled_reach), so G_i / 2 + s/2 still fits in its gap.
+    if (gap > skin_) allowance2[i] = 0.25 * gap * gap;
   }
 }
 
@@ -514,7 +512,8 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 // grain it is not listed with, G_s to one whose gap is searched too (slot != ~0u), G_o to one with
 // the classic skin/2, and a_i = min(G_s / 2, G_o - skin/2). Safe for every unlisted pair: two
 // searched grains may move G_s,i / 2 + G_s,k / 2 <= their gap, a searched and a classic one
-// G_o - skin/2 + skin/2 <= theirs. Against the bed (classic grains) a grain in flight is then
+// G_o - skin/2 + skin/2 <= theirs; to a settled grain, allowed s/2 (settled_skin), the gap
+// G_settled counts as G_settled - s/2. Against the bed (classic grains) a grain in flight is then
 // allowed nearly its whole gap instead of half of it; as it climbed from the bed, the halves
 // made a rebuild at every 1.5-fold of its height.
 // G_s comes in as `gap_searched`, from the searched grains alone (set_allowances). For G_o the
@@ -526,22 +525,48 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 // are the brute force's.
 double NeighbourList::searched_allowance(const Grains& grains, const Box& box, std::uint32_t i, const std::uint32_t* slot,
                                          const std::uint32_t* listed, std::size_t listed_count, double r_max,
-                                         double gap_searched) const {
+                                         double gap_searched, double classic_top) const {
   const double *x = x_ref.data(), *y = y_ref.data(), *z = z_ref.data(), *radius = grains.radius.data();
   const double Lx = box.length, inv_Lx = box.inv_length(), Lz = box.width_periodic(), inv_Lz = box.inv_width_periodic();
-  const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_;
+  const double xi = x[i], yi = y[i], zi = z[i], ri = radius[i], half_skin = 0.5 * skin_, half_settled = 0.5 * settled_skin_;
   constexpr double far = std::numeric_limits<double>::infinity();
-  double gap_other = far;  // G_o so far
-  const auto seen = [&] { return std::min(0.5 * gap_searched, gap_other - half_skin); };
-  // The classic grains of range r, shell by shell around cell c: on return, no grain of r unseen
-  // can lower a_i below seen(), or gap_other holds a lower bound of the unseen grains' gaps.
-  const auto search_range = [&](const CellRange& r, const Grid::Cell& c) {
+  // G_o so far, to the other classic grains and to the settled ones, which are allowed
+  // settled_skin/2 each: a_i = min(G_s / 2, G_o - skin/2, G_settled - settled_skin/2).
+  double gap_other = far, gap_settled = far;
+  const auto seen = [&] { return std::min({0.5 * gap_searched, gap_other - half_skin, gap_settled - half_settled}); };
+  // The classic grains of range r (each allowed `half`), shell by shell around cell c: on
+  // return, no grain of r unseen can lower a_i below seen(), or `gap` holds a lower bound of the
+  // unseen grains' gaps. `floor`: a lower bound of every classic grain's gap in r.
+  const auto search_range = [&](const CellRange& r, const Grid::Cell& c, double& gap, double half, double floor) {
     const Grid& g = r.grid;
     const auto [ix, iy, iz] = c;
     // The offsets that reach each cell once: [-(n - 1) / 2, n / 2] across a periodic direction,
     // the grid's own rows in y.
     const int x_low = (g.nx - 1) / 2, x_high = g.nx / 2, z_low = (g.nz - 1) / 2, z_high = g.nz / 2;
     const int y_low = iy, y_high = g.ny - 1 - iy;
+    // Beyond the shells' first `s` cells in a direction with cells left (see below).
+    const auto reach_after = [&](int s) {
+      double reach = far;
+      if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
+      if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
+      if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
+      return reach;
+    };
+    // The shells' loop below as it goes with no classic grain found: if it stops (returns) at a
+    // shell before which every classic grain is farther than `unseen` (the floor above it), a
+    // grain found would have changed neither the stop nor the result (it would lower a_i to no
+    // less than unseen - half, and the stop comes where seen() is at most that, or where `gap`
+    // takes `unseen`): the same bits with no cell scanned. A grain in flight far above the bed's
+    // top had scanned ~(2 gap_reach / cell)^2 columns of empty cells for it (bench/JOURNAL.md).
+    for (int s = 0;; ++s) {
+      const double reach = reach_after(s), unseen = reach - ri - r_max;
+      if (reach == far || floor <= unseen) break;  // every cell to be seen, or a grain may be nearer: scan
+      if (seen() <= unseen - half) return;
+      if (unseen >= gap_reach) {
+        gap = std::min(gap, unseen);
+        return;
+      }
+    }
     const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {  // cells (dx, dy, dz_from..dz_to)
       const int jx = (ix + dx + g.nx) % g.nx, jy = iy + dy;
       // The cells of one (jx, jy) are one run of grains (z fastest): most are empty high up.
@@ -552,11 +577,11 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
         for (std::uint32_t j = r.cell_start[cell], j_end = r.cell_start[cell + 1]; j < j_end; ++j) {
           if (slot[j] != ~0u) continue;  // a searched grain: in gap_searched (set_allowances)
           const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
-          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = gap_other + ri + radius[j];
+          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = gap + ri + radius[j];
           // The square root only for a grain nearer than the best so far (few: the cells near i
           // hold the bed's grains, most of them farther).
           if (d2 < beaten * beaten && std::find(listed, listed + listed_count, j) == listed + listed_count)
-            gap_other = std::min(gap_other, std::sqrt(d2) - ri - radius[j]);
+            gap = std::min(gap, std::sqrt(d2) - ri - radius[j]);
         }
       }
     };
@@ -575,22 +600,19 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
       // Every grain not yet seen lies beyond shell s in a direction with cells left, at least s
       // cells from c (a grain above or below r's cells, in its top or bottom row, only farther):
       // its gap is at least `unseen`, and a classic one could lower a_i to no less than
-      // unseen - skin/2.
-      double reach = far;
-      if (s < x_low || s < x_high) reach = std::min(reach, s * g.cell_x);
-      if (s < y_low || s < y_high) reach = std::min(reach, s * g.cell_y);
-      if (s < z_low || s < z_high) reach = std::min(reach, s * g.cell_z);
-      const double unseen = reach - ri - r_max;
-      if (seen() <= unseen - half_skin) return;
+      // unseen - half.
+      const double reach = reach_after(s), unseen = reach - ri - r_max;
+      if (seen() <= unseen - half) return;
       if (unseen >= gap_reach) {  // the unseen grains count as at that gap: less than theirs, so still safe
-        gap_other = std::min(gap_other, unseen);
+        gap = std::min(gap, unseen);
         return;
       }
       if (reach == far) return;  // every cell seen
     }
   };
-  search_range(active_cells_, cells_[i]);
-  // The settled bed, its grains all with the classic skin/2 (G_o): a grain above its top grain
+  // Every classic grain of the active range lies at or below classic_top.
+  search_range(active_cells_, cells_[i], gap_other, half_skin, yi - classic_top - ri - r_max);
+  // The settled bed, its grains all allowed settled_skin/2 (G_settled): a grain above its top grain
   // is at least its height above it away from every one, which stands for their gaps (less than
   // theirs, so safe). Scanned shell by shell instead, a grain a few D above the bed surface
   // searched many cells of the settled bed wholly below it: 16% of the step at theta = 0.44,
@@ -598,9 +620,9 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
   if (settled_ > 0) {
     const double above = yi - settled_top_ - ri - r_max;
     if (above > 0.0)
-      gap_other = std::min(gap_other, above);
+      gap_settled = std::min(gap_settled, above);
     else
-      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi));
+      search_range(settled_cells_, settled_cells_.grid.cell_of(xi, yi, zi), gap_settled, half_settled, above);
   }
   return seen();
 }
