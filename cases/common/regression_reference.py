@@ -48,7 +48,10 @@ def read_values(directory):
 
 
 def error_of(values, key):
-    for name in (key + "_error", key.replace("q_", "q_error_", 1)):
+    # <key>_error, or "_error" put in before one of the key's suffixes, as the cases name them:
+    # flux_factor_e0.7 -> flux_factor_error_e0.7, q_kg_m_s_theta_0.1 -> q_error_kg_m_s_theta_0.1
+    cuts = [i for i, c in enumerate(key) if c == "_"]
+    for name in [key + "_error"] + [key[:i] + "_error" + key[i:] for i in cuts]:
         if name != key and name in values and math.isfinite(values[name]):
             return values[name]
     return None
