@@ -9,7 +9,8 @@ target_link_libraries(saltation_cases PUBLIC saltation_core saltation_video salt
 target_compile_definitions(saltation_cases PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # saltation_case(<name> [AFTER case...]): the case's program build/bin/<name> and its refcheck test
-# <name>.ci (the ci preset, gated by reference/<name>/ci.tsv; figures are left to `make <name>`).
+# <name>.ci (the ci preset, gated by reference/<name>/ci.tsv, its figures drawn as `make <name>` draws
+# them: a plot script that fails fails the test).
 # The test runs every run afresh, except for a case that compares others (AFTER): it runs after
 # their tests and reuses the runs they have just computed (the run store), as a user's would.
 function(saltation_case name)
@@ -26,7 +27,7 @@ function(saltation_case name)
     endif()
     add_test(NAME ${name}.ci
              COMMAND ${name} --preset ci --out ${CMAKE_BINARY_DIR}/cases/${name}/ci --bed-store ${CMAKE_BINARY_DIR}/beds
-                     --run-store ${CMAKE_BINARY_DIR}/runs ${fresh} --no-figures
+                     --run-store ${CMAKE_BINARY_DIR}/runs ${fresh}
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(${name}.ci PROPERTIES LABELS refcheck TIMEOUT 1800 DEPENDS "${after}")
   endif()
