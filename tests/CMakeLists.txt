@@ -94,23 +94,21 @@ target_compile_definitions(scene_fuzz PRIVATE SALTATION_SOURCE_DIR="${CMAKE_SOUR
 add_test(NAME scene_fuzz COMMAND scene_fuzz --mutations 20000 --seed 1)
 set_tests_properties(scene_fuzz PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1)
 
-# The case helpers: the reference checker can fail; the fits recover known parameters.
-saltation_test(checks_test unit unit/checks_test.cpp)
-target_link_libraries(checks_test PRIVATE saltation_cases)
-saltation_test(fit_test unit unit/fit_test.cpp)
-target_link_libraries(fit_test PRIVATE saltation_cases)
-saltation_test(chapter7_tables_test unit unit/chapter7_tables_test.cpp)
-target_link_libraries(chapter7_tables_test PRIVATE saltation_cases)
-saltation_test(run_store_test unit unit/run_store_test.cpp)
-target_link_libraries(run_store_test PRIVATE saltation_cases)
+# The case helpers (unit tests against the library saltation_cases): the reference checker can
+# fail; the fits recover known parameters.
+function(saltation_case_test name)
+  saltation_test(${name} unit ${ARGN})
+  target_link_libraries(${name} PRIVATE saltation_cases)
+endfunction()
+saltation_case_test(checks_test unit/checks_test.cpp)
+saltation_case_test(fit_test unit/fit_test.cpp)
+saltation_case_test(chapter7_tables_test unit/chapter7_tables_test.cpp)
+saltation_case_test(run_store_test unit/run_store_test.cpp)
 # The burst detector on a series with known bursts; the tail fits recover seeded laws.
-saltation_test(bursts_test unit unit/bursts_test.cpp)
-target_link_libraries(bursts_test PRIVATE saltation_cases)
+saltation_case_test(bursts_test unit/bursts_test.cpp)
 # The tunnel's instrument on a run's laser-sheet series beside the flux detector
-saltation_test(instrument_bursts_test unit unit/instrument_bursts_test.cpp)
-target_link_libraries(instrument_bursts_test PRIVATE saltation_cases)
-saltation_test(heavy_tail_fits_test unit unit/heavy_tail_fits_test.cpp)
-target_link_libraries(heavy_tail_fits_test PRIVATE saltation_cases)
+saltation_case_test(instrument_bursts_test unit/instrument_bursts_test.cpp)
+saltation_case_test(heavy_tail_fits_test unit/heavy_tail_fits_test.cpp)
 
 # Reference cases, short presets (label refcheck): registered with each case (cases/CMakeLists.txt,
 # saltation_case), since SALTATION_TESTS is on.
