@@ -389,6 +389,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   const std::size_t n = grains.size();
   const double classic = 0.25 * skin_ * skin_;  // (skin/2)^2
   allowance2.assign(n, classic);
+  far_grains.clear(), far_allowance2.clear();
   std::fill_n(allowance2.begin(), settled_, 0.25 * settled_skin_ * settled_skin_);
   // Each grain's listed partners, counted (saturating: only 0 .. few_partners matter).
   // A settled grain has three or more among the settled (choose_settled_bed), and its list holds
@@ -440,56 +441,97 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     //   than its own: safe). Searched with the cells, the gap to a searched grain could take half
     //   of it, and the shells had to reach twice as far for the classic grains too
     //   (searched_allowance).
+    // The highest classic grain of the active range (searched_allowance), and the grains far in
+    // flight above it: G_s is then split, a far grain's gap to another far one (G_f) apart from
+    // its gaps to the nearer searched grains (see far_grains below).
+    double classic_top = -far;
+    for (std::size_t i = settled_; i < n; ++i)
+      if (slot[i] == ~0u) classic_top = std::max(classic_top, y[i]);
+    std::vector<std::uint8_t> in_flight(searched.size());
+    for (std::size_t k = 0; k < searched.size(); ++k) in_flight[k] = y[searched[k]] > classic_top + far_height;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
-    std::vector<double> gap_s(searched.size(), far);
+    std::vector<double> gap_s(searched.size(), far), gap_f(searched.size(), far);
     // The searched grains are never settled (three partners or more): their cells are the active range's.
     const Grid& grid = active_cells_.grid;
     const int far_columns = static_cast<int>(std::ceil((2.0 * r_max + gap_reach) / grid.cell_x));
     const bool every = 2 * far_columns + 1 >= grid.nx;  // every pair of searched grains, each once
-    const auto try_pair = [&](std::size_t k, std::size_t m) {
+    // Their gaps at or beyond `beyond` change nothing (the cap below); a pair whose heights alone
+    // are that far apart is neither listed (flight_reach is less) nor lowers a gap, and is passed
+    // over before its periodic images (the margin: a distance in floats may round below |dy|, or
+    // below the gap it is compared with). The positions copied in pass order, so that the window's are read in a row.
+    const double beyond = every ? far : far_columns * grid.cell_x - 2.0 * r_max, margin = 1e-9;
+    std::vector<double> xs(searched.size()), ys(searched.size()), zs(searched.size()), rs(searched.size());
+    for (std::size_t k = 0; k < searched.size(); ++k) {
+      const std::uint32_t i = searched[k];
+      xs[k] = x[i], ys[k] = y[i], zs[k] = z[i], rs[k] = radius[i];
+    }
+    // Inlined: a call per pair had been half of the pass.
+    const auto try_pair = [&](std::size_t k, std::size_t m) __attribute__((always_inline)) {
+      const double dy = ys[k] - ys[m];
+      if (std::abs(dy) - rs[k] - rs[m] > beyond + margin) return;
       const std::uint32_t i = searched[k], j = searched[m];
-      const double dx = minimum_image(x[i] - x[j], Lx, inv_Lx), dy = y[i] - y[j], dz = minimum_image(z[i] - z[j], Lz, inv_Lz);
-      const double d2 = dx * dx + dy * dy + dz * dz, listed_reach = radius[i] + radius[j] + flight_reach;
+      const double dx = minimum_image(xs[k] - xs[m], Lx, inv_Lx), dz = minimum_image(zs[k] - zs[m], Lz, inv_Lz);
+      const double d2 = dx * dx + dy * dy + dz * dz, listed_reach = rs[k] + rs[m] + flight_reach;
       // Closer than flight_reach they are listed together, and share no gap; nor do partners.
       if (d2 < listed_reach * listed_reach) {
         extra.emplace_back(std::min(i, j), std::max(i, j));
         return;
       }
+      std::vector<double>& to = in_flight[k] && in_flight[m] ? gap_f : gap_s;
+      // The square root only for a gap that lowers one of the two (none when both are nearer).
+      const double beaten = std::max(to[k], to[m]) + rs[k] + rs[m] + margin;
+      if (!(d2 < beaten * beaten)) return;
       if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) return;
-      const double gap = std::sqrt(d2) - radius[i] - radius[j];
-      gap_s[k] = std::min(gap_s[k], gap), gap_s[m] = std::min(gap_s[m], gap);
+      const double gap = std::sqrt(d2) - rs[k] - rs[m];
+      to[k] = std::min(to[k], gap), to[m] = std::min(to[m], gap);
     };
+    std::vector<int> column(searched.size());
+    for (std::size_t k = 0; k < searched.size(); ++k) column[k] = cells_[searched[k]].ix;
     for (std::size_t k = 0; k < searched.size(); ++k) {
-      const int ix = cells_[searched[k]].ix;
-      for (std::size_t m = k + 1; m < searched.size() && (every || cells_[searched[m]].ix <= ix + far_columns); ++m) try_pair(k, m);
+      const int ix = column[k];
+      for (std::size_t m = k + 1; m < searched.size() && (every || column[m] <= ix + far_columns); ++m) try_pair(k, m);
       if (!every && ix + far_columns >= grid.nx)
-        for (std::size_t m = 0; m < k && cells_[searched[m]].ix <= ix + far_columns - grid.nx; ++m) try_pair(k, m);
+        for (std::size_t m = 0; m < k && column[m] <= ix + far_columns - grid.nx; ++m) try_pair(k, m);
     }
     // Beyond the window: x apart by more than far_columns whole columns.
     if (!every)
-      for (double& g : gap_s) g = std::min(g, far_columns * grid.cell_x - 2.0 * r_max);
+      for (std::vector<double>* gaps : {&gap_s, &gap_f})
+        for (double& g : *gaps) g = std::min(g, far_columns * grid.cell_x - 2.0 * r_max);
     // Within the skin they are listed already: at i, or at j for a pair across the periodic x
     // edge (the half stencil lists it at the grain of the last column, which may be the later).
     const auto listed_at = [&](std::uint32_t a, std::uint32_t b) {
       return std::find(partners.begin() + start[a], partners.begin() + start[a + 1], b) != partners.begin() + start[a + 1];
     };
     std::erase_if(extra, [&](const auto& p) { return listed_at(p.first, p.second) || listed_at(p.second, p.first); });
-    // The highest classic grain of the active range (searched_allowance).
-    double classic_top = -far;
-    for (std::size_t i = settled_; i < n; ++i)
-      if (slot[i] == ~0u) classic_top = std::max(classic_top, y[i]);
-    std::vector<double> allowance(searched.size());
+    // Each grain's allowance for its absolute displacement, and a far grain's for its
+    // displacement less the far grains' common shift: the image room of a pair of two far grains
+    // goes to the second, of any other pair to the first.
+    std::vector<double> allowance(searched.size()), far_allowance(searched.size());
+    const auto both_far = [&](std::uint32_t i, std::uint32_t j) { return slot[j] != ~0u && in_flight[slot[i]] && in_flight[slot[j]]; };
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
       allowance[k] = searched_allowance(grains, box, i, slot.data(), partners_of[k].data(), known[k], r_max, gap_s[k], classic_top);
-      for (std::uint8_t p = 0; p < known[k]; ++p) allowance[k] = std::min(allowance[k], image_room(i, partners_of[k][p]));
+      far_allowance[k] = 0.5 * gap_f[k];
+      for (std::uint8_t p = 0; p < known[k]; ++p) {
+        double& a = both_far(i, partners_of[k][p]) ? far_allowance[k] : allowance[k];
+        a = std::min(a, image_room(i, partners_of[k][p]));
+      }
     }
     for (const auto& [i, j] : extra) {
+      std::vector<double>& a = both_far(i, j) ? far_allowance : allowance;
       const double room = image_room(i, j);
-      allowance[slot[i]] = std::min(allowance[slot[i]], room), allowance[slot[j]] = std::min(allowance[slot[j]], room);
+      a[slot[i]] = std::min(a[slot[i]], room), a[slot[j]] = std::min(a[slot[j]], room);
     }
-    for (std::size_t k = 0; k < searched.size(); ++k)
+    // Below skin/2 an allowance is raised to it, the classic rule's: every pair unlisted here is
+    // a skin apart or more (two far grains flight_reach), so skin/2 and the other grain's half
+    // of their gap still fit in it.
+    for (std::size_t k = 0; k < searched.size(); ++k) {
       if (allowance[k] > 0.5 * skin_) allowance2[searched[k]] = allowance[k] * allowance[k];
+      if (in_flight[k]) {
+        const double b = std::max(far_allowance[k], 0.5 * skin_);
+        far_grains.push_back(searched[k]), far_allowance2.push_back(b * b);
+      }
+    }
     add_pairs(extra);
     return;
   }
@@ -506,6 +548,23 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     // away at least (settled_reach), so G_i / 2 + s/2 still fits in its gap.
     if (gap > skin_) allowance2[i] = 0.25 * gap * gap;
   }
+}
+
+NeighbourList::Shift NeighbourList::far_shift(const double* x, const double* y, const double* z) const {
+  Shift s;
+  for (const std::uint32_t i : far_grains) s.add(x[i] - x_ref[i], y[i] - y_ref[i], z[i] - z_ref[i]);
+  return s;
+}
+
+double NeighbourList::largest_far_excess2(const double* x, const double* y, const double* z,
+                                          const std::array<double, 3>& centre) const {
+  double largest = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < far_grains.size(); ++k) {
+    const std::uint32_t i = far_grains[k];
+    const double dx = x[i] - x_ref[i] - centre[0], dy = y[i] - y_ref[i] - centre[1], dz = z[i] - z_ref[i] - centre[2];
+    largest = std::max(largest, dx * dx + dy * dy + dz * dz - far_allowance2[k]);
+  }
+  return largest;
 }
 
 // Grain i's allowance from the cells of the last listing (set_allowances): the nearest gap to a

@@ -14,6 +14,18 @@
 // image until the next build, so a grain with partners is allowed at most half the room to the
 // pair's next image.
 // `needs_rebuild` tracks the rule with one pass over the displacements.
+// Grains far in flight (far_grains: searched, more than far_height above the highest classic
+// grain at the build) are allowed their gaps to each other about a common shift c: a far grain k
+// keeps an allowance a_k for its displacement d_k (its gaps to every other grain, as above) and
+// gets b_k = G_f,k / 2 for d_k - c, G_f,k its gap to the nearest far grain not listed with it
+// (or half the room to the next image of a pair of two far grains). Two far grains unlisted then
+// cannot have closed: |d_i - d_j| = |(d_i - c) - (d_j - c)| <= b_i + b_j <= G_f, whatever c, as
+// long as both are measured against the same c at the same moment; against every other grain
+// the absolute displacements count, as before. The caller takes c at each drift as the midpoint
+// of the far grains' displacements at the drift before (a function of the positions alone, and
+// of minima and maxima: the same on any number of threads and after a checkpoint restore).
+// Far up the wind carries them all along x: at theta = 0.44 they had set off 44% of the rebuilds
+// with their G_f / 2 (bench/JOURNAL.md).
 //
 // The settled bed (settle_below): at a build, the grains below a height given by the caller
 // (h0 less a depth, Simulation), each with at least three partners among themselves, become
@@ -40,6 +52,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <utility>
@@ -90,6 +103,37 @@ class NeighbourList : public PairTables {
   // only at builds, so plain differences are displacements).
   static bool needs_rebuild(double largest_excess2) { return largest_excess2 > 0.0; }
 
+  // The grains far in flight (see the header's note on them), in memory order, each with its
+  // allowance b_k^2 against the others of them, for their displacements less a common shift c:
+  // the list also needs a rebuild once |d_k - c|^2 > b_k^2 for one of them, c any vector the same
+  // for all of them at that moment (the caller's drift pass takes the midpoint of their
+  // displacements at the step before, relative_centre: a function of the positions alone).
+  std::vector<std::uint32_t> far_grains;
+  std::vector<double> far_allowance2;
+  // The midpoint of the far grains' displacements d = (x, y, z) - reference, component by
+  // component, over the box [low, high] of them; 0 without far grains.
+  struct Shift {
+    double low[3] = {inf, inf, inf}, high[3] = {-inf, -inf, -inf};
+    void add(double dx, double dy, double dz) {
+      low[0] = std::min(low[0], dx), low[1] = std::min(low[1], dy), low[2] = std::min(low[2], dz);
+      high[0] = std::max(high[0], dx), high[1] = std::max(high[1], dy), high[2] = std::max(high[2], dz);
+    }
+    static Shift combine(const Shift& a, const Shift& b) {
+      Shift s;
+      for (int c = 0; c < 3; ++c) s.low[c] = std::min(a.low[c], b.low[c]), s.high[c] = std::max(a.high[c], b.high[c]);
+      return s;
+    }
+    std::array<double, 3> centre() const {
+      if (!(low[0] <= high[0])) return {0.0, 0.0, 0.0};  // no far grains
+      return {0.5 * (low[0] + high[0]), 0.5 * (low[1] + high[1]), 0.5 * (low[2] + high[2])};
+    }
+    static constexpr double inf = std::numeric_limits<double>::infinity();
+  };
+  // The far grains' displacements at positions x, y, z (every grain's arrays).
+  Shift far_shift(const double* x, const double* y, const double* z) const;
+  // max_k |d_k - centre|^2 - b_k^2 over the far grains at positions x, y, z (-infinity without).
+  double largest_far_excess2(const double* x, const double* y, const double* z, const std::array<double, 3>& centre) const;
+
   double skin() const { return skin_; }
   // The settled grains' pairs among themselves are listed within this smaller skin, and each
   // settled grain is allowed half of it; a grain's pairs with the settled bed within the mean of
@@ -128,6 +172,9 @@ class NeighbourList : public PairTables {
   // The farthest a grain's gap is searched for among the cells (searched_allowance), D_mean,
   // and the most partners a grain may have for its gap to be searched (set_allowances).
   static constexpr double gap_reach = 8.0;
+  // A searched grain is far in flight when it is this much above the highest classic grain at
+  // the build, D_mean (set_allowances).
+  static constexpr double far_height = gap_reach;
  public:
   // Two grains whose gaps are both searched are listed together when their gap is below this,
   // D_mean (searched_allowance): grains in flight side by side, a splash's ejecta, mostly

@@ -156,7 +156,23 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
     }
     if constexpr (!(close && drift)) x[i] = x_i, y[i] = y_i, z[i] = z_i, vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
   }
-  return {deepest, {excess2, hits, non_finite}};
+  GrainPassTally tally{deepest, {excess2, hits, non_finite, -std::numeric_limits<double>::infinity(), {}}};
+  if constexpr (drift) {
+    // The far grains of the block (a few of the thousands), from the records just written: their
+    // displacements less c (NeighbourList::far_grains), and the box of them for the next c.
+    const std::vector<std::uint32_t>& far = c.list->far_grains;
+    const double* far_allowance2 = c.list->far_allowance2.data();
+    const auto [cx, cy, cz] = c.far_centre;
+    for (auto k = static_cast<std::size_t>(std::lower_bound(far.begin(), far.end(), begin) - far.begin()); k < far.size() && far[k] < end; ++k) {
+      const std::uint32_t i = far[k];
+      const double* r = records[i].v;
+      const double dx = r[0] - x_ref[i], dy = r[1] - y_ref[i], dz = r[2] - z_ref[i];
+      tally.drift.far_shift.add(dx, dy, dz);
+      const double ex = dx - cx, ey = dy - cy, ez = dz - cz;
+      tally.drift.largest_far_excess2 = std::max(tally.drift.largest_far_excess2, ex * ex + ey * ey + ez * ez - far_allowance2[k]);
+    }
+  }
+  return tally;
 }
 
 GrainPassTally combine(const GrainPassTally& a, const GrainPassTally& b) {
@@ -196,15 +212,15 @@ Tally fold(const ThreadTallies* tallies, int team, Tally ThreadTallies::*member)
 // thread runs them on all the grains and a team on its shares, in one parallel region for a whole
 // run of steps (grain_steps) or for one computation of the forces (compute_forces).
 
-GrainPassSetup Simulation::pass_setup(double close_kick) {
+GrainPassSetup Simulation::pass_setup(double close_kick, const std::array<double, 3>& far_centre) {
   // Off, the tangential wall drag is multiplied by zero: one multiply-add per grain, no branch.
   const SpringDashpot wall_tangent = setup_.contact.wall_tangential_damping ? wall_law_ : SpringDashpot{};
   return {&list_,           pair_forces_.records.data(), pair_forces_.sums.data(), wall_law_, wall_tangent,
-          setup_.gravity, dt_,  setup_.box.height,           close_kick};
+          setup_.gravity, dt_,  setup_.box.height,           close_kick, far_centre};
 }
 
-DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end) {
-  return grain_pass<false, true>(grains_, pass_setup(0.0), begin, end).drift;
+DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre) {
+  return grain_pass<false, true>(grains_, pass_setup(0.0, far_centre), begin, end).drift;
 }
 
 // Between drift and forces, on one thread: the lid count and the clock (after the pair list, if
@@ -254,7 +270,7 @@ void Simulation::close_stage(std::size_t begin, std::size_t end, const Closing& 
 GrainPassTally Simulation::close_block(std::size_t block, const Closing& closing) {
   const std::size_t begin = block * work_block, end = std::min(grains_.size(), begin + work_block);
   subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
-  const GrainPassSetup setup = pass_setup(closing.kick);
+  const GrainPassSetup setup = pass_setup(closing.kick, closing.far_centre);
   return closing.drift ? grain_pass<true, true>(grains_, setup, begin, end)
                        : grain_pass<true, false>(grains_, setup, begin, end);
 }
@@ -318,16 +334,17 @@ void Simulation::stop_if_failed() const {
 // built from it, and the steps stop there (grain_steps), with the grains' arrays brought up to
 // date for the diagnosis (blow_up.hpp).
 template <class First>
-bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first) {
+bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first, std::array<double, 3>& far_centre) {
   const DriftTally drift = fold(drifted, team.team(), &ThreadTallies::pass).drift;
   if (drift.non_finite > 0) {
 #pragma omp single
     first(), after_drift(drift), sync_grains();
     return false;
   }
-  if (!NeighbourList::needs_rebuild(drift.largest_excess2)) {
+  if (!drift.needs_rebuild()) {
 #pragma omp single nowait
     first(), after_drift(drift);
+    far_centre = drift.far_shift.centre();
     return true;
   }
   const auto parts = static_cast<std::size_t>(team.team());
@@ -350,6 +367,7 @@ bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifte
     pack_records(grains_, pair_forces_.records, 0, grains_.size());
     after_drift(drift);
   }
+  far_centre = list_.far_shift(grains_.x.data(), grains_.y.data(), grains_.z.data()).centre();  // 0: all at their references
   return true;
 }
 
@@ -379,15 +397,19 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
     const std::size_t t = team.thread();
     StageClock clock(timing_ && t == 0);
     StageSeconds& spent = stage_seconds_;  // written by thread 0 only
+    // The far grains' common shift c for each drift: the midpoint of their displacements at the
+    // drift before, which left the positions that the grains' arrays hold here (a function of the
+    // state: the same after a checkpoint restore).
+    std::array<double, 3> far_centre = list_.far_shift(grains_.x.data(), grains_.y.data(), grains_.z.data()).centre();
     // Half kick and drift (the first step's; a fused close does the next ones').
-    set(0)[t].pass.drift = drift_stage(team.begin(), team.end());
+    set(0)[t].pass.drift = drift_stage(team.begin(), team.end(), far_centre);
     team.meet();  // once per call: every step of a run driven by step() (force fields)
     clock.lap(spent.integration);
-    bool sound = rebuild_if_needed(team, set(0), [] {});
+    bool sound = rebuild_if_needed(team, set(0), [] {}, far_centre);
     clock.lap(spent.rebuild);
     for (std::uint64_t s = 0; sound && s < steps; ++s) {
       const bool last = s + 1 == steps;
-      const Closing closing{kick, fuse && !last};
+      const Closing closing{kick, fuse && !last, far_centre};
       ThreadTallies* mine = set((s + 1) % 2);
       GrainPassTally closed;  // a local: it changes with every block closed
       // Pair forces; the walls, gravity and the closing half kick of each block they complete.
@@ -405,7 +427,7 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
       };
       sound = !too_deep(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass));
       if (closing.drift && sound) {
-        sound = rebuild_if_needed(team, mine, after_step);  // the next step's drift was fused with the close
+        sound = rebuild_if_needed(team, mine, after_step, far_centre);  // the next step's drift was fused with the close
         clock.lap(spent.rebuild);
       } else {
 #pragma omp single

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -49,10 +50,17 @@ struct DriftTally {
   double largest_excess2 = -std::numeric_limits<double>::infinity();
   std::uint64_t lid_hits = 0;
   std::uint64_t non_finite = 0;
+  // The far grains' (NeighbourList::far_grains): the largest |d - c|^2 - b^2, and the box of
+  // their displacements, whose midpoint is the next step's c. Minima and maxima: the same
+  // whatever the threads' split.
+  double largest_far_excess2 = -std::numeric_limits<double>::infinity();
+  NeighbourList::Shift far_shift;
 
   static DriftTally combine(const DriftTally& a, const DriftTally& b) {
-    return {std::max(a.largest_excess2, b.largest_excess2), a.lid_hits + b.lid_hits, a.non_finite + b.non_finite};
+    return {std::max(a.largest_excess2, b.largest_excess2), a.lid_hits + b.lid_hits, a.non_finite + b.non_finite,
+            std::max(a.largest_far_excess2, b.largest_far_excess2), NeighbourList::Shift::combine(a.far_shift, b.far_shift)};
   }
+  bool needs_rebuild() const { return NeighbourList::needs_rebuild(largest_excess2) || largest_far_excess2 > 0.0; }
 };
 
 // What the per-grain passes need besides the grains' arrays.
@@ -63,6 +71,7 @@ struct GrainPassSetup {
   SpringDashpot wall, wall_tangent;
   double gravity, dt, lid;
   double close_kick;         // closing v += close_kick F / m (dt/2, or 0 when force fields follow)
+  std::array<double, 3> far_centre;  // c, the far grains' common shift for this drift (grain_steps)
 };
 
 struct GrainPassTally {
@@ -172,9 +181,10 @@ class Simulation {
   struct Closing {
     double kick;
     bool drift;
+    std::array<double, 3> far_centre = {};  // with `drift`: the far grains' c (GrainPassSetup)
   };
-  GrainPassSetup pass_setup(double close_kick);
-  DriftTally drift_stage(std::size_t begin, std::size_t end);
+  GrainPassSetup pass_setup(double close_kick, const std::array<double, 3>& far_centre = {});
+  DriftTally drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre);
   void after_drift(const DriftTally& drift);
   void sync_grains();  // x and v from the pair kernel's records (grain_pass)
   ContactTally pair_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
@@ -184,7 +194,7 @@ class Simulation {
   bool too_deep(const ContactTally& pairs, const GrainPassTally& closed) const;
   void stop_if_failed() const;
   template <class First>
-  bool rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first);
+  bool rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first, std::array<double, 3>& far_centre);
   template <class Between>
   void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);
 

@@ -413,6 +413,59 @@ TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
   EXPECT_GT(sim.neighbours().builds(), 10u);
 }
 
+// Grains far in flight (more than NeighbourList::far_height above the highest classic grain)
+// are allowed half their gaps to each other for their displacements less a common shift, the
+// midpoint of theirs (NeighbourList::far_grains). A lattice of 35 grains 30-57 D up, 3.8 D apart
+// along x (their nearest), above a dense gas at rest and below a dilute one that moves with them
+// (the cells' path):
+//  - moving as one at (6, 0, 2) sqrt(g D) they keep the list while they drift 3.5 D, twice half
+//    their gap (the absolute rule rebuilt it at 1.9 D), and no more than their absolute allowance
+//    (half the window's 9 D to the gas's searched grains);
+//  - with pairs of them closing head-on at 10 sqrt(g D) besides, every pair in contact is listed
+//    at every step: a rule that allowed each far grain its whole gap (not half of it) lets the
+//    pairs meet unlisted, 1.9 D each from the common shift.
+// Exact: counts of builds and of missed contacts, no tolerance.
+Grains gas_under_far_lattice(const Box& box, double closing) {
+  test::GasSpec below;
+  below.grains = 500, below.y_low = 1.0, below.y_high = 6.0, below.speed = 0.0, below.seed = 21;
+  Grains g = test::random_gas(box, below);
+  // Lonely grains above the lattice, moving with the common shift: the cells' path.
+  test::GasSpec dilute;
+  dilute.grains = 300, dilute.y_low = 62.0, dilute.y_high = 110.0, dilute.speed = 0.0, dilute.seed = 22;
+  const Grains above = test::random_gas(box, dilute);
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
+    g.vx[g.size() - 1] = 6.0, g.vz[g.size() - 1] = 2.0;
+  }
+  for (int layer = 0; layer < 7; ++layer)
+    for (int column = 0; column < 5; ++column) {
+      g.add(1.0, 2.4 + 4.8 * column, 30.0 + 4.5 * layer, layer % 2 ? 6.0 : 2.0);
+      const std::size_t i = g.size() - 1;
+      // Columns 0 and 1, 2 and 3 close on each other; column 4 goes with the common shift.
+      const double towards = column == 4 ? 0.0 : column % 2 ? -0.5 * closing : 0.5 * closing;
+      g.vx[i] = 6.0 + towards, g.vy[i] = 0.0, g.vz[i] = 2.0;
+    }
+  return g;
+}
+
+TEST(PairSearch, FarGrainsAreAllowedHalfTheirGapsAboutTheirCommonShift) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 120.0, 0.3);
+  {
+    Simulation sim(setup, gas_under_far_lattice(setup.box, 0.0));
+    const NeighbourList& list = sim.neighbours();
+    ASSERT_EQ(list.far_grains.size(), 335u) << "the lattice's and the dilute gas's grains should all be far in flight";
+    const std::uint64_t builds = list.builds();
+    const double drift = 3.5, speed = std::sqrt(6.0 * 6.0 + 2.0 * 2.0);
+    sim.run(static_cast<std::uint64_t>(drift / speed / sim.dt()));
+    EXPECT_EQ(list.builds(), builds) << "moving as one, the far grains rebuilt the list";
+  }
+  Simulation sim(setup, gas_under_far_lattice(setup.box, 10.0));
+  std::size_t contacts_checked = 0;
+  const std::size_t missed = unlisted_contacts(sim, static_cast<int>(0.5 / sim.dt()), contacts_checked);
+  EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
+  EXPECT_GT(contacts_checked, 28u) << "the 14 closing pairs should have met";
+}
+
 // A bed on a lattice (gaps of 0.09-0.14 D, below the skin: six partners each, five at the
 // floor), its top two layers jostling, and fast grains falling onto it from a dilute gas above
 // (the cells' path). With h0 at the bed's top, the grains more than Simulation::settled_depth
