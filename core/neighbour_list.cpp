@@ -371,18 +371,20 @@ void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size
 void NeighbourList::add_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra) {
   if (extra.empty()) return;
   std::sort(extra.begin(), extra.end());
+  // In place, from the last grain down to the first with an extra pair (all of them active
+  // grains): the settled grains' entries before it stay where they are. A merge into a new
+  // array had been a fifth of the allowances' time (bench/JOURNAL.md).
   const std::size_t n = start.size() - 1;
-  std::vector<std::uint32_t> merged(partners.size() + extra.size());
-  std::size_t at = 0, e = 0;
-  std::uint32_t begin = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t end = start[i + 1];
-    at = static_cast<std::size_t>(std::copy(partners.begin() + begin, partners.begin() + end, merged.begin() + static_cast<std::ptrdiff_t>(at)) -
-                                  merged.begin());
-    for (; e < extra.size() && extra[e].first == i; ++e) merged[at++] = extra[e].second;
-    begin = end, start[i + 1] = static_cast<std::uint32_t>(at);
+  std::size_t e = extra.size(), write = partners.size() + extra.size();
+  partners.resize(write);
+  for (auto i = static_cast<std::uint32_t>(n); i-- > 0 && e > 0;) {
+    const std::uint32_t own_begin = start[i], own_end = start[i + 1];  // before the move
+    start[i + 1] = static_cast<std::uint32_t>(write);
+    while (e > 0 && extra[e - 1].first == i) partners[--write] = extra[--e].second;
+    write -= own_end - own_begin;
+    std::copy_backward(partners.begin() + own_begin, partners.begin() + own_end,
+                       partners.begin() + static_cast<std::ptrdiff_t>(write + (own_end - own_begin)));
   }
-  partners.swap(merged);
 }
 
 void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
@@ -455,43 +457,58 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     const Grid& grid = active_cells_.grid;
     const int far_columns = static_cast<int>(std::ceil((2.0 * r_max + gap_reach) / grid.cell_x));
     const bool every = 2 * far_columns + 1 >= grid.nx;  // every pair of searched grains, each once
-    // Their gaps at or beyond `beyond` change nothing (the cap below); a pair whose heights alone
-    // are that far apart is neither listed (flight_reach is less) nor lowers a gap, and is passed
-    // over before its periodic images (the margin: a distance in floats may round below |dy|, or
-    // below the gap it is compared with). The positions copied in pass order, so that the window's are read in a row.
+    // Their gaps at or beyond `beyond` change nothing (the cap below). The positions copied in
+    // pass order, so that a window's distances are one SIMD loop over a run of them; the branches
+    // then on those few that are listed or lower a gap (the margin: a distance in floats may
+    // round below the gap it is compared with). Pair by pair with the branches, the pass had
+    // been a third of the allowances' time (bench/JOURNAL.md).
     const double beyond = every ? far : far_columns * grid.cell_x - 2.0 * r_max, margin = 1e-9;
     std::vector<double> xs(searched.size()), ys(searched.size()), zs(searched.size()), rs(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
       xs[k] = x[i], ys[k] = y[i], zs[k] = z[i], rs[k] = radius[i];
     }
-    // Inlined: a call per pair had been half of the pass.
-    const auto try_pair = [&](std::size_t k, std::size_t m) __attribute__((always_inline)) {
-      const double dy = ys[k] - ys[m];
-      if (std::abs(dy) - rs[k] - rs[m] > beyond + margin) return;
-      const std::uint32_t i = searched[k], j = searched[m];
-      const double dx = minimum_image(xs[k] - xs[m], Lx, inv_Lx), dz = minimum_image(zs[k] - zs[m], Lz, inv_Lz);
-      const double d2 = dx * dx + dy * dy + dz * dz, listed_reach = rs[k] + rs[m] + flight_reach;
-      // Closer than flight_reach they are listed together, and share no gap; nor do partners.
-      if (d2 < listed_reach * listed_reach) {
-        extra.emplace_back(std::min(i, j), std::max(i, j));
-        return;
+    std::vector<double> distance2(searched.size());
+    const auto try_run = [&](std::size_t k, std::size_t m_begin, std::size_t m_end) {
+      const double xk = xs[k], yk = ys[k], zk = zs[k], rk = rs[k];
+      const double *xm = xs.data(), *ym = ys.data(), *zm = zs.data();
+      double* d2 = distance2.data();
+#pragma omp simd
+      for (std::size_t m = m_begin; m < m_end; ++m) {
+        const double dx = minimum_image(xk - xm[m], Lx, inv_Lx), dy = yk - ym[m], dz = minimum_image(zk - zm[m], Lz, inv_Lz);
+        d2[m] = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
       }
-      std::vector<double>& to = in_flight[k] && in_flight[m] ? gap_f : gap_s;
-      // The square root only for a gap that lowers one of the two (none when both are nearer).
-      const double beaten = std::max(to[k], to[m]) + rs[k] + rs[m] + margin;
-      if (!(d2 < beaten * beaten)) return;
-      if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) return;
-      const double gap = std::sqrt(d2) - rs[k] - rs[m];
-      to[k] = std::min(to[k], gap), to[m] = std::min(to[m], gap);
+      const double nearest = beyond + rk + margin;  // beyond `beyond` + rk + rs[m]: nothing to do
+      for (std::size_t m = m_begin; m < m_end; ++m) {
+        const double cut = nearest + rs[m];
+        if (!(d2[m] < cut * cut)) continue;
+        const std::uint32_t i = searched[k], j = searched[m];
+        const double listed_reach = rk + rs[m] + flight_reach;
+        // Closer than flight_reach they are listed together, and share no gap; nor do partners.
+        if (d2[m] < listed_reach * listed_reach) {
+          extra.emplace_back(std::min(i, j), std::max(i, j));
+          continue;
+        }
+        std::vector<double>& to = in_flight[k] && in_flight[m] ? gap_f : gap_s;
+        // The square root only for a gap that lowers one of the two.
+        const double beaten = std::max(to[k], to[m]) + rk + rs[m] + margin;
+        if (!(d2[m] < beaten * beaten)) continue;
+        if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) continue;
+        const double gap = std::sqrt(d2[m]) - rk - rs[m];
+        to[k] = std::min(to[k], gap), to[m] = std::min(to[m], gap);
+      }
     };
     std::vector<int> column(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) column[k] = cells_[searched[k]].ix;
-    for (std::size_t k = 0; k < searched.size(); ++k) {
+    for (std::size_t k = 0, window_end = 0, wrap_end = 0; k < searched.size(); ++k) {
       const int ix = column[k];
-      for (std::size_t m = k + 1; m < searched.size() && (every || column[m] <= ix + far_columns); ++m) try_pair(k, m);
-      if (!every && ix + far_columns >= grid.nx)
-        for (std::size_t m = 0; m < k && column[m] <= ix + far_columns - grid.nx; ++m) try_pair(k, m);
+      window_end = std::max(window_end, k + 1);
+      while (window_end < searched.size() && (every || column[window_end] <= ix + far_columns)) ++window_end;
+      try_run(k, k + 1, window_end);
+      if (!every && ix + far_columns >= grid.nx) {
+        while (wrap_end < k && column[wrap_end] <= ix + far_columns - grid.nx) ++wrap_end;
+        try_run(k, 0, std::min(wrap_end, k));
+      }
     }
     // Beyond the window: x apart by more than far_columns whole columns.
     if (!every)
