@@ -16,6 +16,7 @@
 #include "threads.hpp"
 #include "support/gas.hpp"
 #include "support/pairs.hpp"
+#include "support/threads.hpp"
 
 namespace saltation {
 namespace {
@@ -464,6 +465,38 @@ TEST(PairSearch, FarGrainsAreAllowedHalfTheirGapsAboutTheirCommonShift) {
   const std::size_t missed = unlisted_contacts(sim, static_cast<int>(0.5 / sim.dt()), contacts_checked);
   EXPECT_EQ(missed, 0u) << "pair-steps in contact but not listed, of " << contacts_checked;
   EXPECT_GT(contacts_checked, 28u) << "the 14 closing pairs should have met";
+}
+
+// The far grains' common shift is a function of the positions (the midpoint of their
+// displacements), so their rebuilds come at the same steps on one thread and on two, and after a
+// checkpoint restore: the closing pairs of the lattice above, run on 1 and 2 threads, and
+// stopped and resumed from their state before the pairs meet. Exact: builds and positions equal.
+TEST(PairSearch, FarGrainsRebuildTheSameOnTwoThreadsAndAfterARestore) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 120.0, 0.3);
+  const Grains start = gas_under_far_lattice(setup.box, 10.0);
+  const test::SplitAmongThreads split;
+  const double dt = Simulation(setup, start).dt();
+  // The pairs meet after 0.38 time units (3.8 D closed at 10), and part: resumed at 0.25, before
+  // (a shift other than the midpoint there, 0 say, would set off a rebuild at once: the grains
+  // have drifted 1.6 D, the far allowances are 1.9 D).
+  const auto before = static_cast<std::uint64_t>(0.25 / dt), after = static_cast<std::uint64_t>(1.0 / dt);
+  Simulation one = test::run_on_threads(1, setup, start, before + after);
+  Simulation two = test::run_on_threads(2, setup, start, before + after);
+  EXPECT_EQ(one.neighbours().builds(), two.neighbours().builds());
+  EXPECT_EQ(one.grains().x, two.grains().x);
+  EXPECT_EQ(one.grains().vz, two.grains().vz);
+  omp_set_num_threads(1);
+  Simulation first(setup, start);
+  first.run(before);
+  const Simulation::State state = first.state();
+  Simulation resumed(setup, start);
+  resumed.restore(state);
+  const std::uint64_t builds_at_restore = first.neighbours().builds(), resumed_builds = resumed.neighbours().builds();
+  resumed.run(after);
+  EXPECT_GT(one.neighbours().builds(), builds_at_restore + 1) << "too few rebuilds after the restore to prove anything";
+  EXPECT_EQ(one.neighbours().builds() - builds_at_restore, resumed.neighbours().builds() - resumed_builds);
+  EXPECT_EQ(one.grains().x, resumed.grains().x);
+  EXPECT_EQ(one.grains().vy, resumed.grains().vy);
 }
 
 // A bed on a lattice (gaps of 0.09-0.14 D, below the skin: six partners each, five at the
