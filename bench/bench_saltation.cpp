@@ -60,6 +60,7 @@ class TimedField : public ForceField {
     wind_->add_forces(g, box, time);
     seconds += std::chrono::duration<double>(clock_type::now() - start).count();
   }
+  bool reads_forces() const override { return wind_->reads_forces(); }
   std::vector<double> state() const override { return wind_->state(); }
   void restore(const std::vector<double>& s) override { wind_->restore(s); }
   const WindField& wind() const { return *wind_; }
@@ -202,8 +203,10 @@ int main(int argc, char** argv) {
     observers = {&granular, &hops, &collisions};
     for (Observer* o : observers) o->start(*scene_steps);
   }
-  auto observed_step = [&] {
-    scene_steps->step();
+  // Without observers, every step but the last of each 500 (whose state is sampled below) is
+  // fused with the next drift, as SceneSteps::run does where no observer looks.
+  auto observed_step = [&](bool last) {
+    scene_steps->step(observers.empty() && !last);
     if (observers.empty()) return;
     const auto t0 = clock_type::now();
     for (Observer* o : observers) o->after_step(*scene_steps);
@@ -218,7 +221,7 @@ int main(int argc, char** argv) {
   double elapsed = 0.0, airborne = 0.0, flying = 0.0, top = 0.0;
   std::uint64_t samples = 0;
   while (fixed_steps ? steps < fixed_steps : elapsed < seconds) {
-    for (int k = 0; k < 500; ++k) observed_step();
+    for (int k = 0; k < 500; ++k) observed_step(k == 499);
     steps += 500;
     // Airborne: centre more than 1 D, and more than 5 D, above h0 (sampled every 500 steps,
     // outside the timing's bulk). Above h0 + 1 D are the hopping surface grains too; above

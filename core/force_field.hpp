@@ -17,6 +17,10 @@ class ForceField {
   virtual std::string name() const = 0;
   // Adds this field's force to g.f{x,y,z} at time t (reduced units).
   virtual void add_forces(Grains& g, const Box& box, double time) = 0;
+  // Whether add_forces reads the forces already in g.f (the contacts', the walls', gravity's, or
+  // another field's). One that does not, alone in a simulation, is computed before the contacts,
+  // into cleared forces, which lets a step's close be fused with the next drift (Simulation::step).
+  virtual bool reads_forces() const { return true; }
   // Internal state a checkpoint must keep (a relaxing wind profile, tracer variables...), so that
   // a resumed run continues bit for bit. Fields without memory keep nothing.
   virtual std::vector<double> state() const { return {}; }

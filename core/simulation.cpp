@@ -68,6 +68,7 @@ Simulation::Simulation(SimulationSetup setup, Grains grains)
 }
 
 void Simulation::add_field(std::unique_ptr<ForceField> field) {
+  require_complete("add_field");
   field->add_columns(grains_);
   fields_.push_back(std::move(field));
   compute_forces();  // the next half kick must include it
@@ -103,7 +104,12 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
 // grain less to pass through the cache each step (+5% on 4,500 grains, +11% on 18,000:
 // bench/JOURNAL.md). It leaves those arrays behind; a close alone, the last pass of every run()
 // and step(), writes them, and so does Simulation::sync_grains before a rebuild.
-template <bool close, bool drift>
+//
+// `fields_first`: a force field's forces (Simulation::step), computed after the drift into
+// g.f{x,y,z}, which the drift cleared to -0 (x + -0 = x for every x, 0 and -0 included), are
+// there when the close comes: the close adds them last, (walls + gravity + pairs) + field. The
+// field reads the drifted x and v from the grains' arrays, which the fused pass then writes too.
+template <bool close, bool drift, bool fields_first = false>
 GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin, std::size_t end) {
   const double half = 0.5 * c.dt, dt = c.dt, lid = c.lid, gravity = c.gravity, close_kick = c.close_kick;
   const SpringDashpot wall = c.wall, wall_tangent = c.wall_tangent;
@@ -130,15 +136,18 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
       f_x = drag * v_x + pair[4 * i];
       f_y = (bottom_wall_force(wall, mass[i], depth, v_y) - gravity * mass[i]) + pair[4 * i + 1];
       f_z = drag * v_z + pair[4 * i + 2];
+      if constexpr (fields_first) f_x = f_x + fx[i], f_y = f_y + fy[i], f_z = f_z + fz[i];
       // Fused with the drift, the force is used at once and not stored: the next close pass
       // computes it afresh, and run() ends with a close pass alone, which stores it.
       if constexpr (!drift) fx[i] = f_x, fy[i] = f_y, fz[i] = f_z;
+      if constexpr (drift && fields_first) fx[i] = -0.0, fy[i] = -0.0, fz[i] = -0.0;
       const double k = close_kick * w_i;
       v_x += k * f_x, v_y += k * f_y, v_z += k * f_z;
       deepest = std::max(deepest, depth);
     } else {
       x_i = x[i], y_i = y[i], z_i = z[i], r_i = radius[i], v_x = vx[i], v_y = vy[i], v_z = vz[i], w_i = inv_mass[i];
       f_x = fx[i], f_y = fy[i], f_z = fz[i];
+      if constexpr (fields_first) fx[i] = -0.0, fy[i] = -0.0, fz[i] = -0.0;
     }
     if constexpr (drift) {
       const double k = half * w_i;
@@ -154,7 +163,7 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
       non_finite += !(excess < std::numeric_limits<double>::infinity());
       records[i] = simd::make_record(x_i, y_i, z_i, r_i, v_x, v_y, v_z, w_i);
     }
-    if constexpr (!(close && drift)) x[i] = x_i, y[i] = y_i, z[i] = z_i, vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
+    if constexpr (!(close && drift) || fields_first) x[i] = x_i, y[i] = y_i, z[i] = z_i, vx[i] = v_x, vy[i] = v_y, vz[i] = v_z;
   }
   GrainPassTally tally{deepest, {excess2, hits, non_finite, -std::numeric_limits<double>::infinity(), {}}};
   if constexpr (drift) {
@@ -219,8 +228,10 @@ GrainPassSetup Simulation::pass_setup(double close_kick, const std::array<double
           setup_.gravity, dt_,  setup_.box.height,           close_kick, far_centre};
 }
 
-DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre) {
-  return grain_pass<false, true>(grains_, pass_setup(0.0, far_centre), begin, end).drift;
+DriftTally Simulation::drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre, bool fields_first) {
+  const GrainPassSetup setup = pass_setup(0.0, far_centre);
+  return (fields_first ? grain_pass<false, true, true>(grains_, setup, begin, end)
+                       : grain_pass<false, true>(grains_, setup, begin, end)).drift;
 }
 
 // Between drift and forces, on one thread: the lid count and the clock (after the pair list, if
@@ -271,6 +282,9 @@ GrainPassTally Simulation::close_block(std::size_t block, const Closing& closing
   const std::size_t begin = block * work_block, end = std::min(grains_.size(), begin + work_block);
   subtract_incoming_pair_forces(list_, pair_forces_, begin, end);
   const GrainPassSetup setup = pass_setup(closing.kick, closing.far_centre);
+  if (closing.fields_first)
+    return closing.drift ? grain_pass<true, true, true>(grains_, setup, begin, end)
+                         : grain_pass<true, false, true>(grains_, setup, begin, end);
   return closing.drift ? grain_pass<true, true>(grains_, setup, begin, end)
                        : grain_pass<true, false>(grains_, setup, begin, end);
 }
@@ -288,6 +302,11 @@ void Simulation::after_forces(const ContactTally& pairs, const GrainPassTally& c
   if (!fields_.empty() && then_kick > 0.0)
     for_grains(grains_.size(), [&](std::size_t begin, std::size_t end) { half_kick(grains_, then_kick, begin, end); });
   clock.lap(stage_seconds_.integration);
+  record_step(pairs, closed);
+}
+
+// The step's tallies, from its pairs and its close.
+void Simulation::record_step(const ContactTally& pairs, const GrainPassTally& closed) {
   tally_.max_overlap = deepest_overlap(pairs, closed);
   tally_.contacts = pairs.contacts;
   tally_.non_finite = closed.drift.non_finite;  // the next step's drift, when fused with this close
@@ -334,8 +353,7 @@ void Simulation::stop_if_failed() const {
 // built from it, and the steps stop there (grain_steps), with the grains' arrays brought up to
 // date for the diagnosis (blow_up.hpp).
 template <class First>
-bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first, std::array<double, 3>& far_centre) {
-  const DriftTally drift = fold(drifted, team.team(), &ThreadTallies::pass).drift;
+bool Simulation::rebuild_if_needed(TeamMember& team, const DriftTally& drift, First first, std::array<double, 3>& far_centre) {
   if (drift.non_finite > 0) {
 #pragma omp single
     first(), after_drift(drift), sync_grains();
@@ -382,8 +400,11 @@ bool Simulation::rebuild_if_needed(TeamMember& team, const ThreadTallies* drifte
 // (thread_team.hpp) on its share of the blocks; the barrier and single directives bind to the
 // region, and on one thread, called outside any region, they are a no-op and a plain block.
 template <class Between>
-void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between) {
+void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between, From from, bool drift_after) {
   const std::size_t n = grains_.size();
+  // step() with its field between the rebuild and the pairs: its first call (no steps: the drift
+  // and the rebuild), its second (from the pairs); run() starts at the drift with steps to do.
+  const bool fields_first = from != From::drift || steps == 0;
   // Two records per thread, kept between calls (step() with force fields comes here every
   // step): a step writes one set, by its parity, while the last step's single thread may still
   // be reading the other (rebuild_if_needed).
@@ -397,19 +418,27 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
     const std::size_t t = team.thread();
     StageClock clock(timing_ && t == 0);
     StageSeconds& spent = stage_seconds_;  // written by thread 0 only
+    bool sound = true;
     // The far grains' common shift c for each drift: the midpoint of their displacements at the
     // drift before, which left the positions that the grains' arrays hold here (a function of the
-    // state: the same after a checkpoint restore).
-    std::array<double, 3> far_centre = list_.far_shift(grains_.x.data(), grains_.y.data(), grains_.z.data()).centre();
-    // Half kick and drift (the first step's; a fused close does the next ones').
-    set(0)[t].pass.drift = drift_stage(team.begin(), team.end(), far_centre);
-    team.meet();  // once per call: every step of a run driven by step() (force fields)
-    clock.lap(spent.integration);
-    bool sound = rebuild_if_needed(team, set(0), [] {}, far_centre);
-    clock.lap(spent.rebuild);
+    // state: the same after a checkpoint restore); from pairs, the one the call before found.
+    std::array<double, 3> far_centre = next_far_centre_;
+    if (from != From::pairs) {
+      DriftTally drift = pending_drift_;  // From::rebuild: the drift fused with the last close
+      if (from == From::drift) {
+        far_centre = list_.far_shift(grains_.x.data(), grains_.y.data(), grains_.z.data()).centre();
+        // Half kick and drift (the first step's; a fused close does the next ones').
+        set(0)[t].pass.drift = drift_stage(team.begin(), team.end(), far_centre, fields_first);
+        team.meet();  // once per call: every step of a run driven by step() (force fields)
+        clock.lap(spent.integration);
+        drift = fold(set(0), team.team(), &ThreadTallies::pass).drift;
+      }
+      sound = rebuild_if_needed(team, drift, [] {}, far_centre);
+      clock.lap(spent.rebuild);
+    }
     for (std::uint64_t s = 0; sound && s < steps; ++s) {
       const bool last = s + 1 == steps;
-      const Closing closing{kick, fuse && !last, far_centre};
+      const Closing closing{kick, last ? drift_after : fuse, far_centre, fields_first};
       ThreadTallies* mine = set((s + 1) % 2);
       GrainPassTally closed;  // a local: it changes with every block closed
       // Pair forces; the walls, gravity and the closing half kick of each block they complete.
@@ -426,17 +455,26 @@ void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Betwee
         between(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass), last);
       };
       sound = !too_deep(fold(mine, team.team(), &ThreadTallies::pairs), fold(mine, team.team(), &ThreadTallies::pass));
-      if (closing.drift && sound) {
-        sound = rebuild_if_needed(team, mine, after_step, far_centre);  // the next step's drift was fused with the close
+      if (closing.drift && sound && !last) {
+        const DriftTally drift = fold(mine, team.team(), &ThreadTallies::pass).drift;
+        sound = rebuild_if_needed(team, drift, after_step, far_centre);  // the next step's drift was fused with the close
         clock.lap(spent.rebuild);
       } else {
 #pragma omp single
         {
           after_step();
-          if (closing.drift) sync_grains();  // the fused pass left x and v in the records only
+          if (closing.drift && last && sound) {
+            // The next step's drift, fused with this close: its rebuild waits for the next call
+            // (From::rebuild), after what comes between the steps (the bed height).
+            pending_drift_ = fold(mine, team.team(), &ThreadTallies::pass).drift, drift_pending_ = true;
+          } else if (closing.drift && !fields_first) {
+            sync_grains();  // the fused pass left x and v in the records only
+          }
         }
       }
     }
+    // For the call that goes on from the pairs (step() with force fields).
+    if (steps == 0 && t == 0) next_far_centre_ = far_centre;
     team.leave();
   });
 }
@@ -445,18 +483,55 @@ void Simulation::share_blocks(const std::vector<std::size_t>& edges) { shares_.s
 
 // Half kick and drift, the pair list rebuilt if needed, pair forces, walls and gravity
 // (grain_steps), then the force fields and the closing half kick (after_forces).
-void Simulation::step() {
+//
+// A field that reads no force (ForceField::reads_forces), alone, is computed instead between the
+// rebuild and the pairs, from the same drifted x and v, into forces the drift cleared, and the
+// close adds it to the walls', gravity's and pairs' sum; the close is then complete, with its
+// half kick, in the pass that may also do the next step's drift (drift_next: the same bits as
+// two passes). Against the field after the close, the force differs by a rounding: there the
+// field's fx += -k s was contracted into one fused multiply-add onto the contacts' sum (g++
+// -march=native), here the product is rounded before the sum (bench/JOURNAL.md).
+void Simulation::step(bool drift_next) {
   if (fields_.empty()) return run(1);
   const OnChosenTeam team(team_size_, 1);
-  // The fields come after the grains' part and open their own parallel regions; the closing half
-  // kick waits for their forces.
-  ContactTally pairs;
-  GrainPassTally closed;
-  grain_steps(1, 0.0, false, [&](const ContactTally& p, const GrainPassTally& pass, bool) { pairs = p, closed = pass; });
-  if (tally_.non_finite > 0) stop_if_failed();  // before the fields see a grain that is not finite
-  after_forces(pairs, closed, 0.5 * dt_);
-  ++steps_;
+  if (!fields_first()) {
+    // The fields come after the grains' part and open their own parallel regions; the closing
+    // half kick waits for their forces.
+    ContactTally pairs;
+    GrainPassTally closed;
+    grain_steps(1, 0.0, false, [&](const ContactTally& p, const GrainPassTally& pass, bool) { pairs = p, closed = pass; });
+    if (tally_.non_finite > 0) stop_if_failed();  // before the fields see a grain that is not finite
+    after_forces(pairs, closed, 0.5 * dt_);
+    ++steps_;
+    stop_if_failed();
+    return;
+  }
+  // The drift (or the tally of the one fused with the last close) and the rebuild, the field,
+  // then the pairs and the close.
+  grain_steps(0, 0.0, false, [](const ContactTally&, const GrainPassTally&, bool) {}, drift_pending_ ? From::rebuild : From::drift);
+  drift_pending_ = false;
+  if (tally_.non_finite > 0) stop_if_failed();  // before the field sees a grain that is not finite
+  StageClock clock(timing_);
+  fields_.front()->add_forces(grains_, setup_.box, time_);
+  clock.lap(stage_seconds_.fields);
+  grain_steps(1, 0.5 * dt_, false, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
+    record_step(pairs, pass);
+    ++steps_;
+  }, From::pairs, drift_next);
+  if (drift_pending_ && pending_drift_.non_finite > 0) {
+    // Where the next step would stop, before its field: the same state and count (grain_steps).
+    drift_pending_ = false;
+    after_drift(pending_drift_);
+  }
   stop_if_failed();
+}
+
+bool Simulation::fields_first() const { return fields_.size() == 1 && !fields_.front()->reads_forces(); }
+
+void Simulation::require_complete(const char* what) const {
+  if (drift_pending_)
+    throw std::logic_error(std::string("Simulation::") + what +
+                           ": the last step was fused with the next drift (step(true)); only step() may follow");
 }
 
 // Without force fields, the closing pass of each step and the drift of the next are one pass
@@ -488,6 +563,7 @@ void Simulation::run(std::uint64_t steps) {
 }
 
 Simulation::State Simulation::state() const {
+  require_complete("state");
   State s;
   s.grains = grains_;
   s.x_ref = list_.x_ref, s.y_ref = list_.y_ref, s.z_ref = list_.z_ref;
@@ -510,6 +586,7 @@ void Simulation::restore(const State& s) {
   };
   if (names(s.grains) != names(grains_))
     throw std::invalid_argument("checkpoint has the grain columns" + names(s.grains) + ", the scene has" + names(grains_));
+  drift_pending_ = false;
   grains_ = s.grains;
   weigh(grains_, setup_.grain_mass);  // the same rule as at construction: the same bits
   if (!(setup_.max_overlap > 0)) overlap_bound_ = default_overlap_bound(grains_);

@@ -112,7 +112,13 @@ class Simulation {
   // One velocity-Verlet step: half kick, drift, (re)list pairs if needed, forces, half kick.
   // A step that goes wrong (failed()) throws NumericalFailure (exit_codes.hpp) with the
   // diagnosis of blow_up.hpp, at the step where it went wrong.
-  void step();
+  // With `drift_next`, when the scene's force field allows (one field, which reads no force:
+  // ForceField::reads_forces), the step's close is one pass with the next step's half kick and
+  // drift, the same bits as the two passes of step(): until the next step() the grains then hold the next drift's
+  // x(t + dt) and v(t + dt/2), not this step's state, and nothing but set_bed_height and step()
+  // may come between (grains() and state() throw std::logic_error); for a caller that neither
+  // reads nor changes the grains after this step (SceneSteps::run, where no observer looks).
+  void step(bool drift_next = false);
   // `steps` steps, the same as calling step() that often, bit for bit, but faster without force
   // fields (one pass over the grains between two steps' pair forces, one parallel region). Stops
   // and throws as step() does.
@@ -136,8 +142,10 @@ class Simulation {
 
   const SimulationSetup& setup() const { return setup_; }
   const Box& box() const { return setup_.box; }
-  const Grains& grains() const { return grains_; }
-  Grains& grains() { return grains_; }
+  const Grains& grains() const { return require_complete("grains"), grains_; }
+  Grains& grains() { return require_complete("grains"), grains_; }
+  // Whether the last step was fused with the next drift (step(true)).
+  bool drift_pending() const { return drift_pending_; }
   const NeighbourList& neighbours() const { return list_; }
   const std::vector<std::unique_ptr<ForceField>>& fields() const { return fields_; }
   double time() const { return time_; }
@@ -182,21 +190,32 @@ class Simulation {
     double kick;
     bool drift;
     std::array<double, 3> far_centre = {};  // with `drift`: the far grains' c (GrainPassSetup)
+    bool fields_first = false;  // the field's forces already in g.f (step(), grain_pass)
   };
+  // Where grain_steps starts: at the drift; at the rebuild, after the drift fused with the last
+  // call's close (pending_drift_); at the pairs, after a call from the drift or the rebuild for
+  // no steps, and the field (step()).
+  enum class From { drift, rebuild, pairs };
+  bool fields_first() const;  // step() computes the field before the pairs
+  void require_complete(const char* what) const;
   GrainPassSetup pass_setup(double close_kick, const std::array<double, 3>& far_centre = {});
-  DriftTally drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre);
+  DriftTally drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre, bool fields_first);
   void after_drift(const DriftTally& drift);
   void sync_grains();  // x and v from the pair kernel's records (grain_pass)
   ContactTally pair_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   void close_stage(std::size_t begin, std::size_t end, const Closing& closing, GrainPassTally& closed);
   GrainPassTally close_block(std::size_t block, const Closing& closing);
   void after_forces(const ContactTally& pairs, const GrainPassTally& closed, double then_kick);
+  void record_step(const ContactTally& pairs, const GrainPassTally& closed);
   bool too_deep(const ContactTally& pairs, const GrainPassTally& closed) const;
   void stop_if_failed() const;
   template <class First>
-  bool rebuild_if_needed(TeamMember& team, const ThreadTallies* drifted, First first, std::array<double, 3>& far_centre);
+  bool rebuild_if_needed(TeamMember& team, const DriftTally& drift, First first, std::array<double, 3>& far_centre);
+  // With `drift_after`, the last step's close is fused with the next drift, whose tally waits in
+  // pending_drift_ for the next call (From::rebuild). A call for no steps, or from the rebuild or
+  // the pairs, is step()'s with its field first (grain_pass).
   template <class Between>
-  void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between);
+  void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between, From from = From::drift, bool drift_after = false);
 
   SimulationSetup setup_;
   Grains grains_;
@@ -220,6 +239,11 @@ class Simulation {
   double overlap_bound_ = 0.0;
   StepTally tally_;
   bool timing_ = false;
+  // step(true): the next drift done with the last close; its tally, and the far grains' c that
+  // a call of grain_steps from the drift or the rebuild found for the one from the pairs.
+  bool drift_pending_ = false;
+  DriftTally pending_drift_;
+  std::array<double, 3> next_far_centre_ = {};
   StageSeconds stage_seconds_;
 };
 

@@ -40,6 +40,9 @@ class HopTracker : public Observer {
 
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
+  bool reads_after(std::uint64_t step) const override {
+    return (launches_ && step + contacts_every_ >= from_ && step % contacts_every_ == 0) || (step >= from_ && step % every_ == 0);
+  }
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
   // Table `hops`: max_height_D (bin centres above h0), hops, flight_time_sum_s,

@@ -29,6 +29,9 @@ class StopOnSignal : public Observer {
  public:
   void after_step(const SceneSteps&) override {}
   bool done() const override { return stop_requested() != 0; }
+  // Unforeseeable: a stop that comes after a step fused with the next drift ends the loop one
+  // step later (SceneSteps::run).
+  bool reads_after(std::uint64_t) const override { return stop_requested() != 0; }
 };
 
 }  // namespace saltation

@@ -65,6 +65,7 @@ class LaserSheetCamera : public Observer {
   LaserSheetCamera(const MeasureSetup::LaserSheet& sheet, std::filesystem::path frames_dir);
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
+  bool reads_after(std::uint64_t step) const override { return step % every_ == 0; }
   // The sheet (its 8 numbers) and the white pixels of every frame so far.
   std::vector<double> state() const override;
   // std::invalid_argument for the state of another sheet (films(state) is false).

@@ -28,6 +28,7 @@ class MidairCollisionCount : public Observer {
  public:
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
+  bool reads_after(std::uint64_t step) const override { return step >= from_ && step % every_ == 0; }
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
   // Table `midair_collisions`: y_D (slice centres), contacts, grains (both summed over samples),

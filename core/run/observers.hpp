@@ -21,6 +21,7 @@ class FluxSeries : public Observer {
   void start(const SceneSteps& s) override;
   void after_step(const SceneSteps& s) override;
   bool done() const override { return stop_when_settled_ && stop_.stopped(); }
+  bool reads_after(std::uint64_t step) const override { return step % every_ == 0; }  // done only at a sample
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
   void record(RunRecord& r) const;
@@ -39,6 +40,7 @@ class FluxSeries : public Observer {
 class ProfileMean : public Observer {
  public:
   void start(const SceneSteps& s) override;
+  bool reads_after(std::uint64_t step) const override { return step >= from_ && step % every_ == 0; }
   void after_step(const SceneSteps& s) override;
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;

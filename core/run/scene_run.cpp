@@ -179,6 +179,9 @@ class Outputs : public Observer {
     if (snapshot_every_ && step % snapshot_every_ == 0) snapshots_.write(s.sim().grains(), s.sim().box(), s.sim().time());
     if ((step & 1023) == 0) progress_.update(static_cast<double>(step), (step - start_steps_) * grains_);
   }
+  bool reads_after(std::uint64_t step) const override {
+    return step % series_every_ == 0 || (snapshot_every_ && step % snapshot_every_ == 0);
+  }
   // Once every observer has seen the step (CheckpointsWhenDue), so that a resume starts each
   // at the next one.
   void write_checkpoint(const SceneSteps& s) {
@@ -233,6 +236,7 @@ class CheckpointsWhenDue : public Observer {
   void after_step(const SceneSteps& s) override {
     if (every_ && s.sim().steps() % every_ == 0) outputs_.write_checkpoint(s);
   }
+  bool reads_after(std::uint64_t step) const override { return every_ && step % every_ == 0; }
 
  private:
   Outputs& outputs_;

@@ -1,5 +1,6 @@
 #include "scene_steps.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../bed_excitation.hpp"
@@ -43,7 +44,7 @@ std::uint64_t SceneSteps::total_steps() const {
   return static_cast<std::uint64_t>(std::llround(scene_.duration_s / dt_s()));
 }
 
-void SceneSteps::step() {
+void SceneSteps::step(bool drift_next) {
   // Before the step, by the step count alone: a run restored from a checkpoint past the start (or
   // within the ramp) sets the wind the uninterrupted run had at that step.
   if (start_ends_at_ && sim_.steps() >= start_ends_at_) {
@@ -55,7 +56,8 @@ void SceneSteps::step() {
       wind_->set_shields(scene_.wind.start_shields + f * (scene_.wind.shields - scene_.wind.start_shields));
     }
   }
-  sim_.step();
+  const bool perturbation_due = optional_physics_built && perturb_every_ && (sim_.steps() + 1) % perturb_every_ == 0;
+  sim_.step(drift_next && !perturbation_due);
   if (wind_) sim_.set_bed_height(wind_->bed_height());  // h0 of this step for the next step's contacts
   if constexpr (optional_physics_built)
     if (perturb_every_ && sim_.steps() % perturb_every_ == 0)
@@ -65,11 +67,18 @@ void SceneSteps::step() {
 bool SceneSteps::run(std::uint64_t total, const std::vector<Observer*>& observers) {
   for (Observer* o : observers) o->start(*this);
   while (sim_.steps() < total) {
-    step();
+    const std::uint64_t next = sim_.steps() + 1;
+    step(next < total && std::none_of(observers.begin(), observers.end(), [&](const Observer* o) { return o->reads_after(next); }));
     // An observer that is done ends the step at once: the ones after it do not see it.
     for (Observer* o : observers) {
       o->after_step(*this);
-      if (o->done()) return true;
+      if (!o->done()) continue;
+      if (!sim_.drift_pending()) return true;
+      // Done after a step it said it would not read (a signal: StopOnSignal): the next step,
+      // begun by the fused drift, is completed and seen by all, and the loop ends there.
+      step();
+      for (Observer* p : observers) p->after_step(*this);
+      return true;
     }
   }
   return false;

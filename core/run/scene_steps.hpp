@@ -30,6 +30,10 @@ class Observer {
   virtual ~Observer() = default;
   virtual void start(const SceneSteps&) {}
   virtual void after_step(const SceneSteps&) = 0;
+  // Whether after_step, once `step` steps are done, reads the grains or the simulation's state
+  // (anything but its step count, time and bed height), or may become done. A step after which
+  // none does is fused with the next drift (Simulation::step); by default every one is read.
+  virtual bool reads_after(std::uint64_t /*step*/) const { return true; }
   virtual bool done() const { return false; }
   virtual std::vector<double> state() const { return {}; }
   virtual void restore(const std::vector<double>&) {}
@@ -45,9 +49,12 @@ class SceneSteps {
   // checkpoint (`fresh` = false) does not.
   SceneSteps(const Scene& scene, Grains grains, bool fresh = true, const FieldWrapper& wrap = {});
 
-  void step();
+  // With `drift_next`, fused with the next step's drift (Simulation::step), unless a
+  // perturbation is due after it: nothing may then read or change the grains until the next step.
+  void step(bool drift_next = false);
   // Steps until `total` steps are done or an observer is done; start() first, after_step()
-  // after each step, in the order given. Returns whether an observer ended the loop.
+  // after each step, in the order given. Returns whether an observer ended the loop. A step that
+  // no observer reads after (Observer::reads_after), but the last, is fused with the next drift.
   bool run(std::uint64_t total, const std::vector<Observer*>& observers);
 
   const Scene& scene() const { return scene_; }

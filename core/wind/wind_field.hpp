@@ -76,6 +76,8 @@ class WindField : public ForceField {
 
   std::string name() const override { return "wind"; }
   void add_forces(Grains& g, const Box& box, double time) override;
+  // The drag and lift of each grain's x and v in the profile: no force read.
+  bool reads_forces() const override { return false; }
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
 

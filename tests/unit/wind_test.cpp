@@ -540,6 +540,78 @@ INSTANTIATE_TEST_SUITE_P(BothRulesTwoGrids, WindCheckpoint,
                            return rule_name(std::get<0>(p.param)) + (std::get<1>(p.param) == 1.0 ? "" : "_grid_0_3");
                          });
 
+// --- A close fused with the next drift (Simulation::step(true)) ----------------------------
+
+// The wind, which reads no force, is computed before the contacts and added by the close, which
+// then also does the next step's half kick and drift (Simulation::step). The splash of the
+// checkpoint test, 600 steps with the scene runner's hook, three ways: step() throughout; every
+// step but each seventh and the last fused with the next drift, on 1 and 2 threads: the same
+// grains, forces, wind and rebuilds to the bit (the same operations on the same numbers). While a
+// drift is pending, the grains and the state are refused. The wind behind a wrapper that reads
+// the forces (ForceField's default) keeps the field after the close and never fuses.
+class ReadsTheForces : public ForceField {
+ public:
+  explicit ReadsTheForces(std::unique_ptr<WindField> wind) : wind_(std::move(wind)) {}
+  std::string name() const override { return wind_->name(); }
+  void add_forces(Grains& g, const Box& box, double time) override { wind_->add_forces(g, box, time); }
+  const WindField& wind() const { return *wind_; }
+
+ private:
+  std::unique_ptr<WindField> wind_;
+};
+
+TEST(WindFusedSteps, FusedWithTheNextDriftIsBitForBitTheStepByStepRun) {
+  test::TempDir store("wind-fused");
+  SettleReport report;
+  const BedRecipe recipe = small_bed_2d();
+  Grains bed = settled_bed(recipe, {store.path()}, report);
+  for (std::size_t i = 0; i < bed.size(); ++i)
+    if (bed.y[i] > 4.5 && i % 3 == 0) bed.vx[i] = 20.0, bed.vy[i] = 15.0;  // a splash
+  WindSetup w = wind_with_shields(0.1);
+  w.lift = true;
+  const Material m;
+  SimulationSetup setup = recipe.setup;
+  setup.contact.restitution_midair = 0.5;  // bed and mid-air classes differ: h0 matters to contacts
+  const int steps = 600;
+  auto run = [&](bool fused, bool after_close) {
+    auto sim = std::make_unique<Simulation>(setup, bed);
+    auto wind = std::make_unique<WindField>(w, m, setup.box);
+    const WindField* field = wind.get();
+    if (after_close) sim->add_field(std::make_unique<ReadsTheForces>(std::move(wind)));
+    else sim->add_field(std::move(wind));
+    for (int k = 0; k < steps; ++k) {
+      const bool drift_next = fused && k % 7 != 6 && k + 1 < steps;
+      sim->step(drift_next);
+      EXPECT_EQ(sim->drift_pending(), drift_next && !after_close) << "step " << k;
+      if (k == 100 && sim->drift_pending()) {
+        EXPECT_THROW(sim->grains(), std::logic_error);
+        EXPECT_THROW(sim->state(), std::logic_error);
+      }
+      sim->set_bed_height(field->bed_height());  // the hook the scene runner provides
+    }
+    return std::make_pair(std::move(sim), field);
+  };
+  const std::size_t threshold_before = parallel_threshold();
+  parallel_threshold() = 0;  // the small bed on two threads too
+  omp_set_num_threads(1);
+  const auto [by_steps, by_steps_wind] = run(false, false);
+  EXPECT_GT(by_steps->neighbours().builds(), 5u) << "no rebuilds: the test would prove little";
+  for (int threads = 1; threads <= 2; ++threads) {
+    omp_set_num_threads(threads);
+    const auto [fused, fused_wind] = run(true, false);
+    const std::string what = "fused, " + std::to_string(threads) + " thread(s)";
+    test::expect_same_grains(by_steps->grains(), fused->grains(), what, /*with_forces=*/true);
+    EXPECT_EQ(by_steps_wind->state(), fused_wind->state()) << what;
+    EXPECT_EQ(by_steps->neighbours().builds(), fused->neighbours().builds()) << what;
+    EXPECT_EQ(by_steps->time(), fused->time()) << what;
+    EXPECT_EQ(by_steps->lid_hits(), fused->lid_hits()) << what;
+    EXPECT_EQ(by_steps->max_overlap_seen(), fused->max_overlap_seen()) << what;
+  }
+  omp_set_num_threads(1);
+  run(true, true);  // never pending (checked in the loop)
+  parallel_threshold() = threshold_before;
+}
+
 // --- Setup errors --------------------------------------------------------------------------
 
 // Every bad value is refused with a message naming its key (and, for ranges, the value and the
