@@ -481,23 +481,37 @@ TEST(WindBedHeight, PackingRuleOnKnownSlices) {
 // 10 steps, the state, 590 more; a second simulation restored from that state must end with the
 // same grains and the same wind state, to the bit. For both bed-height rules, with lift, on the
 // thesis' grid and on one of 0.3 D (whose node heights j 0.3 do not divide back to j exactly).
+// A small 2D bed whose top grains are kicked into the wind at theta = 0.1 (a third of those above
+// 4.5 D: a splash, so that the feedback, h0 and the restitution classes all move), with lift, the
+// mid-air class's restitution apart from the bed's so that h0 matters to the contacts.
+struct WindySplash {
+  Grains bed;
+  WindSetup wind;
+  SimulationSetup setup;
+};
+WindySplash windy_splash(const std::string& store_name) {
+  test::TempDir store(store_name);
+  SettleReport report;
+  const BedRecipe recipe = small_bed_2d();
+  WindySplash s{settled_bed(recipe, {store.path()}, report), wind_with_shields(0.1), recipe.setup};
+  for (std::size_t i = 0; i < s.bed.size(); ++i)
+    if (s.bed.y[i] > 4.5 && i % 3 == 0) s.bed.vx[i] = 20.0, s.bed.vy[i] = 15.0;
+  s.wind.lift = true;
+  s.setup.contact.restitution_midair = 0.5;
+  return s;
+}
+
 class WindCheckpoint : public ::testing::TestWithParam<std::tuple<BedHeightRule, double>> {};
 std::string rule_name(BedHeightRule r) { return r == BedHeightRule::packing ? "packing" : "wind_threshold"; }
 
 TEST_P(WindCheckpoint, RestoredRunIsBitIdentical) {
-  test::TempDir store("wind-checkpoint");
-  SettleReport report;
-  const BedRecipe recipe = small_bed_2d();
-  Grains bed = settled_bed(recipe, {store.path()}, report);
-  for (std::size_t i = 0; i < bed.size(); ++i)
-    if (bed.y[i] > 4.5 && i % 3 == 0) bed.vx[i] = 20.0, bed.vy[i] = 15.0;  // a splash
-  WindSetup w = wind_with_shields(0.1);
+  WindySplash splash = windy_splash("wind-checkpoint");
+  const Grains& bed = splash.bed;
+  WindSetup& w = splash.wind;
   w.bed_height_rule = std::get<0>(GetParam());
   w.grid_D = std::get<1>(GetParam());
-  w.lift = true;
+  const SimulationSetup& setup = splash.setup;
   const Material m;
-  SimulationSetup setup = recipe.setup;
-  setup.contact.restitution_midair = 0.5;  // bed and mid-air classes differ: h0 matters to contacts
   auto make = [&](Grains g) {
     auto sim = std::make_unique<Simulation>(setup, std::move(g));
     sim->add_field(std::make_unique<WindField>(w, m, setup.box));
@@ -561,17 +575,11 @@ class ReadsTheForces : public ForceField {
 };
 
 TEST(WindFusedSteps, FusedWithTheNextDriftIsBitForBitTheStepByStepRun) {
-  test::TempDir store("wind-fused");
-  SettleReport report;
-  const BedRecipe recipe = small_bed_2d();
-  Grains bed = settled_bed(recipe, {store.path()}, report);
-  for (std::size_t i = 0; i < bed.size(); ++i)
-    if (bed.y[i] > 4.5 && i % 3 == 0) bed.vx[i] = 20.0, bed.vy[i] = 15.0;  // a splash
-  WindSetup w = wind_with_shields(0.1);
-  w.lift = true;
+  const WindySplash splash = windy_splash("wind-fused");
+  const Grains& bed = splash.bed;
+  const WindSetup& w = splash.wind;
+  const SimulationSetup& setup = splash.setup;
   const Material m;
-  SimulationSetup setup = recipe.setup;
-  setup.contact.restitution_midair = 0.5;  // bed and mid-air classes differ: h0 matters to contacts
   const int steps = 600;
   auto run = [&](bool fused, bool after_close) {
     auto sim = std::make_unique<Simulation>(setup, bed);
