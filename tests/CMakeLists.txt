@@ -21,6 +21,8 @@ saltation_test(neighbour_list_test unit unit/neighbour_list_test.cpp)
 saltation_test(pair_kernel_test unit unit/pair_kernel_test.cpp)
 saltation_test(restitution_classes_test unit unit/restitution_classes_test.cpp)
 saltation_test(chapter7_observers_test unit unit/chapter7_observers_test.cpp)
+# Every observer of a windy run under fused steps measures what the step-by-step run measures.
+saltation_test(fused_observers_test unit unit/fused_observers_test.cpp)
 # The laser sheet's frames (core/run/laser_sheet.hpp) and the tunnel's video pipeline on them
 # (tools/video/), with the command build/bin/video_bursts.
 saltation_test(laser_sheet_test unit unit/laser_sheet_test.cpp)
