@@ -18,8 +18,11 @@ class ForceField {
   // Adds this field's force to g.f{x,y,z} at time t (reduced units).
   virtual void add_forces(Grains& g, const Box& box, double time) = 0;
   // Whether add_forces reads the forces already in g.f (the contacts', the walls', gravity's, or
-  // another field's). One that does not, alone in a simulation, is computed before the contacts,
-  // into cleared forces, which lets a step's close be fused with the next drift (Simulation::step).
+  // another field's) for what it computes; adding its own force to them (fx += f) is no reading.
+  // When no field of a simulation reads them, the fields are computed before the contacts, in
+  // their order, into cleared forces, which lets a step's close be fused with the next drift
+  // (Simulation::step). A field may read what an earlier one wrote elsewhere (the wind reads the
+  // tracer's u_t columns with the drag coupling): the order is kept either way.
   virtual bool reads_forces() const { return true; }
   // Internal state a checkpoint must keep (a relaxing wind profile, tracer variables...), so that
   // a resumed run continues bit for bit. Fields without memory keep nothing.

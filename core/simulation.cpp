@@ -105,10 +105,10 @@ void half_kick(Grains& g, double half_dt, std::size_t begin, std::size_t end) {
 // bench/JOURNAL.md). It leaves those arrays behind; a close alone, the last pass of every run()
 // and step(), writes them, and so does Simulation::sync_grains before a rebuild.
 //
-// `fields_first`: a force field's forces (Simulation::step), computed after the drift into
+// `fields_first`: the force fields' forces (Simulation::step), computed after the drift into
 // g.f{x,y,z}, which the drift cleared to -0 (x + -0 = x for every x, 0 and -0 included), are
-// there when the close comes: the close adds them last, (walls + gravity + pairs) + field. The
-// field reads the drifted x and v from the grains' arrays, which the fused pass then writes too.
+// there when the close comes: the close adds them last, (walls + gravity + pairs) + fields. The
+// fields read the drifted x and v from the grains' arrays, which the fused pass then writes too.
 template <bool close, bool drift, bool fields_first = false>
 GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin, std::size_t end) {
   const double half = 0.5 * c.dt, dt = c.dt, lid = c.lid, gravity = c.gravity, close_kick = c.close_kick;
@@ -402,7 +402,7 @@ bool Simulation::rebuild_if_needed(TeamMember& team, const DriftTally& drift, Fi
 template <class Between>
 void Simulation::grain_steps(std::uint64_t steps, double kick, bool fuse, Between between, From from, bool drift_after) {
   const std::size_t n = grains_.size();
-  // step() with its field between the rebuild and the pairs: its first call (no steps: the drift
+  // step() with its fields between the rebuild and the pairs: its first call (no steps: the drift
   // and the rebuild), its second (from the pairs); run() starts at the drift with steps to do.
   const bool fields_first = from != From::drift || steps == 0;
   // Two records per thread, kept between calls (step() with force fields comes here every
@@ -484,13 +484,15 @@ void Simulation::share_blocks(const std::vector<std::size_t>& edges) { shares_.s
 // Half kick and drift, the pair list rebuilt if needed, pair forces, walls and gravity
 // (grain_steps), then the force fields and the closing half kick (after_forces).
 //
-// A field that reads no force (ForceField::reads_forces), alone, is computed instead between the
-// rebuild and the pairs, from the same drifted x and v, into forces the drift cleared, and the
-// close adds it to the walls', gravity's and pairs' sum; the close is then complete, with its
-// half kick, in the pass that may also do the next step's drift (drift_next: the same bits as
-// two passes). Against the field after the close, the force differs by a rounding: there the
-// field's fx += -k s was contracted into one fused multiply-add onto the contacts' sum (g++
-// -march=native), here the product is rounded before the sum (bench/JOURNAL.md).
+// When no field reads the forces (ForceField::reads_forces), the fields are computed instead
+// between the rebuild and the pairs, in their order and at the same time t, from the same drifted
+// x and v, into forces the drift cleared, and the close adds their sum to the walls', gravity's
+// and pairs' sum; the close is then complete, with its half kick, in the pass that may also do
+// the next step's drift (drift_next: the same bits as two passes). Against the fields after the
+// close, the force differs by roundings: there the sum was ((contacts + f1) + f2), each field's
+// fx += m a or fx += -k s contracted into one fused multiply-add onto the sum before it (g++
+// -march=native); here it is contacts + ((-0 + f1) + f2), each product rounded before its sum
+// (bench/JOURNAL.md).
 void Simulation::step(bool drift_next) {
   if (fields_.empty()) return run(1);
   const OnChosenTeam team(team_size_, 1);
@@ -506,27 +508,29 @@ void Simulation::step(bool drift_next) {
     stop_if_failed();
     return;
   }
-  // The drift (or the tally of the one fused with the last close) and the rebuild, the field,
+  // The drift (or the tally of the one fused with the last close) and the rebuild, the fields,
   // then the pairs and the close.
   grain_steps(0, 0.0, false, [](const ContactTally&, const GrainPassTally&, bool) {}, drift_pending_ ? From::rebuild : From::drift);
   drift_pending_ = false;
-  if (tally_.non_finite > 0) stop_if_failed();  // before the field sees a grain that is not finite
+  if (tally_.non_finite > 0) stop_if_failed();  // before the fields see a grain that is not finite
   StageClock clock(timing_);
-  fields_.front()->add_forces(grains_, setup_.box, time_);
+  for (auto& field : fields_) field->add_forces(grains_, setup_.box, time_);
   clock.lap(stage_seconds_.fields);
   grain_steps(1, 0.5 * dt_, false, [&](const ContactTally& pairs, const GrainPassTally& pass, bool) {
     record_step(pairs, pass);
     ++steps_;
   }, From::pairs, drift_next);
   if (drift_pending_ && pending_drift_.non_finite > 0) {
-    // Where the next step would stop, before its field: the same state and count (grain_steps).
+    // Where the next step would stop, before its fields: the same state and count (grain_steps).
     drift_pending_ = false;
     after_drift(pending_drift_);
   }
   stop_if_failed();
 }
 
-bool Simulation::fields_first() const { return fields_.size() == 1 && !fields_.front()->reads_forces(); }
+bool Simulation::fields_first() const {
+  return !fields_.empty() && std::none_of(fields_.begin(), fields_.end(), [](const auto& f) { return f->reads_forces(); });
+}
 
 void Simulation::require_complete(const char* what) const {
   if (drift_pending_)

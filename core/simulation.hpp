@@ -112,7 +112,7 @@ class Simulation {
   // One velocity-Verlet step: half kick, drift, (re)list pairs if needed, forces, half kick.
   // A step that goes wrong (failed()) throws NumericalFailure (exit_codes.hpp) with the
   // diagnosis of blow_up.hpp, at the step where it went wrong.
-  // With `drift_next`, when the scene's force field allows (one field, which reads no force:
+  // With `drift_next`, when the scene's force fields allow (none of them reads the forces:
   // ForceField::reads_forces), the step's close is one pass with the next step's half kick and
   // drift, the same bits as the two passes of step(): until the next step() the grains then hold the next drift's
   // x(t + dt) and v(t + dt/2), not this step's state, and nothing but set_bed_height and step()
@@ -190,13 +190,13 @@ class Simulation {
     double kick;
     bool drift;
     std::array<double, 3> far_centre = {};  // with `drift`: the far grains' c (GrainPassSetup)
-    bool fields_first = false;  // the field's forces already in g.f (step(), grain_pass)
+    bool fields_first = false;  // the fields' forces already in g.f (step(), grain_pass)
   };
   // Where grain_steps starts: at the drift; at the rebuild, after the drift fused with the last
   // call's close (pending_drift_); at the pairs, after a call from the drift or the rebuild for
-  // no steps, and the field (step()).
+  // no steps, and the fields (step()).
   enum class From { drift, rebuild, pairs };
-  bool fields_first() const;  // step() computes the field before the pairs
+  bool fields_first() const;  // step() computes the fields before the pairs (none reads the forces)
   void require_complete(const char* what) const;
   GrainPassSetup pass_setup(double close_kick, const std::array<double, 3>& far_centre = {});
   DriftTally drift_stage(std::size_t begin, std::size_t end, const std::array<double, 3>& far_centre, bool fields_first);
@@ -213,7 +213,7 @@ class Simulation {
   bool rebuild_if_needed(TeamMember& team, const DriftTally& drift, First first, std::array<double, 3>& far_centre);
   // With `drift_after`, the last step's close is fused with the next drift, whose tally waits in
   // pending_drift_ for the next call (From::rebuild). A call for no steps, or from the rebuild or
-  // the pairs, is step()'s with its field first (grain_pass).
+  // the pairs, is step()'s with its fields first (grain_pass).
   template <class Between>
   void grain_steps(std::uint64_t steps, double kick, bool fuse, Between between, From from = From::drift, bool drift_after = false);
 

@@ -9,9 +9,10 @@
 // the step count: a resumed run draws what the uninterrupted one drew, on any thread count, in
 // any memory order of the grains.
 //
-// The field is called at the end of every step with the step's new time, and once more at the
-// start and whenever a field joins the simulation (Simulation::add_field) with a time it has
-// seen: it counts a step only when the time has moved on, advances the tracers by one tracer step
+// The field is called once every step with the step's new time t + dt (after the drift: before
+// the contacts, or after them when another field reads the forces, Simulation::step), and once
+// more at the start and whenever a field joins the simulation (Simulation::add_field) with a time
+// it has seen: it counts a step only when the time has moved on, advances the tracers by one tracer step
 // (k DEM steps, tracer.hpp) every k-th step, and adds the force of the tracers as they are at
 // every call. Its first call draws every tracer from the stationary law.
 //
@@ -42,6 +43,8 @@ class TurbulenceField : public ForceField {
   std::string name() const override { return "turbulence"; }
   void add_columns(Grains& g) override;
   void add_forces(Grains& g, const Box& box, double time) override;
+  // m a_t from the tracer's own columns, added to g.f: no force read.
+  bool reads_forces() const override { return false; }
   std::vector<double> state() const override;
   void restore(const std::vector<double>& s) override;
 
