@@ -449,7 +449,11 @@ TEST(Turbulence, DragCouplingAddsTheFluctuationToTheAir) {
 }
 
 // A scene with the tracer on (both couplings), stopped and resumed through a checkpoint file as
-// the scene runner does it, continues bit for bit: grains, the tracers' columns, the field's state.
+// the scene runner does it, continues bit for bit: grains, the tracers' columns, the field's state;
+// so do the same scene run with fused steps (SceneSteps::run: every step but the last fused with
+// the next drift, the tracer and the wind before the contacts) from the start and from the
+// checkpoint. A tracer that advanced twice or not at all in a fused step would change its step
+// count, its random numbers and the grains.
 TEST(Turbulence, CheckpointAndResumeAreBitIdentical) {
   for (const char* coupling : {"force", "drag"}) {
     test::TempDir tmp("turbulence-resume");
@@ -476,13 +480,23 @@ TEST(Turbulence, CheckpointAndResumeAreBitIdentical) {
     const Checkpoint back = read_checkpoint(tmp / "checkpoint.h5");
     SceneSteps resumed(scene, back.state.grains, false);
     resumed.sim().restore(back.state), resumed.random().restore(back.random_state);
+    SceneSteps resumed_fused(scene, back.state.grains, false);
+    resumed_fused.sim().restore(back.state), resumed_fused.random().restore(back.random_state);
+    SceneSteps whole_fused(scene, start);
     for (int k = 0; k < 300; ++k) whole.step(), resumed.step();
-    EXPECT_EQ(whole.sim().grains().state_checksum(), resumed.sim().grains().state_checksum()) << coupling;
-    for (std::size_t c = 0; c < whole.sim().grains().columns().size(); ++c) {
-      const auto &x = whole.sim().grains().column(c), &y = resumed.sim().grains().column(c);
-      EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(double)), 0) << coupling << " column " << c;
+    EXPECT_FALSE(resumed_fused.run(600, {})) << coupling;
+    EXPECT_FALSE(whole_fused.run(600, {})) << coupling;
+    for (const SceneSteps* other : {&resumed, &resumed_fused, &whole_fused}) {
+      const std::string what = std::string(coupling) + (other == &resumed ? ", resumed" : other == &resumed_fused ? ", resumed fused" : ", fused");
+      EXPECT_EQ(other->sim().steps(), 600u) << what;
+      EXPECT_EQ(whole.sim().grains().state_checksum(), other->sim().grains().state_checksum()) << what;
+      for (std::size_t c = 0; c < whole.sim().grains().columns().size(); ++c) {
+        const auto &x = whole.sim().grains().column(c), &y = other->sim().grains().column(c);
+        EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(double)), 0) << what << " column " << c;
+      }
+      EXPECT_EQ(whole.turbulence()->state(), other->turbulence()->state()) << what;
+      EXPECT_EQ(whole.wind()->state(), other->wind()->state()) << what;
     }
-    EXPECT_EQ(whole.turbulence()->state(), resumed.turbulence()->state()) << coupling;
     EXPECT_EQ(whole.turbulence()->steps(), 600u) << coupling;
     EXPECT_GT(whole.turbulence()->updates(), 1u) << coupling;
     // The tracer acted: the run with it is not the run without it.

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <random>
 #include <iomanip>
@@ -32,6 +33,7 @@
 #include "wind/slice_sums.hpp"
 #include "wind/wind_field.hpp"
 #include "wind/wind_profile.hpp"
+#include "turbulence/turbulence_field.hpp"
 
 namespace saltation {
 namespace {
@@ -617,6 +619,117 @@ TEST(WindFusedSteps, FusedWithTheNextDriftIsBitForBitTheStepByStepRun) {
   }
   omp_set_num_threads(1);
   run(true, true);  // never pending (checked in the loop)
+  parallel_threshold() = threshold_before;
+}
+
+// The wind with a turbulence tracer before it, in the scene's order (run/scene_steps.cpp): neither
+// reads the forces, so both come before the contacts, into cleared forces, and the steps fuse.
+// The splash above, 600 steps, for both couplings (F = m a_t; u_t in the wind's drag), the tracer
+// stepped every DEM step (update_t_eta = 0) and every few (the default's rule at a large <eps>):
+//  - fused (every seventh step and the last not) on 1 and 2 threads against step() throughout:
+//    the same grains, forces, tracer columns, wind and tracer states to the bit;
+//  - the tracer columns, by grain id, against a tracer stepped on its own 600 times from the same
+//    grains, and against the run with the wind after the close (a wrapper that reads the forces):
+//    a tracer's numbers are Philox's of (step, id) and its (chi, u, a) depend on nothing else, so
+//    a tracer that advanced twice, or not at all, in any step differs from both, whatever the
+//    trajectories' round-off (the run after the close rounds the force sums otherwise).
+std::vector<double> tracer_columns_by_id(const Grains& g, const TurbulenceField& t) {
+  std::vector<std::size_t> columns{t.chi_column()};
+  for (std::size_t c : t.velocity_columns()) columns.push_back(c);
+  for (std::size_t c : t.acceleration_columns()) columns.push_back(c);
+  std::vector<double> out;
+  const std::vector<std::uint32_t> by_id = g.order_by_id();
+  for (std::size_t c : columns)
+    for (std::uint32_t i : by_id) out.push_back(g.column(c)[i]);
+  return out;
+}
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(WindFusedSteps, WithTheTracerFusedIsBitForBitTheStepByStepRun) {
+  const WindySplash splash = windy_splash("wind-tracer-fused");
+  const Grains& bed = splash.bed;
+  const WindSetup& w = splash.wind;
+  const SimulationSetup& setup = splash.setup;
+  const Material m;
+  const int steps = 600;
+  const std::uint64_t seed = 5;
+  const std::size_t threshold_before = parallel_threshold();
+  parallel_threshold() = 0;  // the small bed on two threads too
+  for (const TurbulenceCoupling coupling : {TurbulenceCoupling::force, TurbulenceCoupling::drag}) {
+    for (const double update_t_eta : {0.0, 0.01}) {
+      TurbulenceSetup t;
+      t.dissipation = 5.0;  // m^2/s^3: t_eta ~ 1.5 ms, a tracer step of the default every few DEM steps
+      t.coupling = coupling;
+      t.update_t_eta = update_t_eta;
+      const TracerParameters p = TracerParameters::from(t, m, w.shear_velocity(m));
+      const std::string what = std::string(coupling == TurbulenceCoupling::force ? "force" : "drag") +
+                               (update_t_eta == 0.0 ? ", every step" : ", update_t_eta 0.01");
+      struct Run {
+        std::unique_ptr<Simulation> sim;
+        const TurbulenceField* tracer;
+        const WindField* wind;
+      };
+      auto run = [&](bool fused, bool after_close) {
+        Run r{std::make_unique<Simulation>(setup, bed), nullptr, nullptr};
+        auto tracer = std::make_unique<TurbulenceField>(t, p, r.sim->dt(), setup.box.dimension, seed);
+        auto wind = std::make_unique<WindField>(w, m, setup.box);
+        r.tracer = tracer.get(), r.wind = wind.get();
+        r.sim->add_field(std::move(tracer));
+        if (coupling == TurbulenceCoupling::drag) wind->add_fluctuation(r.tracer->velocity_columns());
+        if (after_close) r.sim->add_field(std::make_unique<ReadsTheForces>(std::move(wind)));
+        else r.sim->add_field(std::move(wind));
+        for (int k = 0; k < steps; ++k) {
+          const bool drift_next = fused && k % 7 != 6 && k + 1 < steps;
+          r.sim->step(drift_next);
+          EXPECT_EQ(r.sim->drift_pending(), drift_next && !after_close) << what << ", step " << k;
+          r.sim->set_bed_height(r.wind->bed_height());  // the hook the scene runner provides
+        }
+        return r;
+      };
+      omp_set_num_threads(1);
+      const Run by_steps = run(false, false);
+      const std::uint64_t per_update = by_steps.tracer->steps_per_update();
+      RecordProperty("steps_per_update_" + std::string(coupling == TurbulenceCoupling::force ? "force" : "drag") +
+                         (update_t_eta == 0.0 ? "_every" : "_default"),
+                     std::to_string(per_update));
+      if (update_t_eta == 0.0) EXPECT_EQ(per_update, 1u) << what;
+      else EXPECT_GT(per_update, 1u) << what << ": the tracer should hold its state between updates";
+      EXPECT_LT(per_update, 60u) << what << ": too few tracer steps for the test to prove much";
+      EXPECT_EQ(by_steps.tracer->steps(), static_cast<std::uint64_t>(steps)) << what;
+      EXPECT_EQ(by_steps.tracer->updates(), steps / per_update) << what;
+      EXPECT_GT(by_steps.sim->neighbours().builds(), 5u) << what << ": no rebuilds: the test would prove little";
+      const std::vector<double> columns = tracer_columns_by_id(by_steps.sim->grains(), *by_steps.tracer);
+      for (int threads = 1; threads <= 2; ++threads) {
+        omp_set_num_threads(threads);
+        const Run fused = run(true, false);
+        const std::string how = what + ", fused, " + std::to_string(threads) + " thread(s)";
+        test::expect_same_grains(by_steps.sim->grains(), fused.sim->grains(), how, /*with_forces=*/true);
+        const Grains &a = by_steps.sim->grains(), &b = fused.sim->grains();
+        for (std::size_t c = 0; c < a.columns().size(); ++c)
+          EXPECT_TRUE(same_bits(a.column(c), b.column(c))) << how << ", column " << a.columns()[c].name;
+        EXPECT_EQ(by_steps.tracer->state(), fused.tracer->state()) << how;
+        EXPECT_EQ(by_steps.wind->state(), fused.wind->state()) << how;
+        EXPECT_EQ(by_steps.sim->neighbours().builds(), fused.sim->neighbours().builds()) << how;
+        EXPECT_EQ(by_steps.sim->time(), fused.sim->time()) << how;
+      }
+      omp_set_num_threads(1);
+      // The tracer on its own, from the same grains: the start's draw, then one call a step.
+      Grains alone = bed;
+      TurbulenceField reference(t, p, by_steps.sim->dt(), setup.box.dimension, seed);
+      reference.add_columns(alone);
+      for (int k = 0; k <= steps; ++k) reference.add_forces(alone, setup.box, k * by_steps.sim->dt());
+      EXPECT_TRUE(same_bits(columns, tracer_columns_by_id(alone, reference))) << what << ": the tracer on its own";
+      EXPECT_EQ(by_steps.tracer->state(), reference.state()) << what;
+      const Run after_close = run(true, true);  // never pending (checked in the loop)
+      EXPECT_TRUE(same_bits(columns, tracer_columns_by_id(after_close.sim->grains(), *after_close.tracer)))
+          << what << ": the fields after the close";
+      // ... whose grains moved otherwise by round-off only, but moved: the check above is not of
+      // a run that never left its start.
+      EXPECT_NE(bed.state_checksum(), by_steps.sim->grains().state_checksum()) << what;
+    }
+  }
   parallel_threshold() = threshold_before;
 }
 
