@@ -12,9 +12,9 @@
 // The field is called once every step with the step's new time t + dt (after the drift: before
 // the contacts, or after them when another field reads the forces, Simulation::step), and once
 // more at the start and whenever a field joins the simulation (Simulation::add_field) with a time
-// it has seen: it counts a step only when the time has moved on, advances the tracers by one tracer step
-// (k DEM steps, tracer.hpp) every k-th step, and adds the force of the tracers as they are at
-// every call. Its first call draws every tracer from the stationary law.
+// it has seen: it counts a step only when the time has moved on, advances the tracers by one
+// tracer step (k DEM steps, tracer.hpp) every k-th step, and adds the force of the tracers as
+// they are at every call. Its first call draws every tracer from the stationary law.
 //
 // Cost per tracer step and grain: one Philox call (four 32-bit words: four Gaussians), two
 // exponentials, one square root and one division, in SIMD lanes, split among threads in whole
