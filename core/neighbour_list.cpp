@@ -457,46 +457,86 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     const Grid& grid = active_cells_.grid;
     const int far_columns = static_cast<int>(std::ceil((2.0 * r_max + gap_reach) / grid.cell_x));
     const bool every = 2 * far_columns + 1 >= grid.nx;  // every pair of searched grains, each once
-    // Their gaps at or beyond `beyond` change nothing (the cap below). The positions copied in
-    // pass order, so that a window's distances are one SIMD loop over a run of them; the branches
-    // then on those few that are listed or lower a gap (the margin: a distance in floats may
-    // round below the gap it is compared with). Pair by pair with the branches, the pass had
-    // been a third of the allowances' time (bench/JOURNAL.md).
-    const double beyond = every ? far : far_columns * grid.cell_x - 2.0 * r_max, margin = 1e-9;
+    // The positions copied in pass order, so that a window's pairs are one SIMD loop over a run
+    // of them (try_run).
     std::vector<double> xs(searched.size()), ys(searched.size()), zs(searched.size()), rs(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) {
       const std::uint32_t i = searched[k];
       xs[k] = x[i], ys[k] = y[i], zs[k] = z[i], rs[k] = radius[i];
     }
     std::vector<double> distance2(searched.size());
+    // Grain k's pairs with the searched grains [m_begin, m_end): their distances in one SIMD
+    // loop, then every pair at once in SIMD lanes with no branch: closer than flight_reach they
+    // are listed together, and share no gap; nor do partners; the others' gaps lower G_s, or G_f
+    // for two far grains. Each gap is the expression the pair-by-pair pass took, and a minimum is
+    // the same in any order, so G_s and G_f are its bits; a gap beyond the window's reach changes
+    // nothing after the cap below. Pair by pair, its branches on gaps that no predictor learns
+    // had been two thirds of the window's time (bench/JOURNAL.md).
     const auto try_run = [&](std::size_t k, std::size_t m_begin, std::size_t m_end) {
       const double xk = xs[k], yk = ys[k], zk = zs[k], rk = rs[k];
-      const double *xm = xs.data(), *ym = ys.data(), *zm = zs.data();
-      double* d2 = distance2.data();
+      const double *xm = xs.data(), *ym = ys.data(), *zm = zs.data(), *r = rs.data();
+      const std::uint32_t* id = searched.data();
+      const std::uint8_t* flying = in_flight.data();
+      double *d2 = distance2.data(), *to_s = gap_s.data(), *to_f = gap_f.data();
 #pragma omp simd
       for (std::size_t m = m_begin; m < m_end; ++m) {
         const double dx = minimum_image(xk - xm[m], Lx, inv_Lx), dy = yk - ym[m], dz = minimum_image(zk - zm[m], Lz, inv_Lz);
         d2[m] = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
       }
-      const double nearest = beyond + rk + margin;  // beyond `beyond` + rk + rs[m]: nothing to do
-      for (std::size_t m = m_begin; m < m_end; ++m) {
-        const double cut = nearest + rs[m];
-        if (!(d2[m] < cut * cut)) continue;
-        const std::uint32_t i = searched[k], j = searched[m];
-        const double listed_reach = rk + rs[m] + flight_reach;
-        // Closer than flight_reach they are listed together, and share no gap; nor do partners.
-        if (d2[m] < listed_reach * listed_reach) {
-          extra.emplace_back(std::min(i, j), std::max(i, j));
-          continue;
-        }
-        std::vector<double>& to = in_flight[k] && in_flight[m] ? gap_f : gap_s;
-        // The square root only for a gap that lowers one of the two.
-        const double beaten = std::max(to[k], to[m]) + rk + rs[m] + margin;
-        if (!(d2[m] < beaten * beaten)) continue;
-        if (std::find(partners_of[k].data(), partners_of[k].data() + known[k], j) != partners_of[k].data() + known[k]) continue;
-        const double gap = std::sqrt(d2[m]) - rk - rs[m];
-        to[k] = std::min(to[k], gap), to[m] = std::min(to[m], gap);
+      const bool far_k = flying[k];
+      const std::uint32_t first_partner = known[k] > 0 ? partners_of[k][0] : ~0u;
+      const std::uint32_t second_partner = known[k] > 1 ? partners_of[k][1] : ~0u;
+      double own_s = to_s[k], own_f = to_f[k];
+      const auto together = [&](std::size_t m) {
+        const double listed_reach = rk + r[m] + flight_reach;
+        return d2[m] < listed_reach * listed_reach;
+      };
+      bool any_together = false;
+      std::size_t m = m_begin;
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+      __m512d own_sv = _mm512_set1_pd(own_s), own_fv = _mm512_set1_pd(own_f);
+      const __m512d pk = _mm512_set1_pd(rk), reach = _mm512_set1_pd(flight_reach);
+      const __m256i p1 = _mm256_set1_epi32(static_cast<int>(first_partner)), p2 = _mm256_set1_epi32(static_cast<int>(second_partner));
+      for (; m < m_end; m += simd::width) {
+        const auto left = static_cast<__mmask8>(_bzhi_u32(0xffu, static_cast<std::uint32_t>(std::min<std::size_t>(m_end - m, simd::width))));
+        const __m512d dd = _mm512_maskz_loadu_pd(left, d2 + m), rm = _mm512_maskz_loadu_pd(left, r + m);
+        const __m512d listed_reach = _mm512_add_pd(_mm512_add_pd(pk, rm), reach);
+        const __mmask8 near = _mm512_mask_cmp_pd_mask(left, dd, _mm512_mul_pd(listed_reach, listed_reach), _CMP_LT_OQ);
+        const __m256i ids = _mm256_maskz_loadu_epi32(left, id + m);
+        const __mmask8 partner = _mm256_cmpeq_epi32_mask(ids, p1) | _mm256_cmpeq_epi32_mask(ids, p2);
+        const __m128i fly = _mm_maskz_loadu_epi8(left, flying + m);
+        const __mmask8 both_far = far_k ? static_cast<__mmask8>(_mm_test_epi8_mask(fly, fly)) : __mmask8{0};
+        const __mmask8 counts = static_cast<__mmask8>(left & ~near & ~partner);
+        const __mmask8 in_s = static_cast<__mmask8>(counts & ~both_far), in_f = static_cast<__mmask8>(counts & both_far);
+        const __m512d gap = _mm512_sub_pd(_mm512_sub_pd(_mm512_maskz_sqrt_pd(left, dd), pk), rm);
+        // std::min(g, gap): gap where gap < g, else g.
+        const auto lower = [&](double* to, __mmask8 in) {
+          const __m512d g = _mm512_maskz_loadu_pd(in, to + m);
+          _mm512_mask_storeu_pd(to + m, _mm512_mask_cmp_pd_mask(in, gap, g, _CMP_LT_OQ), gap);
+        };
+        lower(to_s, in_s), lower(to_f, in_f);
+        own_sv = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(in_s, gap, own_sv, _CMP_LT_OQ), own_sv, gap);
+        own_fv = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(in_f, gap, own_fv, _CMP_LT_OQ), own_fv, gap);
+        any_together |= near != 0;
       }
+      alignas(64) double lanes_s[simd::width], lanes_f[simd::width];
+      _mm512_store_pd(lanes_s, own_sv), _mm512_store_pd(lanes_f, own_fv);
+      for (std::uint32_t l = 0; l < simd::width; ++l) own_s = std::min(own_s, lanes_s[l]), own_f = std::min(own_f, lanes_f[l]);
+#endif
+      for (; m < m_end; ++m) {
+        const bool near = together(m), partner = id[m] == first_partner || id[m] == second_partner;
+        any_together |= near;
+        if (near || partner) continue;
+        const double gap = std::sqrt(d2[m]) - rk - r[m];
+        if (far_k && flying[m])
+          to_f[m] = std::min(to_f[m], gap), own_f = std::min(own_f, gap);
+        else
+          to_s[m] = std::min(to_s[m], gap), own_s = std::min(own_s, gap);
+      }
+      to_s[k] = own_s, to_f[k] = own_f;
+      if (!any_together) return;
+      for (std::size_t j = m_begin; j < m_end; ++j)  // the few listed together
+        if (together(j)) extra.emplace_back(std::min(id[k], id[j]), std::max(id[k], id[j]));
     };
     std::vector<int> column(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) column[k] = cells_[searched[k]].ix;
@@ -643,22 +683,62 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
         return;
       }
     }
-    const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {  // cells (dx, dy, dz_from..dz_to)
-      const int jx = (ix + dx + g.nx) % g.nx, jy = iy + dy;
-      // The cells of one (jx, jy) are one run of grains (z fastest): most are empty high up.
-      if (r.cell_start[g.index(jx, jy, 0)] == r.cell_start[g.index(jx, jy, g.nz - 1) + 1]) return;
-      for (int dz = dz_from; dz <= dz_to; ++dz) {
-        const int jz = (iz + dz + g.nz) % g.nz;
-        const int cell = g.index(jx, jy, jz);
-        for (std::uint32_t j = r.cell_start[cell], j_end = r.cell_start[cell + 1]; j < j_end; ++j) {
-          if (slot[j] != ~0u) continue;  // a searched grain: in gap_searched (set_allowances)
-          const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
-          const double d2 = dxj * dxj + dyj * dyj + dzj * dzj, beaten = gap + ri + radius[j];
-          // The square root only for a grain nearer than the best so far (few: the cells near i
-          // hold the bed's grains, most of them farther).
-          if (d2 < beaten * beaten && std::find(listed, listed + listed_count, j) == listed + listed_count)
-            gap = std::min(gap, std::sqrt(d2) - ri - radius[j]);
-        }
+    // The nearest gap to the classic grains [j_begin, j_end) (not searched, not listed with i),
+    // into `gap`: all of them at once in SIMD lanes, the distances as the brute force's, and a
+    // minimum the same in any order. A grain at a time, with a branch on each that no predictor
+    // learns, the scan had been most of the allowances' time (bench/JOURNAL.md).
+    const std::uint32_t first_listed = listed_count > 0 ? listed[0] : ~0u, second_listed = listed_count > 1 ? listed[1] : ~0u;
+    const auto nearest = [&](std::uint32_t j_begin, std::uint32_t j_end) {
+      double best = gap;
+      std::uint32_t j = j_begin;
+#if defined(__AVX512F__)
+      const __m512d pxi = _mm512_set1_pd(xi), pyi = _mm512_set1_pd(yi), pzi = _mm512_set1_pd(zi), pri = _mm512_set1_pd(ri);
+      const __m512d period_x = _mm512_set1_pd(Lx), per_x = _mm512_set1_pd(inv_Lx), period_z = _mm512_set1_pd(Lz), per_z = _mm512_set1_pd(inv_Lz);
+      const __m256i unsearched = _mm256_set1_epi32(-1), listed_1 = _mm256_set1_epi32(static_cast<int>(first_listed)),
+                    listed_2 = _mm256_set1_epi32(static_cast<int>(second_listed));
+      __m512d lanes = _mm512_set1_pd(best);
+      for (; j < j_end; j += simd::width) {
+        const auto left = static_cast<__mmask8>(_bzhi_u32(0xffu, std::min<std::uint32_t>(j_end - j, simd::width)));
+        const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        const __mmask8 counts = static_cast<__mmask8>(
+            _mm256_mask_cmpeq_epi32_mask(left, _mm256_maskz_loadu_epi32(left, slot + j), unsearched) &
+            ~(_mm256_cmpeq_epi32_mask(index, listed_1) | _mm256_cmpeq_epi32_mask(index, listed_2)));
+        const __m512d ex = _mm512_sub_pd(pxi, _mm512_maskz_loadu_pd(left, x + j));
+        const __m512d ez = _mm512_sub_pd(pzi, _mm512_maskz_loadu_pd(left, z + j));
+        const __m512d dx = _mm512_fnmadd_pd(period_x, _mm512_maskz_roundscale_pd(left, _mm512_mul_pd(ex, per_x), _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC), ex);
+        const __m512d dz = _mm512_fnmadd_pd(period_z, _mm512_maskz_roundscale_pd(left, _mm512_mul_pd(ez, per_z), _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC), ez);
+        const __m512d dy = _mm512_sub_pd(pyi, _mm512_maskz_loadu_pd(left, y + j));
+        const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
+        const __m512d gap_j = _mm512_sub_pd(_mm512_sub_pd(_mm512_maskz_sqrt_pd(counts, d2), pri), _mm512_maskz_loadu_pd(counts, radius + j));
+        lanes = _mm512_mask_blend_pd(_mm512_mask_cmp_pd_mask(counts, gap_j, lanes, _CMP_LT_OQ), lanes, gap_j);
+      }
+      alignas(64) double lane[simd::width];
+      _mm512_store_pd(lane, lanes);
+      for (const double l : lane) best = std::min(best, l);
+#endif
+      for (; j < j_end; ++j) {
+        if (slot[j] != ~0u || j == first_listed || j == second_listed) continue;  // searched: in gap_searched
+        const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
+        best = std::min(best, std::sqrt(std::fma(dzj, dzj, std::fma(dyj, dyj, dxj * dxj))) - ri - radius[j]);
+      }
+      gap = best;
+    };
+    // The cells (dx, dy, dz_from..dz_to) around c, each once: the cells of one (jx, jy) are one
+    // run of grains (z fastest), in one or two pieces across the periodic z edge.
+    const auto scan = [&](int dx, int dy, int dz_from, int dz_to) {
+      const int jx = ix + dx < 0 ? ix + dx + g.nx : ix + dx >= g.nx ? ix + dx - g.nx : ix + dx, jy = iy + dy;
+      const auto cell_begin = [&](int jz) { return r.cell_start[g.index(jx, jy, jz)]; };
+      const auto cell_end = [&](int jz) { return r.cell_start[g.index(jx, jy, jz) + 1]; };
+      if (cell_begin(0) == cell_end(g.nz - 1)) return;  // most are empty high up
+      const int low = iz + dz_from, high = iz + dz_to;
+      if (high - low + 1 >= g.nz) {
+        nearest(cell_begin(0), cell_end(g.nz - 1));
+      } else if (low < 0) {
+        nearest(cell_begin(low + g.nz), cell_end(g.nz - 1)), nearest(cell_begin(0), cell_end(high));
+      } else if (high >= g.nz) {
+        nearest(cell_begin(low), cell_end(g.nz - 1)), nearest(cell_begin(0), cell_end(high - g.nz));
+      } else {
+        nearest(cell_begin(low), cell_end(high));
       }
     };
     for (int s = 0;; ++s) {

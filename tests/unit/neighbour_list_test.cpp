@@ -579,6 +579,78 @@ TEST(PairSearch, SettledBedKeptWhileItsTopMovesAndGrainsFlyAbove) {
   EXPECT_GT(list.builds() - list.whole_builds(), 20u) << "rebuilds that kept the settled bed, of " << list.builds();
 }
 
+// What the allowances promise, by brute force at the reference positions of a build: every
+// pair not listed is at least a_i + a_j apart (their absolute displacements), or b_i + b_j for
+// two far grains (their displacements less the common shift, NeighbourList::far_grains). The
+// violations, and the grains allowed more than `wide` (the searched ones that exercise the rule).
+struct AllowanceCheck {
+  std::size_t violations = 0, pairs = 0, wide = 0;
+};
+AllowanceCheck check_allowances(const Simulation& sim, double wide) {
+  const NeighbourList& list = sim.neighbours();
+  Grains g = sim.grains();
+  g.x = list.x_ref, g.y = list.y_ref, g.z = list.z_ref;
+  const std::size_t n = g.size();
+  std::vector<double> far_b(n, -1.0);
+  for (std::size_t k = 0; k < list.far_grains.size(); ++k) far_b[list.far_grains[k]] = std::sqrt(list.far_allowance2[k]);
+  std::vector<std::vector<std::uint32_t>> partners(n);
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t p = list.start[i]; p < list.start[i + 1]; ++p) partners[i].push_back(list.partners[p]), partners[list.partners[p]].push_back(i);
+  AllowanceCheck c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.wide += std::sqrt(list.allowance2[i]) > wide;
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (std::find(partners[i].begin(), partners[i].end(), j) != partners[i].end()) continue;
+      const double gap = test::separation(g, sim.box(), i, j) - g.radius[i] - g.radius[j];
+      const bool both_far = far_b[i] >= 0.0 && far_b[j] >= 0.0;
+      const double room = both_far ? far_b[i] + far_b[j] : std::sqrt(list.allowance2[i]) + std::sqrt(list.allowance2[j]);
+      // 1e-12 D: the rounding of an allowance made of a few gaps and halves of order 10 D.
+      c.violations += room > gap + 1e-12, ++c.pairs;
+    }
+  }
+  return c;
+}
+
+// The allowances from the cells (searched_allowance: the classic grains' gaps in SIMD lanes, a
+// run of cells at once; the searched grains' gaps to each other in the window pass) must keep
+// their promise at every build: a gas falling onto a dense gas (no settled bed), and fast grains
+// falling onto a lattice bed whose lower layers are settled (its grains' gaps counted less their
+// settled_skin/2). Exact: a count of pairs; the tolerance is the allowances' rounding.
+TEST(PairSearch, AllowancesFromTheCellsKeepEveryUnlistedPairApart) {
+  const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
+  const auto run = [&](Simulation& sim, const char* what) {
+    AllowanceCheck total;
+    std::uint64_t builds = 0;
+    for (int s = 0; s < 300; ++s) {
+      sim.step();
+      if (sim.neighbours().builds() == builds) continue;
+      builds = sim.neighbours().builds();
+      const AllowanceCheck c = check_allowances(sim, 0.5 * setup.neighbour_skin);
+      total.violations += c.violations, total.pairs += c.pairs, total.wide = std::max(total.wide, c.wide);
+    }
+    EXPECT_EQ(total.violations, 0u) << what << ": unlisted pairs nearer than their allowances, of " << total.pairs;
+    EXPECT_GT(builds, 10u) << what;
+    EXPECT_GT(total.wide, 100u) << what << ": grains allowed more than skin/2 (the searched ones)";
+  };
+  test::GasSpec dense;
+  dense.grains = 500, dense.y_low = 1.0, dense.y_high = 6.0, dense.speed = 0.5, dense.seed = 3;
+  Grains g = test::random_gas(setup.box, dense);
+  test::GasSpec dilute;
+  dilute.grains = 400, dilute.y_low = 8.0, dilute.y_high = 40.0, dilute.speed = 4.0, dilute.seed = 4;
+  const Grains above = test::random_gas(setup.box, dilute);
+  for (std::size_t i = 0; i < above.size(); ++i) {
+    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
+    g.vx[g.size() - 1] = above.vx[i], g.vy[g.size() - 1] = above.vy[i] - 2.0, g.vz[g.size() - 1] = above.vz[i];
+  }
+  Simulation gas(setup, std::move(g));
+  run(gas, "gas onto a dense gas");
+  const int layers = 6;
+  Simulation bed(setup, bed_under_falling_gas(setup.box, layers, 5, 6, 7.0, 30.0, 20.0));
+  bed.set_bed_height(0.5 + (layers - 1) * 1.09 + 0.5);
+  run(bed, "gas onto a settled bed");
+  EXPECT_GT(bed.neighbours().settled(), 0u);
+}
+
 // The settled grains' pairs among themselves are listed within the settled skin s alone, and
 // each settled grain is allowed s/2 (neighbour_list.hpp). Two settled grains of a lattice bed at
 // rest, z neighbours 0.143 D apart (beyond s = 0.1: not listed together), creep towards each
