@@ -366,11 +366,10 @@ void NeighbourList::finish_pairs(const Grains& grains, const Box& box, std::size
   tabulate(n, start.data(), partners.data(), x_ref.data(), z_ref.data(), box, tables_kept_);
 }
 
-// The pairs (i, j), i < j, that set_allowances lists besides those within the skin, merged into
-// the CSR list: each after i's own, by ascending j.
+// The pairs (i, j), i < j, that set_allowances lists besides those within the skin (sorted, each
+// once), merged into the CSR list: each after i's own, by ascending j.
 void NeighbourList::add_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra) {
   if (extra.empty()) return;
-  std::sort(extra.begin(), extra.end());
   // In place, from the last grain down to the first with an extra pair (all of them active
   // grains): the settled grains' entries before it stay where they are. A merge into a new
   // array had been a fifth of the allowances' time (bench/JOURNAL.md).
@@ -398,9 +397,18 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   // no other grain: the pairs listed at the others give theirs.
   std::vector<std::uint8_t> listed(n, 0);
   std::fill_n(listed.begin(), settled_, std::uint8_t{255});
-  const auto count = [&](std::uint32_t i) { listed[i] = static_cast<std::uint8_t>(std::min(listed[i] + 1, 255)); };
-  for (auto i = static_cast<std::uint32_t>(settled_); i < n; ++i)
-    for (std::uint32_t p = start[i]; p < start[i + 1]; ++p) count(i), count(partners[p]);
+  {
+    // Through local pointers: a byte stored may alias anything, and the vectors' own pointers
+    // had been reloaded at every pair.
+    std::uint8_t* counts = listed.data();
+    const std::uint32_t *first_of = start.data(), *partner = partners.data();
+    const auto count = [counts](std::uint32_t i) { counts[i] = static_cast<std::uint8_t>(std::min(counts[i] + 1, 255)); };
+    for (auto i = static_cast<std::uint32_t>(settled_); i < n; ++i) {
+      const std::uint32_t own = first_of[i + 1] - first_of[i];
+      counts[i] = static_cast<std::uint8_t>(std::min<std::uint32_t>(counts[i] + own, 255));
+      for (std::uint32_t p = first_of[i]; p < first_of[i + 1]; ++p) count(partner[p]);
+    }
+  }
   std::vector<std::uint32_t> lonely;
   for (std::uint32_t i = 0; i < n; ++i)
     if (!listed[i]) lonely.push_back(i);
@@ -451,7 +459,11 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       if (slot[i] == ~0u) classic_top = std::max(classic_top, y[i]);
     std::vector<std::uint8_t> in_flight(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) in_flight[k] = y[searched[k]] > classic_top + far_height;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> extra;
+    // `extra` in ascending order as the window pass finds them (searched grains by index, each
+    // with the later ones), but for those across the periodic x edge, found apart (`wrapped`)
+    // and merged in: a sort of them all had been a tenth of the allowances' time.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> extra, wrapped;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>* found_together = &extra;
     std::vector<double> gap_s(searched.size(), far), gap_f(searched.size(), far);
     // The searched grains are never settled (three partners or more): their cells are the active range's.
     const Grid& grid = active_cells_.grid;
@@ -536,7 +548,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       to_s[k] = own_s, to_f[k] = own_f;
       if (!any_together) return;
       for (std::size_t j = m_begin; j < m_end; ++j)  // the few listed together
-        if (together(j)) extra.emplace_back(std::min(id[k], id[j]), std::max(id[k], id[j]));
+        if (together(j)) found_together->emplace_back(std::min(id[k], id[j]), std::max(id[k], id[j]));
     };
     std::vector<int> column(searched.size());
     for (std::size_t k = 0; k < searched.size(); ++k) column[k] = cells_[searched[k]].ix;
@@ -547,8 +559,16 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       try_run(k, k + 1, window_end);
       if (!every && ix + far_columns >= grid.nx) {
         while (wrap_end < k && column[wrap_end] <= ix + far_columns - grid.nx) ++wrap_end;
+        found_together = &wrapped;
         try_run(k, 0, std::min(wrap_end, k));
+        found_together = &extra;
       }
+    }
+    if (!wrapped.empty()) {
+      std::sort(wrapped.begin(), wrapped.end());
+      const std::size_t window_pairs = extra.size();
+      extra.insert(extra.end(), wrapped.begin(), wrapped.end());
+      std::inplace_merge(extra.begin(), extra.begin() + static_cast<std::ptrdiff_t>(window_pairs), extra.end());
     }
     // Beyond the window: x apart by more than far_columns whole columns.
     if (!every)
