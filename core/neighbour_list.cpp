@@ -392,7 +392,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   allowance2.assign(n, classic);
   far_grains.clear(), far_allowance2.clear();
   std::fill_n(allowance2.begin(), settled_, 0.25 * settled_skin_ * settled_skin_);
-  // Each grain's listed partners, counted (saturating: only 0 .. few_partners matter).
+  // Each grain's listed partners, counted (saturating: only 0 .. searched_partners matter).
   // A settled grain has three or more among the settled (choose_settled_bed), and its list holds
   // no other grain: the pairs listed at the others give theirs.
   std::vector<std::uint8_t> listed(n, 0);
@@ -418,16 +418,16 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
   constexpr double far = std::numeric_limits<double>::infinity();
   // Brute force costs lonely x n distances a build: beyond 2e5 (a 3D bed of thousands of grains
   // with tens in flight), the cells around each grain instead (searched_allowance), and then
-  // for the grains with one or two partners too: grains in flight side by side (a splash's
+  // for the grains with up to searched_partners too: grains in flight side by side (a splash's
   // ejecta), whose nearest unlisted grain is mostly far. They had set off two thirds of the
   // rebuilds of the 3D scene at theta = 0.44 with half the skin each (bench/JOURNAL.md).
   if (static_cast<double>(lonely.size()) * static_cast<double>(n) > 2e5) {
     const double r_max = *std::max_element(grains.radius.begin(), grains.radius.end());
-    // The grains searched, and the partners of each (up to few_partners), which do not count.
+    // The grains searched, and the partners of each (up to searched_partners), which do not count.
     std::vector<std::uint32_t> slot(n, ~0u), searched;
     for (std::uint32_t i = 0; i < n; ++i)
-      if (listed[i] <= few_partners) slot[i] = static_cast<std::uint32_t>(searched.size()), searched.push_back(i);
-    std::vector<std::array<std::uint32_t, few_partners>> partners_of(searched.size());
+      if (listed[i] <= searched_partners) slot[i] = static_cast<std::uint32_t>(searched.size()), searched.push_back(i);
+    std::vector<std::array<std::uint32_t, searched_partners>> partners_of(searched.size());
     std::vector<std::uint8_t> known(searched.size(), 0);
     const auto note = [&](std::uint32_t i, std::uint32_t j) {
       if (slot[i] != ~0u) partners_of[slot[i]][known[slot[i]]++] = j;
@@ -496,8 +496,9 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
         d2[m] = std::fma(dz, dz, std::fma(dy, dy, dx * dx));
       }
       const bool far_k = flying[k];
-      const std::uint32_t first_partner = known[k] > 0 ? partners_of[k][0] : ~0u;
-      const std::uint32_t second_partner = known[k] > 1 ? partners_of[k][1] : ~0u;
+      std::array<std::uint32_t, searched_partners> partner_of_k;
+      for (std::uint8_t q = 0; q < searched_partners; ++q) partner_of_k[q] = q < known[k] ? partners_of[k][q] : ~0u;
+      const auto is_partner = [&](std::uint32_t j) { return std::find(partner_of_k.begin(), partner_of_k.end(), j) != partner_of_k.end(); };
       double own_s = to_s[k], own_f = to_f[k];
       const auto together = [&](std::size_t m) {
         const double listed_reach = rk + r[m] + flight_reach;
@@ -508,14 +509,16 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
       __m512d own_sv = _mm512_set1_pd(own_s), own_fv = _mm512_set1_pd(own_f);
       const __m512d pk = _mm512_set1_pd(rk), reach = _mm512_set1_pd(flight_reach);
-      const __m256i p1 = _mm256_set1_epi32(static_cast<int>(first_partner)), p2 = _mm256_set1_epi32(static_cast<int>(second_partner));
+      __m256i partner_lanes[searched_partners];
+      for (std::uint8_t q = 0; q < searched_partners; ++q) partner_lanes[q] = _mm256_set1_epi32(static_cast<int>(partner_of_k[q]));
       for (; m < m_end; m += simd::width) {
         const auto left = static_cast<__mmask8>(_bzhi_u32(0xffu, static_cast<std::uint32_t>(std::min<std::size_t>(m_end - m, simd::width))));
         const __m512d dd = _mm512_maskz_loadu_pd(left, d2 + m), rm = _mm512_maskz_loadu_pd(left, r + m);
         const __m512d listed_reach = _mm512_add_pd(_mm512_add_pd(pk, rm), reach);
         const __mmask8 near = _mm512_mask_cmp_pd_mask(left, dd, _mm512_mul_pd(listed_reach, listed_reach), _CMP_LT_OQ);
         const __m256i ids = _mm256_maskz_loadu_epi32(left, id + m);
-        const __mmask8 partner = _mm256_cmpeq_epi32_mask(ids, p1) | _mm256_cmpeq_epi32_mask(ids, p2);
+        __mmask8 partner = 0;
+        for (const __m256i& q : partner_lanes) partner = static_cast<__mmask8>(partner | _mm256_cmpeq_epi32_mask(ids, q));
         const __m128i fly = _mm_maskz_loadu_epi8(left, flying + m);
         const __mmask8 both_far = far_k ? static_cast<__mmask8>(_mm_test_epi8_mask(fly, fly)) : __mmask8{0};
         const __mmask8 counts = static_cast<__mmask8>(left & ~near & ~partner);
@@ -536,7 +539,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
       for (std::uint32_t l = 0; l < simd::width; ++l) own_s = std::min(own_s, lanes_s[l]), own_f = std::min(own_f, lanes_f[l]);
 #endif
       for (; m < m_end; ++m) {
-        const bool near = together(m), partner = id[m] == first_partner || id[m] == second_partner;
+        const bool near = together(m), partner = is_partner(id[m]);
         any_together |= near;
         if (near || partner) continue;
         const double gap = std::sqrt(d2[m]) - rk - r[m];
@@ -707,22 +710,25 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
     // into `gap`: all of them at once in SIMD lanes, the distances as the brute force's, and a
     // minimum the same in any order. A grain at a time, with a branch on each that no predictor
     // learns, the scan had been most of the allowances' time (bench/JOURNAL.md).
-    const std::uint32_t first_listed = listed_count > 0 ? listed[0] : ~0u, second_listed = listed_count > 1 ? listed[1] : ~0u;
+    std::array<std::uint32_t, searched_partners> listed_with_i;
+    for (std::uint8_t q = 0; q < searched_partners; ++q) listed_with_i[q] = q < listed_count ? listed[q] : ~0u;
     const auto nearest = [&](std::uint32_t j_begin, std::uint32_t j_end) {
       double best = gap;
       std::uint32_t j = j_begin;
 #if defined(__AVX512F__)
       const __m512d pxi = _mm512_set1_pd(xi), pyi = _mm512_set1_pd(yi), pzi = _mm512_set1_pd(zi), pri = _mm512_set1_pd(ri);
       const __m512d period_x = _mm512_set1_pd(Lx), per_x = _mm512_set1_pd(inv_Lx), period_z = _mm512_set1_pd(Lz), per_z = _mm512_set1_pd(inv_Lz);
-      const __m256i unsearched = _mm256_set1_epi32(-1), listed_1 = _mm256_set1_epi32(static_cast<int>(first_listed)),
-                    listed_2 = _mm256_set1_epi32(static_cast<int>(second_listed));
+      const __m256i unsearched = _mm256_set1_epi32(-1);
+      __m256i listed_lanes[searched_partners];
+      for (std::uint8_t q = 0; q < searched_partners; ++q) listed_lanes[q] = _mm256_set1_epi32(static_cast<int>(listed_with_i[q]));
       __m512d lanes = _mm512_set1_pd(best);
       for (; j < j_end; j += simd::width) {
         const auto left = static_cast<__mmask8>(_bzhi_u32(0xffu, std::min<std::uint32_t>(j_end - j, simd::width)));
         const __m256i index = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        __mmask8 listed_j = 0;
+        for (const __m256i& q : listed_lanes) listed_j = static_cast<__mmask8>(listed_j | _mm256_cmpeq_epi32_mask(index, q));
         const __mmask8 counts = static_cast<__mmask8>(
-            _mm256_mask_cmpeq_epi32_mask(left, _mm256_maskz_loadu_epi32(left, slot + j), unsearched) &
-            ~(_mm256_cmpeq_epi32_mask(index, listed_1) | _mm256_cmpeq_epi32_mask(index, listed_2)));
+            _mm256_mask_cmpeq_epi32_mask(left, _mm256_maskz_loadu_epi32(left, slot + j), unsearched) & ~listed_j);
         const __m512d ex = _mm512_sub_pd(pxi, _mm512_maskz_loadu_pd(left, x + j));
         const __m512d ez = _mm512_sub_pd(pzi, _mm512_maskz_loadu_pd(left, z + j));
         const __m512d dx = _mm512_fnmadd_pd(period_x, _mm512_maskz_roundscale_pd(left, _mm512_mul_pd(ex, per_x), _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC), ex);
@@ -737,7 +743,7 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
       for (const double l : lane) best = std::min(best, l);
 #endif
       for (; j < j_end; ++j) {
-        if (slot[j] != ~0u || j == first_listed || j == second_listed) continue;  // searched: in gap_searched
+        if (slot[j] != ~0u || std::find(listed_with_i.begin(), listed_with_i.end(), j) != listed_with_i.end()) continue;  // searched: in gap_searched
         const double dxj = minimum_image(xi - x[j], Lx, inv_Lx), dyj = yi - y[j], dzj = minimum_image(zi - z[j], Lz, inv_Lz);
         best = std::min(best, std::sqrt(std::fma(dzj, dzj, std::fma(dyj, dyj, dxj * dxj))) - ri - radius[j]);
       }

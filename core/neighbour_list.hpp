@@ -169,8 +169,7 @@ class NeighbourList : public PairTables {
   void sort_active_grains(Grains& grains, const Box& box);
   void list_settled_pairs(const Grains& grains, const Box& box);
   void add_pairs(std::vector<std::pair<std::uint32_t, std::uint32_t>>& extra);
-  // The farthest a grain's gap is searched for among the cells (searched_allowance), D_mean,
-  // and the most partners a grain may have for its gap to be searched (set_allowances).
+  // The farthest a grain's gap is searched for among the cells (searched_allowance), D_mean.
   static constexpr double gap_reach = 8.0;
   // A searched grain is far in flight when it is this much above the highest classic grain at
   // the build, D_mean (set_allowances).
@@ -180,7 +179,15 @@ class NeighbourList : public PairTables {
   // D_mean (searched_allowance): grains in flight side by side, a splash's ejecta, mostly
   // keep their gap, and sharing it had rebuilt the list every 3.4 steps (bench/JOURNAL.md).
   static constexpr double flight_reach = 3.0;
-   private:
+  // The most partners a grain may have for its gap to be searched (set_allowances): with two,
+  // the grains at the bed's surface with three, at 10-35 sqrt(g D), set off half the rebuilds
+  // at theta = 0.44 with skin/2 each; with three they are searched, and a build comes every
+  // 11.5 steps instead of 10.3 (with four or six, their pairs listed together for flight_reach
+  // and the larger window cost more than the builds saved: bench/JOURNAL.md).
+  static constexpr std::uint8_t searched_partners = 3;
+
+ private:
+  // A settled grain has more partners among the settled than this (choose_settled_bed).
   static constexpr std::uint8_t few_partners = 2;
   struct Grid {
     int nx = 1, ny = 1, nz = 1;

@@ -297,8 +297,8 @@ TEST(PairSearch, LonelyGrainsMoveTheirAllowanceAndTheListStillHoldsEveryContact)
 
 // The same in a scene too large for the brute-force gaps (lonely grains x grains above 2e5): a
 // dense gas below, a dilute one above, fast grains in both, some pairs of them listed side by
-// side. The allowances then come from the cells around each grain with at most two partners
-// (NeighbourList::searched_allowance), up to min(G_s / 2, G_o - skin/2): every pair in contact
+// side. The allowances then come from the cells around each grain with at most three partners
+// (NeighbourList::searched_partners, searched_allowance), up to min(G_s / 2, G_o - skin/2): every pair in contact
 // must still be listed at every step, and many grains must have been allowed more than skin/2.
 TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
   const SimulationSetup setup = weightless_box(24.0, 8.0, 80.0, 0.3);
@@ -328,7 +328,7 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
 // The pairs that the list must hold, by brute force at its reference positions (which may be of
 // several builds, NeighbourList::settle_below): two settled grains within the settled skin, a
 // settled grain and another within the settled reach, two others within the skin; the searched
-// grains have at most two partners so listed; the list holds those pairs and those of searched
+// grains have at most searched_partners so listed; the list holds those pairs and those of searched
 // grains within the flight reach. `flying`, if given, gets the count of pairs listed for the
 // flight reach alone.
 test::PairSet pairs_by_the_rule(const Simulation& sim, std::size_t* flying = nullptr) {
@@ -357,16 +357,17 @@ test::PairSet pairs_by_the_rule(const Simulation& sim, std::size_t* flying = nul
     if (flying) *flying = 0;
     return expected;
   }
-  for (std::size_t i = 0; i < g.size(); ++i)
+  // A settled grain is never searched, whatever its count (three or more among the settled).
+  for (std::size_t i = settled; i < g.size(); ++i)
     for (std::size_t j = i + 1; j < g.size(); ++j)
-      if (count[g.id[i]] <= 2 && count[g.id[j]] <= 2 &&
+      if (count[g.id[i]] <= NeighbourList::searched_partners && count[g.id[j]] <= NeighbourList::searched_partners &&
           test::separation(g, box, i, j) - g.radius[i] - g.radius[j] < NeighbourList::flight_reach)
         reach_alone += expected.insert(test::ordered(g.id[i], g.id[j])).second;
   if (flying) *flying = reach_alone;
   return expected;
 }
 
-// Two grains whose gaps are both searched (at most two partners within the skin) are listed
+// Two grains whose gaps are both searched (at most three partners within the skin) are listed
 // together when their gap is below NeighbourList::flight_reach, and then share no gap. Checked
 // in a scene on the cells' path (a dense gas below, a dilute one and pairs of fast grains above, each pair
 // flying together and closing its gap slowly, some across the periodic edges): the list holds
@@ -621,7 +622,7 @@ TEST(PairSearch, AllowancesFromTheCellsKeepEveryUnlistedPairApart) {
   const auto run = [&](Simulation& sim, const char* what) {
     AllowanceCheck total;
     std::uint64_t builds = 0;
-    for (int s = 0; s < 300; ++s) {
+    for (int s = 0; s < 600; ++s) {
       sim.step();
       if (sim.neighbours().builds() == builds) continue;
       builds = sim.neighbours().builds();
