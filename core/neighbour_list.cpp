@@ -461,7 +461,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     for (std::size_t k = 0; k < searched.size(); ++k) in_flight[k] = y[searched[k]] > classic_top + far_height;
     // `extra` in ascending order as the window pass finds them (searched grains by index, each
     // with the later ones), but for those across the periodic x edge, found apart (`wrapped`)
-    // and merged in: a sort of them all had been a tenth of the allowances' time.
+    // and merged in: a sort of them all had been a twentieth of the allowances' time.
     std::vector<std::pair<std::uint32_t, std::uint32_t>> extra, wrapped;
     std::vector<std::pair<std::uint32_t, std::uint32_t>>* found_together = &extra;
     std::vector<double> gap_s(searched.size(), far), gap_f(searched.size(), far);
@@ -483,7 +483,7 @@ void NeighbourList::set_allowances(const Grains& grains, const Box& box) {
     // for two far grains. Each gap is the expression the pair-by-pair pass took, and a minimum is
     // the same in any order, so G_s and G_f are its bits; a gap beyond the window's reach changes
     // nothing after the cap below. Pair by pair, its branches on gaps that no predictor learns
-    // had been two thirds of the window's time (bench/JOURNAL.md).
+    // had made the window's pass twice as slow (bench/JOURNAL.md).
     const auto try_run = [&](std::size_t k, std::size_t m_begin, std::size_t m_end) {
       const double xk = xs[k], yk = ys[k], zk = zs[k], rk = rs[k];
       const double *xm = xs.data(), *ym = ys.data(), *zm = zs.data(), *r = rs.data();
@@ -709,7 +709,7 @@ double NeighbourList::searched_allowance(const Grains& grains, const Box& box, s
     // The nearest gap to the classic grains [j_begin, j_end) (not searched, not listed with i),
     // into `gap`: all of them at once in SIMD lanes, the distances as the brute force's, and a
     // minimum the same in any order. A grain at a time, with a branch on each that no predictor
-    // learns, the scan had been most of the allowances' time (bench/JOURNAL.md).
+    // learns, searched_allowance had taken twice as long (bench/JOURNAL.md).
     std::array<std::uint32_t, searched_partners> listed_with_i;
     for (std::uint8_t q = 0; q < searched_partners; ++q) listed_with_i[q] = q < listed_count ? listed[q] : ~0u;
     const auto nearest = [&](std::uint32_t j_begin, std::uint32_t j_end) {

@@ -179,11 +179,11 @@ class NeighbourList : public PairTables {
   // D_mean (searched_allowance): grains in flight side by side, a splash's ejecta, mostly
   // keep their gap, and sharing it had rebuilt the list every 3.4 steps (bench/JOURNAL.md).
   static constexpr double flight_reach = 3.0;
-  // The most partners a grain may have for its gap to be searched (set_allowances): with two,
-  // the grains at the bed's surface with three, at 10-35 sqrt(g D), set off half the rebuilds
-  // at theta = 0.44 with skin/2 each; with three they are searched, and a build comes every
-  // 11.5 steps instead of 10.3 (with four or six, their pairs listed together for flight_reach
-  // and the larger window cost more than the builds saved: bench/JOURNAL.md).
+  // The most partners a grain may have for its gap to be searched (set_allowances). With two,
+  // grains at the bed's surface at 10-35 sqrt(g D) with three partners or more, allowed skin/2,
+  // set off half the rebuilds at theta = 0.44; with three, a build came every 11.5 steps instead
+  // of 10.3 (with four or six, their pairs listed together for flight_reach and the wider
+  // window cost more than the builds saved: bench/JOURNAL.md).
   static constexpr std::uint8_t searched_partners = 3;
 
  private:
