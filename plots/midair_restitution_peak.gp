@@ -20,10 +20,11 @@ do for [term in "pngcairo svg"] {
   ext = (term eq "svg") ? "svg" : "png"
   if (term eq "svg") { set terminal svg size 800,560 dynamic } else { set terminal pngcairo size 800,560 }
   set termoption noenhanced
+  set format x "%g"; set format y "%g"  # log axes: 1e-05, not 0.000010
 
   # figs. 7.7, 7.8: the saturated flux against e at each theta, the "off" flux as a line
   set output dir.'/flux_vs_e.'.ext
-  set title "saturated flux against the mid-air restitution (thesis fig. 7.8: peak at e = 0.7-0.75, off = dashed)"
+  set title "saturated flux against the mid-air restitution e\n(thesis fig. 7.8: a peak at e = 0.7-0.75; dashed: off)"
   set xlabel "mid-air restitution e"; set ylabel "q~"; set key top left; set xrange [0.45:1.05]; set logscale y
   set object 1 rect from 0.7, graph 0 to 0.75, graph 1 fc rgb "#ffe0b0" fs solid 0.5 behind
   plot for [i=1:words(thetas)] dir.'/flux_vs_e.tsv' using ($1 == real(word(thetas, i)) && $2 >= 0 ? $2 : NaN):3:4 \
@@ -34,7 +35,7 @@ do for [term in "pngcairo svg"] {
 
   # fig. 7.7: with (e = 0.7, 1.0) and without mid-air collisions against theta; the thesis' "about twice"
   set output dir.'/flux_vs_theta.'.ext
-  set title "saturated flux against theta (thesis fig. 7.7: e = 0.7 above off at every theta, about twice)"
+  set title "saturated flux against theta\n(thesis fig. 7.7: e = 0.7 above off at every theta, about twice)"
   set xlabel "theta"; set ylabel "q~"; set key top left
   plot dir.'/flux_vs_e.tsv' using ($2 == 0.7 ? $1 : NaN):3:4 with yerrorlines pt 7 title "e = 0.7", \
        '' using ($2 == 1.0 ? $1 : NaN):3:4 with yerrorlines pt 5 title "e = 1.0", \
@@ -61,7 +62,7 @@ do for [term in "pngcairo svg"] {
 
   # fig. 7.15: granular temperature (eq. 7.1); the thesis' peak near y = 50 D (from the wall)
   set output dir.'/temperature.'.ext
-  set title sprintf("granular temperature at theta = %g (thesis fig. 7.15: e = 1.0 above 0.7, peak near y = 50 D)", lt)
+  set title sprintf("granular temperature at theta = %g\n(thesis fig. 7.15: e = 1.0 above 0.7, peak near y = 50 D)", lt)
   set xlabel "T (rho_s D^3 g D)"; set ylabel "y (D, from the wall)"; set logscale x
   set arrow 1 from graph 0, first 50 to graph 1, first 50 nohead dt 2
   plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) && $5 >= 1 ? $6 : NaN):3 with lines lw 2 title cls(real(w))
@@ -69,18 +70,18 @@ do for [term in "pngcairo svg"] {
 
   # figs. 7.13, 7.14: alignment and anisotropy
   set output dir.'/alignment.'.ext
-  set title sprintf("velocity-angle variance sigma_alpha^2 at theta = %g (thesis fig. 7.13: larger near the bed for e = 1.0)", lt)
+  set title sprintf("velocity-angle variance sigma_alpha^2 at theta = %g\n(thesis fig. 7.13: larger near the bed for e = 1.0)", lt)
   set xlabel "sigma_alpha^2 (rad^2)"; set ylabel "y - h0 (D)"; unset logscale x
   plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) && $5 >= 1 ? $9 : NaN):4 with lines lw 2 title cls(real(w))
   set output dir.'/anisotropy.'.ext
-  set title sprintf("anisotropy a = T_y/T_x at theta = %g (thesis fig. 7.14: lower near the bed for e = 0.7)", lt)
+  set title sprintf("anisotropy a = T_y/T_x at theta = %g\n(thesis fig. 7.14: lower near the bed for e = 0.7)", lt)
   set xlabel "T_y / T_x"; set logscale x
   plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) && $5 >= 1 ? $10 : NaN):4 with lines lw 2 title cls(real(w))
   unset logscale x
 
   # fig. 7.21a: energy flux per area (eq. 7.5 per the slice's volume, README); Pasini and Jenkins' -1.1
   set output dir.'/energy_flux.'.ext
-  set title sprintf("energy flux per area E(y) at theta = %g (thesis fig. 7.21a: Pasini & Jenkins -1.1)", lt)
+  set title sprintf("energy flux per area E(y) at theta = %g\n(thesis fig. 7.21a: Pasini & Jenkins -1.1)", lt)
   set xlabel "E / (rho_s (g D)^(3/2))"; set ylabel "y - h0 (D)"; set yrange [-5:40]
   set arrow 2 from -1.1, graph 0 to -1.1, graph 1 nohead dt 2
   plot for [w in "0.7 1.0 -1"] dir.'/granular_profiles.tsv' using (is($1, $2, real(w)) ? $12 : NaN):4 with lines lw 2 title cls(real(w))
@@ -88,7 +89,7 @@ do for [term in "pngcairo svg"] {
 
   # fig. 7.16: T_max against theta with our power laws and the thesis' exponents
   set output dir.'/temperature_max.'.ext
-  set title "T_max against theta (thesis fig. 7.16: ~ theta^(1/2) for e = 0.7, ~ theta for e = 1)"
+  set title "T_max against theta\n(thesis fig. 7.16: ~ theta^(1/2) for e = 0.7, ~ theta for e = 1)"
   set xlabel "theta"; set ylabel "T_max"; set logscale xy; set key top left
   if (has("temperature_max_exponent_e0.700") && has("temperature_max_exponent_e1.000")) {
     n7 = real(result("temperature_max_exponent_e0.700")); c7 = real(result("temperature_max_prefactor_e0.700"))
@@ -106,7 +107,7 @@ do for [term in "pngcairo svg"] {
 
   # fig. 7.17: the max-height pdf with our fits and the thesis' (decay rates compared, not prefactors)
   set output dir.'/hop_pdf.'.ext
-  set title sprintf("max-height pdf at theta = %g (thesis fig. 7.17; compare decay rates, not prefactors)", lt)
+  set title sprintf("max-height pdf at theta = %g\n(thesis fig. 7.17; compare decay rates, not prefactors)", lt)
   set xlabel "max height above h0 (D)"; set ylabel "pdf (1/D)"; set logscale y; set key top right
   plot for [w in "0.7 -1"] dir.'/hop_pdf.tsv' using (is($1, $2, real(w)) ? $3 : NaN):4:5 with yerrorbars pt 7 title cls(real(w)), \
        [0:120] 0.041*exp(-0.052*x) with lines dt 2 title "thesis, off: 0.041 exp(-0.052 h)", \
