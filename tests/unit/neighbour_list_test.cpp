@@ -21,6 +21,15 @@
 namespace saltation {
 namespace {
 
+// Appends the grains of `gas` with their velocities, the vertical one lowered by `down`.
+void add_gas(Grains& g, const Grains& gas, double down = 0.0) {
+  for (std::size_t i = 0; i < gas.size(); ++i) {
+    g.add(2.0 * gas.radius[i], gas.x[i], gas.y[i], gas.z[i]);
+    const std::size_t k = g.size() - 1;
+    g.vx[k] = gas.vx[i], g.vy[k] = gas.vy[i] - down, g.vz[k] = gas.vz[i];
+  }
+}
+
 // Grains at random, overlapping freely, many of them within a diameter of the periodic edges
 // (some a little outside, as between two builds, some below the wall, as a grain pressed into
 // it): the places where a cell search can go wrong.
@@ -308,13 +317,8 @@ TEST(PairSearch, AllowancesFromTheCellsStillHoldEveryContact) {
   test::GasSpec dilute;
   dilute.grains = 400, dilute.y_low = 8.0, dilute.y_high = 40.0, dilute.speed = 4.0, dilute.seed = 4;
   dilute.equal_speeds = true;  // head-on pairs close their gap as fast as the rule allows
-  const Grains above = test::random_gas(setup.box, dilute);
-  for (std::size_t i = 0; i < above.size(); ++i) {
-    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
-    const std::size_t k = g.size() - 1;
-    // Falling onto the dense gas, so that the fast grains also reach it.
-    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - 2.0, g.vz[k] = above.vz[i];
-  }
+  // Falling onto the dense gas, so that the fast grains also reach it.
+  add_gas(g, test::random_gas(setup.box, dilute), 2.0);
   Simulation sim(setup, std::move(g));
   const double classic = 0.25 * setup.neighbour_skin * setup.neighbour_skin;
   std::size_t wide = 0;
@@ -383,11 +387,7 @@ TEST(PairSearch, GrainsInFlightSideBySideAreListedTogether) {
   // A dilute gas above, so that the lonely grains put the scene on the cells' path.
   test::GasSpec dilute;
   dilute.grains = 300, dilute.y_low = 8.0, dilute.y_high = 70.0, dilute.speed = 3.0, dilute.seed = 9;
-  const Grains above = test::random_gas(setup.box, dilute);
-  for (std::size_t i = 0; i < above.size(); ++i) {
-    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
-    g.vx[g.size() - 1] = above.vx[i], g.vy[g.size() - 1] = above.vy[i], g.vz[g.size() - 1] = above.vz[i];
-  }
+  add_gas(g, test::random_gas(setup.box, dilute));
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double reach = NeighbourList::flight_reach;
@@ -533,12 +533,7 @@ Grains bed_under_falling_gas(const Box& box, int layers, std::uint64_t bed_seed,
   Grains g = lattice_bed(box, layers, 0.3, bed_seed);
   test::GasSpec dilute;
   dilute.grains = 300, dilute.y_low = y_low, dilute.y_high = y_high, dilute.speed = 3.0, dilute.seed = gas_seed;
-  const Grains above = test::random_gas(box, dilute);
-  for (std::size_t i = 0; i < above.size(); ++i) {
-    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
-    const std::size_t k = g.size() - 1;
-    g.vx[k] = above.vx[i], g.vy[k] = above.vy[i] - down, g.vz[k] = above.vz[i];
-  }
+  add_gas(g, test::random_gas(box, dilute), down);
   return g;
 }
 
@@ -638,11 +633,7 @@ TEST(PairSearch, AllowancesFromTheCellsKeepEveryUnlistedPairApart) {
   Grains g = test::random_gas(setup.box, dense);
   test::GasSpec dilute;
   dilute.grains = 400, dilute.y_low = 8.0, dilute.y_high = 40.0, dilute.speed = 4.0, dilute.seed = 4;
-  const Grains above = test::random_gas(setup.box, dilute);
-  for (std::size_t i = 0; i < above.size(); ++i) {
-    g.add(2.0 * above.radius[i], above.x[i], above.y[i], above.z[i]);
-    g.vx[g.size() - 1] = above.vx[i], g.vy[g.size() - 1] = above.vy[i] - 2.0, g.vz[g.size() - 1] = above.vz[i];
-  }
+  add_gas(g, test::random_gas(setup.box, dilute), 2.0);
   Simulation gas(setup, std::move(g));
   run(gas, "gas onto a dense gas");
   const int layers = 6;
