@@ -30,9 +30,12 @@ for s in "${settings[@]}"; do
   if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
   echo "trade: running $name ($args)"
   # shellcheck disable=SC2086
+  rc=0
   "$case_bin" $common --out "$out/$name" --bed-store "$build/beds" --run-store "$build/runs" \
-    --param "sweep=$thetas" $args >"$out/$name.log" 2>&1 ||
-    { echo "trade: $name failed, see $out/$name.log" >&2; exit 1; }
+    --param "sweep=$thetas" $args >"$out/$name.log" 2>&1 || rc=$?
+  # 3: the case stopped with its checkpoints (a signal, --stop-after-steps; core/exit_codes.hpp)
+  if ((rc == 3)); then echo "trade: $name interrupted, its runs checkpointed: run the trade again to continue" >&2; exit 3; fi
+  if ((rc != 0)); then echo "trade: $name failed (exit $rc), see $out/$name.log" >&2; exit 1; fi
 done
 mkdir -p "$(dirname "$table")"
 tmp=$table.partial
