@@ -149,3 +149,7 @@ set_tests_properties(install.example_builds_against_package PROPERTIES LABELS in
 # existing scene's canonical text would orphan the committed results' runs in the store.
 add_test(NAME run_keys COMMAND bash ${CMAKE_SOURCE_DIR}/tests/run_keys/run_keys.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(run_keys PROPERTIES LABELS unit)
+# intermittent_bursts' plan: a grid's series length, a point in two grids as the longer series.
+add_test(NAME intermittent_bursts.plan
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/bursts_plan_test.sh $<TARGET_FILE:intermittent_bursts>)
+set_tests_properties(intermittent_bursts.plan PROPERTIES LABELS unit)

@@ -10,8 +10,8 @@
 // presets: at the thesis' u* and at the same ratios u*/u*_t to this model's threshold.
 //
 // The plan: the points of the preset's grids ([[<preset>.grid]] tables: u_star in m/s, or ratio
-// to u*_t; dissipation <eps> in m^2/s^3, 0 for no tracer; restitution e), each run once (a
-// point in two grids is one run). The analysis: every run's flux series (series/<label>.tsv),
+// to u*_t; dissipation <eps> in m^2/s^3, 0 for no tracer; restitution e; duration_s, the series'
+// length), each run once (a point in two grids is one run, of the longer series). The analysis: every run's flux series (series/<label>.tsv),
 // its bursts (cases/common/bursts.hpp: the definition is the preset's burst_* keys), the regime
 // it is in (none, intermittent, continuous), the saturated flux, and for a run with enough bursts
 // the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
@@ -61,6 +61,7 @@ struct Grid {
   std::string name;
   bool by_ratio = false;
   std::vector<double> wind, dissipation, restitution;
+  double duration_s = 0.0;  // the grid's series length; 0: the scene's
   std::vector<Point> points() const {
     std::vector<Point> p;
     for (double e : restitution)
@@ -88,6 +89,13 @@ std::vector<Grid> grids(const CaseContext& c) {
     g.dissipation = numbers_in(*t, "dissipation", where + " " + g.name);
     g.restitution = t->contains("restitution") ? numbers_in(*t, "restitution", where + " " + g.name)
                                                : std::vector<double>{c.scene.setup.contact.restitution_bed};
+    if (t->contains("duration_s")) {
+      g.duration_s = (*t)["duration_s"].value_or(-1.0);
+      const double transient = c.number("transient_s");
+      if (!(g.duration_s > transient && g.duration_s <= 1e4))
+        throw std::invalid_argument(where + " " + g.name + ": duration_s " + exact(g.duration_s) + " outside (transient_s = " +
+                                    exact(transient) + ", 1e4] s");
+    }
     for (double w : g.wind)
       if (!(w > 0.0 && w < 10.0)) throw std::invalid_argument(where + " " + g.name + ": wind " + exact(w) + " outside (0, 10)");
     for (double eps : g.dissipation)
@@ -106,6 +114,14 @@ double u_star_of(const CaseContext& c, const Point& p) { return p.by_ratio ? p.w
 std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>&, int stage) {
   std::vector<PlannedRun> runs;
   if (stage > 0) return runs;
+  // A point in several grids is one run, as long as the longest of their series: a grid of long
+  // series for the burst statistics lengthens the same point of a map instead of adding a run.
+  std::map<std::string, double> series_s;
+  for (const Grid& g : grids(c))
+    for (const Point& p : g.points()) {
+      double& s = series_s[p.tag()];
+      s = std::max(s, g.duration_s > 0.0 ? g.duration_s : c.scene.duration_s);
+    }
   std::set<std::string> seen;
   const long seed = c.scene.seed;
   for (const Grid& g : grids(c))
@@ -118,6 +134,7 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
       r.settings = {"wind.shear_velocity_m_s = " + exact(u), "scene.seed = " + std::to_string(seed)};
       if (p.dissipation > 0.0) r.settings.push_back("turbulence.dissipation = " + exact(p.dissipation));
       if (p.restitution != c.scene.setup.contact.restitution_bed) r.settings.push_back("contact.restitution = " + exact(p.restitution));
+      if (const double s = series_s.at(p.tag()); s != c.scene.duration_s) r.settings.push_back("scene.duration_s = " + exact(s));
       runs.push_back(r);
     }
   return runs;
