@@ -11,9 +11,10 @@
 //
 // The plan: the points of the preset's grids ([[<preset>.grid]] tables: u_star in m/s, or ratio
 // to u*_t; dissipation <eps> in m^2/s^3, 0 for no tracer; restitution e; duration_s, the series'
-// length), each run once (a point in two grids is one run, of the longer series). The analysis: every run's flux series (series/<label>.tsv),
-// its bursts (cases/common/bursts.hpp: the definition is the preset's burst_* keys), the regime
-// it is in (none, intermittent, continuous), the saturated flux, and for a run with enough bursts
+// length), each run once (a point in two grids is one run, of the longer series). The analysis:
+// every run's flux series (series/<label>.tsv), its bursts (cases/common/bursts.hpp: the
+// definition is the preset's burst_* keys), the regime it is in (none, intermittent,
+// continuous), the saturated flux, and for a run with enough bursts
 // the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
 // (cases/common/heavy_tail_fits.hpp). Per grid: whether the regimes and the flux rise along each
 // of its axes. With the preset's laser sheet (laser_sheet, instrument_jumps_px), the wind tunnel's
@@ -116,15 +117,16 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
   if (stage > 0) return runs;
   // A point in several grids is one run, as long as the longest of their series: a grid of long
   // series for the burst statistics lengthens the same point of a map instead of adding a run.
+  const std::vector<Grid> all = grids(c);
   std::map<std::string, double> series_s;
-  for (const Grid& g : grids(c))
+  for (const Grid& g : all)
     for (const Point& p : g.points()) {
       double& s = series_s[p.tag()];
       s = std::max(s, g.duration_s > 0.0 ? g.duration_s : c.scene.duration_s);
     }
   std::set<std::string> seen;
   const long seed = c.scene.seed;
-  for (const Grid& g : grids(c))
+  for (const Grid& g : all)
     for (const Point& p : g.points()) {
       const std::string label = p.tag() + "_seed" + std::to_string(seed);
       if (!seen.insert(label).second) continue;
