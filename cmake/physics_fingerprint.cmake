@@ -6,15 +6,25 @@
 # the analysis reads kept runs without changing them. So every case program of one build shares
 # one fingerprint and one run store, and a change to an analysis keeps the runs.
 # Arguments: -DROOT=<project root> -DOUT=<file> -DCOMPILER=<id and version> -DFLAGS=<flags>
+#            -DCXX=<the compiler's path> -DNATIVE=<SALTATION_NATIVE>
 file(GLOB_RECURSE sources LIST_DIRECTORIES false RELATIVE "${ROOT}" "${ROOT}/core/*.hpp" "${ROOT}/core/*.cpp")
 list(SORT sources)
 # Of cases/common, what runs a run (the runner, its store and its workers); not the analysis
 # helpers (saltation_analysis.hpp, fit, checks), which read kept runs.
 list(APPEND sources cases/common/case_runner.hpp cases/common/case_runner.cpp cases/common/run_store.hpp
      cases/common/run_store.cpp cases/common/work_queue.hpp)
-# -march=native makes the code depend on the processor too.
+# -march=native makes the code depend on the processor too: on the instruction sets the compiler
+# chooses for it (its -march, and every -m option it enables), not on the processor's name, which a
+# virtual machine may report alike for processors of different instruction sets ("AMD EPYC" for a
+# Zen 3 without AVX-512 and a Zen 5 with it: the pair kernel's SIMD path differs, and its sums).
 file(STRINGS /proc/cpuinfo cpu REGEX "^model name" LIMIT_COUNT 1)
-set(text "${COMPILER}|${FLAGS}|${cpu}")
+set(target "")
+if(NATIVE AND CXX)
+  execute_process(COMMAND ${CXX} -march=native -Q --help=target OUTPUT_VARIABLE target ERROR_QUIET)
+  string(REGEX MATCHALL "-m[a-z0-9=._-]+[ \t]+[^ \t\n]+" target "${target}")
+  string(REGEX REPLACE "[ \t]+" " " target "${target}")
+endif()
+set(text "${COMPILER}|${FLAGS}|${cpu}|${target}")
 foreach(f IN LISTS sources ITEMS CMakeLists.txt core/CMakeLists.txt)
   file(SHA256 "${ROOT}/${f}" h)
   string(APPEND text "|${f}=${h}")

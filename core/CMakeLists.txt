@@ -46,6 +46,7 @@ add_custom_target(physics_fingerprint
   COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DOUT=${fingerprint_source}
           "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
           "-DFLAGS=${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}"
+          -DCXX=${CMAKE_CXX_COMPILER} -DNATIVE=${SALTATION_NATIVE}
           -P ${CMAKE_SOURCE_DIR}/cmake/physics_fingerprint.cmake
   BYPRODUCTS ${fingerprint_source}
   COMMENT "physics fingerprint")
