@@ -78,7 +78,9 @@ clean:
 	rm -rf $(BUILD)
 
 # Cases: make <case> [PRESET=ci|paper|thesis] [ARGS="--set section.key=value ..."]; make <case>-check
-# re-checks committed results without running. A case is a directory cases/<name>/ with a main.cpp
+# re-checks committed results without running; make <case>-archive copies the preset's kept runs
+# into cases/<case>/results/<preset>/runs/ (commit them: `make <case>` restores them into the run
+# store first, so a long preset continues from what is committed; cases/common/archive_runs.sh). A case is a directory cases/<name>/ with a main.cpp
 # (cases/common/case_runner.hpp): its program draws its own figures (plots/<name>.gp) and fails when
 # a run, the regression gate or the figures fail.
 # RUNNER=workers (default): the case program's own workers. RUNNER=processes: one process per run,
@@ -90,9 +92,10 @@ RUNNER ?= workers
 SWEEP ?=
 CASES := $(patsubst cases/%/main.cpp,%,$(wildcard cases/*/main.cpp))
 TRADES := $(patsubst cases/%/trade.conf,%,$(wildcard cases/*/trade.conf))
-.PHONY: $(CASES) $(addsuffix -check,$(CASES)) $(addsuffix -trade,$(TRADES))
+.PHONY: $(CASES) $(addsuffix -check,$(CASES)) $(addsuffix -archive,$(CASES)) $(addsuffix -trade,$(TRADES))
 $(CASES): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $@
+	bash cases/common/archive_runs.sh restore $@ $(PRESET) $(BUILD)
 	$(if $(filter workers,$(RUNNER)),$(BUILD)/bin/$@,bash cases/common/sweep.sh --runner $(RUNNER) --program $(BUILD)/bin/$@ \
 	  $(if $(filter processes,$(RUNNER)),--jobs $(JOBS)) $(SWEEP) --) \
 	  --preset $(PRESET) --out $(BUILD)/cases/$@/$(PRESET) --bed-store $(BUILD)/beds --run-store $(BUILD)/runs $(ARGS)
@@ -101,6 +104,9 @@ $(CASES): deps configure
 $(addsuffix -trade,$(TRADES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-trade=)
 	bash cases/common/trade.sh $(@:-trade=) $(BUILD)
+$(addsuffix -archive,$(CASES)): deps configure
+	cmake --build $(BUILD) -j $(JOBS) --target $(@:-archive=)
+	bash cases/common/archive_runs.sh save $(@:-archive=) $(PRESET) $(BUILD)
 $(addsuffix -check,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
 	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \

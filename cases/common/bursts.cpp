@@ -92,10 +92,31 @@ BurstStatistics find_bursts(const std::vector<double>& t_s, const std::vector<do
     s.bursts.push_back(burst);
   }
   s.active_fraction = active / s.observed_s;
-  s.regime = s.active_fraction < bounds.none_below        ? Regime::none
-             : s.active_fraction >= bounds.continuous_from ? Regime::continuous
-                                                           : Regime::intermittent;
+  s.regime = regime_of(s.active_fraction, bounds);
   return s;
+}
+
+Regime regime_of(double active_fraction, const RegimeBounds& bounds) {
+  return active_fraction < bounds.none_below        ? Regime::none
+         : active_fraction >= bounds.continuous_from ? Regime::continuous
+                                                     : Regime::intermittent;
+}
+
+BurstStatistics pool_bursts(const std::vector<const BurstStatistics*>& series, const RegimeBounds& bounds) {
+  bounds.validate();
+  if (series.empty()) throw std::invalid_argument("pool_bursts: no series to pool");
+  BurstStatistics p;
+  double active = 0.0, carried = 0.0;
+  for (const BurstStatistics* s : series) {
+    const auto append = [](std::vector<double>& to, const std::vector<double>& from) { to.insert(to.end(), from.begin(), from.end()); };
+    p.bursts.insert(p.bursts.end(), s->bursts.begin(), s->bursts.end());
+    append(p.sizes, s->sizes), append(p.durations, s->durations), append(p.waiting_times, s->waiting_times);
+    p.observed_s += s->observed_s;
+    active += s->active_fraction * s->observed_s, carried += s->mean_flux * s->observed_s;
+  }
+  p.active_fraction = active / p.observed_s, p.mean_flux = carried / p.observed_s;
+  p.regime = regime_of(p.active_fraction, bounds);
+  return p;
 }
 
 }  // namespace saltation::cases

@@ -61,4 +61,13 @@ struct RegimeBounds {
 BurstStatistics find_bursts(const std::vector<double>& t_s, const std::vector<double>& q, const BurstDefinition& d,
                             double t_from_s = -1e300, const RegimeBounds& bounds = {});
 
+// The regime of a fraction of time in bursts.
+Regime regime_of(double active_fraction, const RegimeBounds& bounds);
+
+// Several independent series of one setting (runs with different seeds) as one sample: their
+// bursts, sizes, durations and waiting times side by side (a waiting time never spans two series:
+// each ends with its series), the observed spans summed, the fraction of time in bursts and the
+// mean flux weighted by span, the regime of the pooled fraction. One series: itself. None: throws.
+BurstStatistics pool_bursts(const std::vector<const BurstStatistics*>& series, const RegimeBounds& bounds = {});
+
 }  // namespace saltation::cases

@@ -11,16 +11,18 @@
 //
 // The plan: the points of the preset's grids ([[<preset>.grid]] tables: u_star in m/s, or ratio
 // to u*_t; dissipation <eps> in m^2/s^3, 0 for no tracer; restitution e; duration_s, the series'
-// length), each run once (a point in two grids is one run, of the longer series). The analysis:
-// every run's flux series (series/<label>.tsv), its bursts (cases/common/bursts.hpp: the
-// definition is the preset's burst_* keys), the regime it is in (none, intermittent,
-// continuous), the saturated flux, and for a run with enough bursts
-// the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
+// length; seeds, the tracers' seeds), each run once (a point in two grids is one run a seed of
+// either, of the longer series). The analysis: every run's flux series (series/<label>.tsv), its
+// bursts (cases/common/bursts.hpp: the definition is the preset's burst_* keys); per point, its
+// runs of every seed pooled (pool_bursts: independent series of one setting as one sample), the
+// regime it is in (none, intermittent, continuous), the saturated flux, and for a point with enough
+// bursts the exponential and power-law fits of its burst sizes and waiting times with Vuong's test
 // (cases/common/heavy_tail_fits.hpp). Per grid: whether the regimes and the flux rise along each
 // of its axes. With the preset's laser sheet (laser_sheet, instrument_jumps_px), the wind tunnel's
 // instrument on the same runs beside the detector (cases/common/instrument_bursts.hpp). `--help`
 // lists the options (cases/common/case_runner.hpp).
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -63,6 +65,7 @@ struct Grid {
   bool by_ratio = false;
   std::vector<double> wind, dissipation, restitution;
   double duration_s = 0.0;  // the grid's series length; 0: the scene's
+  std::vector<std::uint64_t> seeds;  // the tracers' seeds of every point (default: the scene's)
   std::vector<Point> points() const {
     std::vector<Point> p;
     for (double e : restitution)
@@ -97,6 +100,15 @@ std::vector<Grid> grids(const CaseContext& c) {
         throw std::invalid_argument(where + " " + g.name + ": duration_s " + exact(g.duration_s) + " outside (transient_s = " +
                                     exact(transient) + ", 1e4] s");
     }
+    g.seeds = {c.scene.seed};
+    if (t->contains("seeds")) {
+      g.seeds.clear();
+      for (double v : numbers_in(*t, "seeds", where + " " + g.name)) {
+        if (!(v >= 0.0 && v <= 2147483647.0 && v == std::floor(v)))
+          throw std::invalid_argument(where + " " + g.name + ": seed " + exact(v) + " is not an integer in 0 to 2147483647");
+        g.seeds.push_back(static_cast<std::uint64_t>(v));
+      }
+    }
     for (double w : g.wind)
       if (!(w > 0.0 && w < 10.0)) throw std::invalid_argument(where + " " + g.name + ": wind " + exact(w) + " outside (0, 10)");
     for (double eps : g.dissipation)
@@ -115,8 +127,9 @@ double u_star_of(const CaseContext& c, const Point& p) { return p.by_ratio ? p.w
 std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>&, int stage) {
   std::vector<PlannedRun> runs;
   if (stage > 0) return runs;
-  // A point in several grids is one run, as long as the longest of their series: a grid of long
-  // series for the burst statistics lengthens the same point of a map instead of adding a run.
+  // A point in several grids is one run a seed, as long as the longest of their series: a grid of
+  // long series or of more seeds for the burst statistics lengthens or repeats the same point of a
+  // map instead of adding one beside it.
   const std::vector<Grid> all = grids(c);
   std::map<std::string, double> series_s;
   for (const Grid& g : all)
@@ -125,20 +138,20 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
       s = std::max(s, g.duration_s > 0.0 ? g.duration_s : c.scene.duration_s);
     }
   std::set<std::string> seen;
-  const long seed = c.scene.seed;
   for (const Grid& g : all)
-    for (const Point& p : g.points()) {
-      const std::string label = p.tag() + "_seed" + std::to_string(seed);
-      if (!seen.insert(label).second) continue;
-      const double u = u_star_of(c, p);
-      PlannedRun r{label, "flux", {{"u_star", u}, {"dissipation", p.dissipation}, {"restitution", p.restitution},
-                                   {"ratio", u / threshold_u_star(c)}, {"seed", double(seed)}}, {}, {}, {}};
-      r.settings = {"wind.shear_velocity_m_s = " + exact(u), "scene.seed = " + std::to_string(seed)};
-      if (p.dissipation > 0.0) r.settings.push_back("turbulence.dissipation = " + exact(p.dissipation));
-      if (p.restitution != c.scene.setup.contact.restitution_bed) r.settings.push_back("contact.restitution = " + exact(p.restitution));
-      if (const double s = series_s.at(p.tag()); s != c.scene.duration_s) r.settings.push_back("scene.duration_s = " + exact(s));
-      runs.push_back(r);
-    }
+    for (const Point& p : g.points())
+      for (const std::uint64_t seed : g.seeds) {
+        const std::string label = p.tag() + "_seed" + std::to_string(seed);
+        if (!seen.insert(label).second) continue;
+        const double u = u_star_of(c, p);
+        PlannedRun r{label, "flux", {{"u_star", u}, {"dissipation", p.dissipation}, {"restitution", p.restitution},
+                                     {"ratio", u / threshold_u_star(c)}, {"seed", double(seed)}}, {}, {}, {}};
+        r.settings = {"wind.shear_velocity_m_s = " + exact(u), "scene.seed = " + std::to_string(seed)};
+        if (p.dissipation > 0.0) r.settings.push_back("turbulence.dissipation = " + exact(p.dissipation));
+        if (p.restitution != c.scene.setup.contact.restitution_bed) r.settings.push_back("contact.restitution = " + exact(p.restitution));
+        if (const double s = series_s.at(p.tag()); s != c.scene.duration_s) r.settings.push_back("scene.duration_s = " + exact(s));
+        runs.push_back(r);
+      }
   return runs;
 }
 
@@ -149,7 +162,25 @@ double kg_per_m_s(double q_dimensionless, const Material& m) {
 struct Measured {
   BurstStatistics bursts;
   double q = 0.0, q_error = 0.0;  // time mean after the transient and its block standard error, kg/(m s)
+  int runs = 1;                   // the seeds pooled
 };
+
+// The runs of one point (its seeds) as one sample: the bursts pooled (pool_bursts), the flux the
+// span-weighted mean of the runs' means, its error theirs combined as independent.
+Measured pooled(const std::vector<const Measured*>& of_point, const RegimeBounds& bounds) {
+  if (of_point.size() == 1) return *of_point.front();
+  std::vector<const BurstStatistics*> series;
+  for (const Measured* m : of_point) series.push_back(&m->bursts);
+  Measured p{pool_bursts(series, bounds), 0.0, 0.0, int(of_point.size())};
+  p.q = p.bursts.mean_flux;
+  double variance = 0.0;
+  for (const Measured* m : of_point) variance += std::pow(m->bursts.observed_s / p.bursts.observed_s * m->q_error, 2);
+  p.q_error = std::sqrt(variance);
+  return p;
+}
+
+// A point's tag from a run's label (<tag>_seed<seed>).
+std::string point_of(const std::string& label) { return label.substr(0, label.rfind("_seed")); }
 
 std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
   std::map<std::string, double> values;
@@ -218,19 +249,30 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       events.stream() << r.label << '\t' << e.start_s << '\t' << e.end_s << '\t' << e.size << '\t' << e.peak << '\t'
                       << e.censored << '\n';
     by_label[r.label] = s;
-    if (instrument) instrument->add(r.label, r.label.substr(0, r.label.rfind("_seed")), r.record, f["t_s"], q, b, values);
+    if (instrument) instrument->add(r.label, point_of(r.label), r.record, f["t_s"], q, b, values);
+  }
+  // Every point's runs (seeds) pooled, and the point's settings (its first run's tags).
+  std::map<std::string, Measured> by_point;
+  std::map<std::string, const PlannedRun*> setting_of;
+  {
+    std::map<std::string, std::vector<const Measured*>> of_point;
+    for (const PlannedRun& r : runs) {
+      of_point[point_of(r.label)].push_back(&by_label.at(r.label));
+      setting_of.emplace(point_of(r.label), &r);
+    }
+    for (const auto& [tag, measured] : of_point) by_point[tag] = pooled(measured, bounds);
   }
 
-  // The order over every pair of runs of one e: a run with no less wind and no less <eps> (no
+  // The order over every pair of points of one e: a point with no less wind and no less <eps> (no
   // tracer counting as 0) than another is in no lower a regime (regime_monotone = 1), over
   // regime_pairs_compared such pairs. It holds for grids and for points of different grids alike.
   {
     int pairs = 0, ordered = 0;
-    for (const PlannedRun& a : runs)
-      for (const PlannedRun& b : runs) {
-        if (&a == &b || a.tag("restitution") != b.tag("restitution")) continue;
-        if (!(a.tag("u_star") <= b.tag("u_star") && a.tag("dissipation") <= b.tag("dissipation"))) continue;
-        ++pairs, ordered += by_label[a.label].bursts.regime <= by_label[b.label].bursts.regime;
+    for (const auto& [tag_a, a] : setting_of)
+      for (const auto& [tag_b, b] : setting_of) {
+        if (tag_a == tag_b || a->tag("restitution") != b->tag("restitution")) continue;
+        if (!(a->tag("u_star") <= b->tag("u_star") && a->tag("dissipation") <= b->tag("dissipation"))) continue;
+        ++pairs, ordered += by_point.at(tag_a).bursts.regime <= by_point.at(tag_b).bursts.regime;
       }
     values["regime_pairs_compared"] = pairs, values["regime_monotone"] = pairs > 0 && ordered == pairs;
   }
@@ -244,7 +286,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
     std::map<std::string, const Measured*> at;
     for (const Point& p : points) {
       const std::string tag = p.tag();
-      const Measured& s = by_label.at(tag + "_seed" + std::to_string(c.scene.seed));
+      const Measured& s = by_point.at(tag);
       at[tag] = &s;
       const double u = u_star_of(c, p);
       map.stream() << g.name << '\t' << u << '\t' << u / threshold_u_star(c) << '\t' << p.dissipation << '\t' << p.restitution
@@ -255,6 +297,7 @@ std::map<std::string, double> analyse(const CaseContext& c, const std::vector<Pl
       values["q_kg_m_s_" + tag] = s.q;
       values["q_error_kg_m_s_" + tag] = s.q_error;
       values["bursts_" + tag] = double(s.bursts.bursts.size());
+      values["seeds_" + tag] = s.runs;
       fit_tails("size", tag, s.bursts.sizes, min_fit, fits, values);
       fit_tails("waiting", tag, s.bursts.waiting_times, min_fit, fits, values);
     }

@@ -94,6 +94,31 @@ TEST(Bursts, RegimesFollowTheActiveFraction) {
   EXPECT_EQ(regime_name(Regime::intermittent), "intermittent");
 }
 
+// Two series of one setting pooled: the two bursts of each side by side, no waiting time from the
+// end of one series to the start of the other, the fraction and flux weighted by span (the spans
+// differ: 7 s after a 3 s transient, and 10 s), the regime of the pooled fraction.
+TEST(Bursts, SeriesOfOneSettingArePooled) {
+  Series a, b;
+  a.set(400, 450, 0.004), a.set(600, 700, 0.004);  // two bursts from t = 3 s: 1.5 of 7 s, waiting 1.5 s
+  b.set(100, 200, 0.002), b.set(500, 900, 0.002);  // 5 of 10 s, waiting 3 s
+  const BurstDefinition d{0.0005, 0.05, 0.0};
+  const BurstStatistics first = find_bursts(a.t, a.q, d, 3.0), second = find_bursts(b.t, b.q, d);
+  const BurstStatistics p = pool_bursts({&first, &second});
+  EXPECT_EQ(p.bursts.size(), 4u);
+  ASSERT_EQ(p.waiting_times.size(), 2u);
+  EXPECT_NEAR(p.waiting_times[0], 1.5, exact);
+  EXPECT_NEAR(p.waiting_times[1], 3.0, exact);
+  EXPECT_EQ(p.sizes.size(), 4u);
+  EXPECT_NEAR(p.observed_s, 17.0, exact);
+  EXPECT_NEAR(p.active_fraction, (1.5 + 5.0) / 17.0, exact);
+  EXPECT_NEAR(p.mean_flux, (1.5 * 0.004 + 5.0 * 0.002) / 17.0, exact);
+  EXPECT_EQ(p.regime, Regime::intermittent);
+  const BurstStatistics alone = pool_bursts({&second});
+  EXPECT_EQ(alone.waiting_times, second.waiting_times);
+  EXPECT_NEAR(alone.active_fraction, second.active_fraction, exact);
+  EXPECT_THROW(pool_bursts({}), std::invalid_argument);
+}
+
 TEST(Bursts, BadInputIsRefusedByName) {
   Series s;
   const auto message = [&](const BurstDefinition& d, std::vector<double> t, std::vector<double> q) -> std::string {
