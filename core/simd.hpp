@@ -1,8 +1,8 @@
 // SIMD lanes for the pair kernel: GCC vector types, so that the contact law is written once, as
 // ordinary arithmetic, and runs on one pair (double) or on a pack of pairs (Pack).
 //
-// Width follows the build's instruction set: 8 lanes with AVX-512, none otherwise (the kernel
-// then runs its scalar loop only; the per-grain force sums still use AVX2 where it exists).
+// Width follows the build's instruction set: 8 lanes with AVX-512, 4 with AVX2 (a Zen 3, the AVX2
+// nodes of a cluster), none otherwise (the kernel then runs its scalar loop only).
 // IEEE arithmetic in every lane, so a pair gets the same force in a lane as in the scalar loop.
 #pragma once
 
@@ -20,6 +20,16 @@ using Mask = std::int64_t __attribute__((vector_size(64)));  // all ones or all 
 inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm512_sqrt_pd(reinterpret_cast<__m512d>(v))); }
 inline Pack widen(const std::int8_t* p) {  // 8 small integers to doubles
   return reinterpret_cast<Pack>(_mm512_cvtepi32_pd(_mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)))));
+}
+#elif defined(__AVX2__)
+inline constexpr std::uint32_t width = 4;
+using Pack = double __attribute__((vector_size(32)));
+using Mask = std::int64_t __attribute__((vector_size(32)));  // all ones or all zeros per lane
+inline Pack sqrt(Pack v) { return reinterpret_cast<Pack>(_mm256_sqrt_pd(reinterpret_cast<__m256d>(v))); }
+inline Pack widen(const std::int8_t* p) {  // 4 small integers to doubles
+  std::int32_t four;
+  __builtin_memcpy(&four, p, sizeof four);
+  return reinterpret_cast<Pack>(_mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_cvtsi32_si128(four))));
 }
 #else
 inline constexpr std::uint32_t width = 1;
@@ -124,13 +134,61 @@ inline void add_lane_sums(Slot* sums, const std::uint32_t* i, const __m512d f[4]
 inline void store_slots(Slot* slots, const __m512d f[4]) {
   for (int q = 0; q < 4; ++q) _mm512_storeu_pd(slots[2 * q].v, f[q]);
 }
+// The forces of one pack of pairs as pair_forces_by_pair leaves them.
+using PackForces = __m512d[4];
+#elif defined(__AVX2__)
+// The rows a, b, c, d of a 4 x 4 block as its columns (in place).
+inline void transpose_4x4(__m256d& a, __m256d& b, __m256d& c, __m256d& d) {
+  const __m256d ab_low = _mm256_unpacklo_pd(a, b), ab_high = _mm256_unpackhi_pd(a, b);  // a0 b0 a2 b2 | a1 b1 a3 b3
+  const __m256d cd_low = _mm256_unpacklo_pd(c, d), cd_high = _mm256_unpackhi_pd(c, d);
+  a = _mm256_permute2f128_pd(ab_low, cd_low, 0x20), b = _mm256_permute2f128_pd(ab_high, cd_high, 0x20);
+  c = _mm256_permute2f128_pd(ab_low, cd_low, 0x31), d = _mm256_permute2f128_pd(ab_high, cd_high, 0x31);
+}
+
+// The records of 4 grains index[l], l = 0..3, as columns, by two 4 x 4 transposes: column c holds
+// field c (x y z R vx vy vz 1/m) of the 4 grains, lane l that of grain index[l].
+inline void record_columns(const Record* records, const std::uint32_t* index, Pack column[8]) {
+  __m256d low[4], high[4];
+  for (int l = 0; l < 4; ++l) low[l] = _mm256_load_pd(records[index[l]].v), high[l] = _mm256_load_pd(records[index[l]].v + 4);
+  transpose_4x4(low[0], low[1], low[2], low[3]);
+  transpose_4x4(high[0], high[1], high[2], high[3]);
+  for (int f = 0; f < 4; ++f) column[f] = reinterpret_cast<Pack>(low[f]), column[4 + f] = reinterpret_cast<Pack>(high[f]);
+}
+
+// For W = 4 pairs: their forces F_l = (fx fy fz 0)[l], one 256-bit vector each.
+inline void pair_forces_by_pair(Pack fx, Pack fy, Pack fz, __m256d f[4]) {
+  f[0] = reinterpret_cast<__m256d>(fx), f[1] = reinterpret_cast<__m256d>(fy), f[2] = reinterpret_cast<__m256d>(fz);
+  f[3] = _mm256_setzero_pd();
+  transpose_4x4(f[0], f[1], f[2], f[3]);
+}
+
+// sums[index[l]] += F_l (`add`) or -= F_l, l = 0..3, in lane order (two lanes may name the same
+// grain), for forces f from pair_forces_by_pair.
+template <bool add>
+inline void add_by_lane(Slot* sums, const std::uint32_t* index, const __m256d f[4]) {
+  for (int l = 0; l < 4; ++l) {
+    double* s = sums[index[l]].v;
+    const __m256d v = _mm256_load_pd(s);
+    _mm256_store_pd(s, add ? _mm256_add_pd(v, f[l]) : _mm256_sub_pd(v, f[l]));
+  }
+}
+inline void subtract_pair_forces(Slot* sums, const std::uint32_t* j, const __m256d f[4]) { add_by_lane<false>(sums, j, f); }
+inline void add_lane_sums(Slot* sums, const std::uint32_t* i, const __m256d f[4]) { add_by_lane<true>(sums, i, f); }
+inline void store_slots(Slot* slots, const __m256d f[4]) {
+  for (int l = 0; l < 4; ++l) _mm256_store_pd(slots[l].v, f[l]);
+}
+using PackForces = __m256d[4];
 #endif
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX2__)
 inline Pack select(Mask m, Pack a, Pack b) { return m ? a : b; }
 inline Pack max(Pack a, Pack b) { return a > b ? a : b; }
 inline int count(Mask m) {  // lanes set: one mask extraction and a popcount, not a loop over lanes
+#if defined(__AVX512F__)
   return __builtin_popcount(_mm512_test_epi64_mask(reinterpret_cast<__m512i>(m), reinterpret_cast<__m512i>(m)));
+#else
+  return __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(m))));
+#endif
 }
 inline double max_lane(Pack v) {
   double m = v[0];

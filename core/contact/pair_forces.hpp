@@ -96,7 +96,7 @@ ContactTally pair_force_run(const NeighbourList& list, const Box& box, const Cla
   const simd::Record* records = out.records.data();
   constexpr std::size_t W = simd::width;
   ContactTally tally;
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX2__)
   using simd::Pack, simd::widen;
   Pack max_overlap{};
   for (std::size_t k = begin; k < end;) {
@@ -114,7 +114,7 @@ ContactTally pair_force_run(const NeighbourList& list, const Box& box, const Cla
     bool late = false;
     const auto write_late_pack = [&] {
       if (!late) return;
-      __m512d forces[4];
+      simd::PackForces forces;
       simd::pair_forces_by_pair(late_x, late_y, late_z, forces);
       if constexpr (inner)
         simd::subtract_pair_forces(sums, second + late_k, forces);
@@ -138,7 +138,7 @@ ContactTally pair_force_run(const NeighbourList& list, const Box& box, const Cla
       tally.contacts += simd::count(overlap > 0.0);
     }
     write_late_pack();
-    __m512d group_sums[4];
+    simd::PackForces group_sums;
     simd::pair_forces_by_pair(sum_x, sum_y, sum_z, group_sums);
     simd::add_lane_sums(sums, i, group_sums);
   }
