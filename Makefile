@@ -106,7 +106,7 @@ $(addsuffix -trade,$(TRADES)): deps configure
 	bash cases/common/trade.sh $(@:-trade=) $(BUILD)
 $(addsuffix -archive,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-archive=)
-	bash cases/common/archive_runs.sh save $(@:-archive=) $(PRESET) $(BUILD)
+	bash cases/common/archive_runs.sh save $(@:-archive=) $(PRESET) $(BUILD) $(if $(ARGS),-- $(ARGS))
 $(addsuffix -check,$(CASES)): deps configure
 	cmake --build $(BUILD) -j $(JOBS) --target $(@:-check=)
 	$(BUILD)/bin/$(@:-check=) --preset $(PRESET) --out $(BUILD)/cases/$(@:-check=)/$(PRESET) --check-only \
