@@ -61,19 +61,19 @@ case $action in
         saved=$((saved + 1))
       fi
     }
+    kept_labels=" "
     while IFS=$'\t' read -r _stage label status file; do
       [ "$status" = kept ] || continue
-      kept=$((kept + 1))
+      kept=$((kept + 1)) kept_labels="$kept_labels$label "
       copy "$store/$file"
-      # its laser sheet's series: a file of its own, under the key with the camera (case_runner.hpp),
-      # found by the run it names in its provenance
-      for series in "$store"/*.laser_sheet.tsv; do
-        [ -e "$series" ] || continue
-        if head -2 "$series" | grep -qF -- "[$preset] run $label"; then
-          head -2 "$series" | grep -q -- "run $label\$" && copy "$series"
-        fi
-      done
     done < <(echo "$listing" | grep -v '^#')
+    # their laser sheets' series: files of their own, under the key with the camera
+    # (case_runner.hpp), each naming its run in its provenance line ("... [<preset>] run <label>")
+    for series in "$store"/*.laser_sheet.tsv; do
+      [ -e "$series" ] || continue
+      label=$(sed -n "2s/.*\\[$preset\\] run \\([^ ]*\\)\$/\\1/p" "$series")
+      [ -n "$label" ] && [[ $kept_labels == *" $label "* ]] && copy "$series"
+    done
     missing=$(echo "$listing" | grep -v '^#' | awk -F'\t' '$3 != "kept"' | wc -l)
     echo "archive_runs: $kept kept run(s) of $case/$preset in $archive ($saved file(s) new or changed);" \
          "$missing run(s) of the plan not yet kept"
