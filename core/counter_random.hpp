@@ -21,6 +21,7 @@
 
 #include <cstdint>
 
+#include "exact_conversions.hpp"
 #include "simd_log.hpp"
 
 namespace saltation::counter_random {
@@ -61,12 +62,12 @@ struct Pair {
 // Two independent N(0, 1) from two words (Box-Muller).
 inline Pair gaussian_pair(std::uint64_t radius_word, std::uint64_t angle_word) {
   constexpr double two_m32 = 1.0 / 4294967296.0;
-  const double u1 = (static_cast<double>(radius_word) + 1.0) * two_m32;  // (0, 1]
+  const double u1 = (small_to_double(radius_word) + 1.0) * two_m32;  // (0, 1]
   const double radius = std::sqrt(-2.0 * simd_log(u1));
   // The angle: quadrant q = top two bits, and t in [-pi/4, pi/4) from the other thirty, so that
   // q pi/2 + t covers the circle uniformly.
   const std::uint64_t q = angle_word >> 30;
-  const double t = (static_cast<double>(angle_word & 0x3FFFFFFFu) + 0.5) * (1.0 / 1073741824.0) * 1.5707963267948966 -
+  const double t = (small_to_double(angle_word & 0x3FFFFFFFu) + 0.5) * (1.0 / 1073741824.0) * 1.5707963267948966 -
                    0.78539816339744831;
   const double t2 = t * t;
   // sin t and cos t: Taylor series to t^15 and t^16; the first term left out, |t|^17/17! = 4.6e-17.
@@ -88,10 +89,13 @@ inline Pair gaussian_pair(std::uint64_t radius_word, std::uint64_t angle_word) {
   c = std::fma(c, t2, -0.5);
   c = std::fma(c, t2, 1.0);
   // cos and sin of q pi/2 + t: (c, s), (-s, c), (-c, -s), (s, -c) for q = 0 .. 3; one select and
-  // one exact sign each, so that the loop has no branch.
+  // one sign each, in bits, so that the loop has no branch: the select a mask (as a ternary, the
+  // 2D tracer, which uses one of the two numbers, had the series of s or c computed in a branch),
+  // the sign its bit flipped (what a product by -1 does; a product under a condition became a
+  // branch too). Either way AVX2 lanes, which cannot take a branch, left the loop scalar.
   const bool odd = (q & 1u) != 0;
-  const double cos_sign = ((q ^ (q >> 1)) & 1u) != 0 ? -1.0 : 1.0, sin_sign = (q & 2u) != 0 ? -1.0 : 1.0;
-  const double cq = cos_sign * (odd ? s : c), sq = sin_sign * (odd ? c : s);
+  const auto flip = [](double v, std::uint64_t sign) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) ^ sign); };
+  const double cq = flip(select_bits(odd, s, c), ((q ^ (q >> 1)) & 1u) << 63), sq = flip(select_bits(odd, c, s), (q & 2u) << 62);
   return {radius * cq, radius * sq};
 }
 

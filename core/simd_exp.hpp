@@ -43,9 +43,11 @@ inline double simd_exp(double x) {
   p = std::fma(p, r, 0.5);
   p = std::fma(p, r, 1.0);
   p = std::fma(p, r, 1.0);
-  // 2^k: k + 1023 in the exponent field (the integer from the double, exact).
-  const auto k = static_cast<std::int64_t>(kd);
-  const double two_k = std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
+  // 2^k: k + 1023 in the exponent field, read exactly from the bits of kd + 1.5 2^52 + 1023 (an
+  // integer whose unit in the last place is 1) rather than by a cast to int64, for which AVX2 has
+  // no instruction (the tracer's loop stayed scalar there; exact_conversions.hpp).
+  const std::uint64_t biased = std::bit_cast<std::uint64_t>(kd + (shifter + 1023.0)) - std::bit_cast<std::uint64_t>(shifter);
+  const double two_k = std::bit_cast<double>(biased << 52);
   return p * two_k;
 }
 

@@ -5,8 +5,10 @@
 //
 // ## Method (the steps of fdlibm's e_log.c, with the Taylor series of atanh)
 // 1. x = m 2^k with m in [sqrt(1/2), sqrt(2)), from the bits: subtracting the bits of sqrt(1/2)
-//    leaves k in the exponent field (an arithmetic shift reads it, negative k too), and taking
-//    k from the exponent field of x gives m. Integer operations only, exact.
+//    leaves k in the exponent field (its 12 bits in two's complement, negative k too), and taking
+//    k from the exponent field of x gives m. Integer operations only, exact; none needs AVX-512
+//    (a logical shift and a sign extension by hand, k to a double by exact_conversions.hpp), so
+//    the loop vectorises with AVX2 as well.
 // 2. ln m = ln(1 + f), f = m - 1 (exact: m lies within a factor 2 of 1), written with
 //    s = f / (2 + f), |s| <= 3 - 2 sqrt(2) = 0.1716, as
 //        ln(1 + f) = 2 atanh(s) = 2s + s R(s^2),   R(z) = sum_{j>=1} 2 z^j / (2j + 1),
@@ -33,16 +35,21 @@
 #include <cmath>
 #include <cstdint>
 
+#include "exact_conversions.hpp"
+
 namespace saltation {
 
 inline double simd_log(double x) {
   constexpr std::uint64_t sqrt_half_bits = 0x3fe6a09e667f3bcdull;  // sqrt(1/2), rounded
-  constexpr std::uint64_t exponent_one = std::uint64_t{1} << 52;    // 1 in the exponent field
   constexpr double ln2_hi = 6.93147180369123816490e-01;             // 0x3fe62e42fee00000
   constexpr double ln2_lo = 1.90821492927058770002e-10;             // ln 2 - ln2_hi, rounded
   const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
-  const std::int64_t k = static_cast<std::int64_t>(bits - sqrt_half_bits) >> 52;  // floor
-  const double m = std::bit_cast<double>(bits - static_cast<std::uint64_t>(k) * exponent_one);
+  // k's 12 bits, two's complement, by a logical shift: AVX2 has no 64-bit arithmetic shift, and
+  // k to a double by exact_conversions.hpp (no 64-bit conversion either), so the loop around
+  // this still vectorises there. Subtracting k 2^52 (mod 2^64) takes k out of x's exponent.
+  const std::uint64_t k_field = (bits - sqrt_half_bits) >> 52;
+  const double m = std::bit_cast<double>(bits - (k_field << 52));
+  const double dk = signed_small_to_double((k_field ^ 0x800u) - 0x800u);  // k sign-extended from 12 bits
   const double f = m - 1.0, hf = 0.5 * f * f, s = f / (2.0 + f), z = s * s;
   // R(z) = sum_{j=1}^{10} 2 z^j / (2j + 1), by Horner's rule in fused steps.
   double r = 2.0 / 21.0;
@@ -56,7 +63,6 @@ inline double simd_log(double x) {
   r = std::fma(r, z, 2.0 / 5.0);
   r = std::fma(r, z, 2.0 / 3.0);
   r *= z;
-  const double dk = static_cast<double>(k);
   return dk * ln2_hi - ((hf - (s * (hf + r) + dk * ln2_lo)) - f);
 }
 

@@ -84,6 +84,8 @@ saltation_test(wind_test unit unit/wind_test.cpp)
 saltation_test(wind_start_test unit unit/wind_start_test.cpp)
 # The drag pass's logarithm (core/simd_log.hpp) against the logarithm in extended precision.
 saltation_test(simd_log_test unit unit/simd_log_test.cpp)
+# The integer-double conversions that keep the per-grain loops in SIMD lanes on AVX2, against the casts.
+saltation_test(exact_conversions_test unit unit/exact_conversions_test.cpp)
 saltation_test(flux_test unit unit/flux_test.cpp)
 # The wind's vertical grid ([wind] grid_D): exactness, the bed height and convergence as the spacing shrinks.
 saltation_test(wind_grid_test unit unit/wind_grid_test.cpp)

@@ -37,6 +37,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../exact_conversions.hpp"
 #include "../units.hpp"
 
 namespace saltation {
@@ -51,7 +52,9 @@ inline double cheng_drag_coefficient(double reynolds) {
 // guess made by dividing the exponent bits by three (relative error < 4%, then 1e-3, 1e-6,
 // 1e-12, round-off after the fourth step).
 inline double cube_root(double q) {
-  const auto bits = static_cast<std::uint64_t>(static_cast<double>(std::bit_cast<std::uint64_t>(q)) * (1.0 / 3.0));
+  // The bits' integer over three, through a double (to_double and to_word are the casts, written
+  // so that the drag pass vectorises on AVX2 too: exact_conversions.hpp).
+  const std::uint64_t bits = to_word(to_double(std::bit_cast<std::uint64_t>(q)) * (1.0 / 3.0));
   double y = std::bit_cast<double>(0x553ef0ff289dd796ull - bits);
   // Each step as a shallow tree, (q y)(y y) and y/3 side by side: three roundings deep instead
   // of five, and the drag pass waits on this chain (bench/JOURNAL.md).
@@ -86,7 +89,11 @@ struct DragLaw {
   // (u - v_x) / |v_r| lies in [-1, 1]; it is taken as 0 at |v_r| = 0, where u - v_x = 0 too.
   static double lift(double ratio, double diameter, double drag_factor, double slip_x, double speed2,
                      double shear) {
-    const double cos_slip = speed2 > 0.0 ? -slip_x / std::sqrt(speed2) : 0.0;  // slip_x = v_x - u
+    // The division made whatever speed2 (by 1 at speed2 = 0), its result then selected: under the
+    // condition, as a ternary, it was a branch, and the drag pass with the lift stayed scalar on
+    // AVX2 (exact_conversions.hpp, select_bits).
+    const bool moving = speed2 > 0.0;
+    const double cos_slip = select_bits(moving, -slip_x / select_bits(moving, std::sqrt(speed2), 1.0), 0.0);  // slip_x = v_x - u
     return 2.0 * ratio * diameter * drag_factor * cos_slip * shear;
   }
 };

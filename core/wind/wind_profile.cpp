@@ -18,7 +18,7 @@ WindProfile::WindProfile(double height, double shear_velocity, double kappa, dou
       inv_dy_(1.0 / spacing),
       log_interpolation_(log_interpolation) {
   const auto nodes = static_cast<std::size_t>(std::ceil(height / spacing)) + 1;
-  last_cell_ = static_cast<std::int64_t>(nodes) - 2;
+  last_cell_ = static_cast<std::int32_t>(nodes) - 2;
   u_.assign(nodes, 0.0), tau_.assign(nodes, 0.0), ell_.assign(nodes, 0.0);
   shear_.assign(nodes, 0.0), slope_of_deficit_.assign(nodes, 0.0), deficit_.assign(nodes, 0.0);
   drag_.assign(nodes - 1, 0.0);

@@ -99,12 +99,13 @@ class WindProfile {
 
   // Grain stress input: the wind's drag x-force on each grain, binned by the cell of its centre.
   std::size_t cell(double y) const {
-    // Through a signed integer: one conversion instruction (to unsigned, x86 needs a branch).
+    // Through a 32-bit signed integer: one conversion instruction in SIMD lanes with AVX2 too (to
+    // unsigned, x86 needs a branch; from 64-bit, AVX2 has none and the drag pass stayed scalar).
     // y >= 0 here and below the lid, so the value always fits. Ternaries on values, not std::min
     // and std::max, whose references to a member GCC 12 cannot select in SIMD lanes: with them
     // the drag pass did not vectorise.
     const double in_cells = y * inv_dy_;
-    const std::int64_t floor_y = static_cast<std::int64_t>(in_cells > 0.0 ? in_cells : 0.0), last = last_cell_;
+    const std::int32_t floor_y = static_cast<std::int32_t>(in_cells > 0.0 ? in_cells : 0.0), last = last_cell_;
     return static_cast<std::size_t>(floor_y < last ? floor_y : last);
   }
   void add_drag(std::size_t cell_index, double fx) {
@@ -178,7 +179,7 @@ class WindProfile {
   template <bool Log>
   double cell_base(std::size_t k) const {
     if constexpr (Log) return base_x_[k];
-    const double floor_k = static_cast<double>(static_cast<std::int64_t>(k)) * dy_, h0 = h0_;
+    const double floor_k = static_cast<double>(static_cast<std::int32_t>(k)) * dy_, h0 = h0_;  // k < 2^31 (cell)
     return floor_k > h0 ? floor_k : h0;
   }
   void update_ell();  // l_j for the current h0 (only when h0 changed)
@@ -191,7 +192,7 @@ class WindProfile {
   bool log_interpolation_ = false;
   double h0_ = 0.0, ell_h0_ = NAN;
   std::size_t top_ = 0;
-  std::int64_t last_cell_ = 0;
+  std::int32_t last_cell_ = 0;
   std::size_t stressed_top_ = 0;  // highest node whose tau_ may be non-zero
   std::vector<double> u_, tau_, ell_;        // per node
   std::vector<double> shear_, slope_of_deficit_, deficit_;  // per node, relax's scratch
