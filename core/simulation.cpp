@@ -122,7 +122,9 @@ GrainPassTally grain_pass(Grains& g, const GrainPassSetup& c, std::size_t begin,
   const double* pair = c.sums ? c.sums[0].v : nullptr;  // grain i's pair force at pair[4 i .. 4 i + 2]
   simd::Record* records = c.records;
   double deepest = 0.0, excess2 = -std::numeric_limits<double>::infinity();
-  std::uint64_t hits = 0, non_finite = 0;
+  // 32-bit counts (a block has fewer grains): AVX2 has no sum of 64-bit lanes that GCC 12 reduces
+  // a loop with, and the whole pass then ran grain by grain there (15% of a bursts run).
+  std::uint32_t hits = 0, non_finite = 0;
 #pragma omp simd reduction(max : deepest, excess2) reduction(+ : hits, non_finite)
   for (std::size_t i = begin; i < end; ++i) {
     // Each grain's state in locals, loaded and stored once: the compiler cannot tell that the

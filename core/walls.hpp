@@ -6,6 +6,7 @@
 #include <cstddef>
 
 #include "contact/spring_dashpot.hpp"
+#include "exact_conversions.hpp"
 #include "grains.hpp"
 
 namespace saltation {
@@ -17,8 +18,11 @@ namespace saltation {
 // with the factors of two taken out (m, R - y, v_y): the same number as with them, since scaling
 // by two is exact in binary arithmetic, for two multiplications fewer per grain.
 // Returns the vertical wall force on one grain (zero above the wall); `depth` = R - y.
+// The force is computed for every grain and kept by a select in bits, here and below: as a
+// ternary, its products stood under the condition, a branch, and the grain pass that calls these
+// ran grain by grain with AVX2 (exact_conversions.hpp, select_bits; AVX-512 predicates them).
 inline double bottom_wall_force(const SpringDashpot& wall, double mass, double depth, double vy) {
-  return depth > 0.0 ? wall.force(mass, depth, vy) : 0.0;
+  return select_bits(depth > 0.0, wall.force(mass, depth, vy), 0.0);
 }
 
 // The mirror image moves with the grain along the wall, so it cannot hold a bed back: a bed of
@@ -30,18 +34,19 @@ inline double bottom_wall_force(const SpringDashpot& wall, double mass, double d
 // time. Returns that factor -m g for a grain touching the wall (zero above it); the caller
 // multiplies by v_x and v_z. Optional (ContactClasses::wall_tangential_damping).
 inline double bottom_wall_drag(const SpringDashpot& wall, double mass, double depth) {
-  return depth > 0.0 ? -mass * wall.damping : 0.0;
+  return select_bits(depth > 0.0, -mass * wall.damping, 0.0);
 }
 
 // The lid at y = height reflects a grain elastically. It is meant to be out of reach: the count of
 // reflections is reported so a run can tell when it was not.
 // Returns true (and mirrors the grain back below the lid) when it has crossed it. Written with
-// selects, not branches, so that the drift loop that calls it stays vectorised.
+// selects, not branches, so that the drift loop that calls it stays vectorised (in bits: the
+// mirror's arithmetic under a ternary was a branch with AVX2).
 inline bool reflect_at_lid(double& y, double& vy, double radius, double height) {
   const double top = height - radius;
   const bool crossed = y > top;
-  y = crossed ? 2.0 * top - y : y;
-  vy = crossed && vy > 0.0 ? -vy : vy;
+  y = select_bits(crossed, 2.0 * top - y, y);
+  vy = select_bits(crossed & (vy > 0.0), -vy, vy);  // & (not &&, a branch)
   return crossed;
 }
 
