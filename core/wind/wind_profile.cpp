@@ -1,5 +1,7 @@
 #include "wind_profile.hpp"
 
+#include "../exact_conversions.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -161,7 +163,9 @@ void WindProfile::build_cells() {
 #pragma omp simd
     for (std::size_t c = k; c < cells; ++c) {
       base_x[c] = ell[c];
-      slope[c] = ell[c + 1] > ell[c] ? (u[c + 1] - u[c]) / (ell[c + 1] - ell[c]) : 0.0;
+      // Selected in bits (exact_conversions.hpp): the division under a ternary was a branch, and
+      // the loop stayed scalar with AVX2.
+      slope[c] = select_bits(ell[c + 1] > ell[c], (u[c + 1] - u[c]) / (ell[c + 1] - ell[c]), 0.0);
     }
   } else {
     const double inv_dy = inv_dy_;  // a full cell is Dy wide
