@@ -2,7 +2,8 @@
 # presets.toml, README.md; reference/<name>/; plots/<name>.gp. The shared runner and analysis
 # helpers are the library saltation_cases.
 add_library(saltation_cases common/checks.cpp common/fit.cpp common/run_store.cpp common/case_runner.cpp
-            common/bursts.cpp common/heavy_tail_fits.cpp common/instrument_bursts.cpp)
+            common/bursts.cpp common/heavy_tail_fits.cpp common/instrument_bursts.cpp common/flux_bursts.cpp
+            common/regime_map.cpp)
 target_include_directories(saltation_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(saltation_cases PUBLIC saltation_core saltation_video saltation_build_info CLI11::CLI11)
 # The runner finds a case's scene, presets, references and plot script from the project's root.

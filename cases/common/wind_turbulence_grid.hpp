@@ -1,8 +1,10 @@
-// The plan's grids of intermittent_bursts ([[<preset>.grid]] tables of presets.toml): each a set
-// of points (the wind as u* or as u*/u*_t, <eps>, e) with the series' length and the tracers'
-// seeds of its runs; parsed once, with every bad value refused by name and range.
+// A plan's grids over the wind, the turbulence and the restitution ([[<preset>.grid]] tables of a
+// case's presets.toml): each a set of points (the wind as u* or as u*/u*_t, <eps>, e) with the
+// series' length and the tracers' seeds of its runs; parsed once, with every bad value refused by
+// name and range. u*/u*_t is to this model's threshold, the preset's threshold_shields.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
@@ -11,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "common/case_runner.hpp"
-#include "common/saltation_analysis.hpp"
+#include "case_runner.hpp"
+#include "saltation_analysis.hpp"
 
-namespace saltation::cases::intermittent_bursts {
+namespace saltation::cases {
 
 inline std::string fixed(double v, int digits) {
   std::ostringstream s;
@@ -93,9 +95,19 @@ inline std::vector<Grid> grids(const CaseContext& c) {
   return out;
 }
 
+// The points of all grids, each once, in the order the grids first name them.
+inline std::vector<Point> distinct_points(const std::vector<Grid>& all) {
+  std::vector<Point> out;
+  std::vector<std::string> tags;
+  for (const Grid& g : all)
+    for (const Point& p : g.points())
+      if (std::find(tags.begin(), tags.end(), p.tag()) == tags.end()) tags.push_back(p.tag()), out.push_back(p);
+  return out;
+}
+
 // u*_t of this model: owen_fit_3d's theta_c (its committed paper results, the centre of the bracket
 // between the highest theta that died and the lowest that lived), as a shear velocity.
 inline double threshold_u_star(const CaseContext& c) { return c.material().shear_velocity_from_shields(c.number("threshold_shields")); }
 inline double u_star_of(const CaseContext& c, const Point& p) { return p.by_ratio ? p.wind * threshold_u_star(c) : p.wind; }
 
-}  // namespace saltation::cases::intermittent_bursts
+}  // namespace saltation::cases
