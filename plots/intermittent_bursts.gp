@@ -57,10 +57,10 @@ do for [term in "pngcairo svg"] {
       stats f using 2 nooutput
       top = STATS_max > 0 ? STATS_max : 1
       stats f using 4 nooutput
-      qtop = STATS_max > 0 ? STATS_max : 1
+      qtop = STATS_max > 0 ? STATS_max : 1.0  # 1.0: gnuplot divides integers as integers (1/2 = 0)
       band = 0.07
       set yrange [-(nr + 1.5)*band*top:1.05*top]; set y2range [-(nr + 1.5)*band*qtop:1.05*qtop]
-      set ytics 0, (top > 400 ? 200 : top > 150 ? 50 : 20); set y2tics 0, qtop/2
+      set ytics 0, (top > 400 ? 200 : top > 150 ? 50 : 20); set y2tics 0, qtop/2.0
       set title about(l)
       plot f using 1:2 with steps lw 1.5 lc rgb "black" title "white pixels", \
            f using 1:4 axes x1y2 with steps lw 1.5 lc rgb "blue" title "q", \
@@ -80,10 +80,16 @@ do for [term in "pngcairo svg"] {
   set title "regimes (fraction of time in bursts: none < 5%, continuous >= 90%)"
   set xlabel "u* / u*_t (u*_t of this model)"; set ylabel "<eps> (m^2/s^3)"; set logscale y; set key outside right
   set format y "%g"; set offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1
-  plot dir.'/regime_map.tsv' using 3:(strcol(8) eq "none" && $4 > 0 ? $4 : 1/0) with points pt 6 ps 2 lc rgb "grey" title "none", \
-       '' using 3:(strcol(8) eq "intermittent" && $4 > 0 ? $4 : 1/0) with points pt 9 ps 2 lc rgb "orange" title "intermittent", \
-       '' using 3:(strcol(8) eq "continuous" && $4 > 0 ? $4 : 1/0) with points pt 7 ps 2 lc rgb "red" title "continuous"
-  unset logscale y; set offsets 0, 0, 0, 0
+  # the runs without tracer (<eps> = 0, off the log axis) on a row of their own, a third of the
+  # lowest <eps> of the map
+  lowest = real(system("awk -F'\t' '!/^#/ && NF > 1 && $4 > 0 && (m == \"\" || $4 < m) {m = $4} END {print (m == \"\" ? 0.001 : m)}' ".dir."/regime_map.tsv"))
+  off_row = lowest/3.0
+  set ytics add ("no tracer" off_row)
+  at(eps) = eps > 0 ? eps : off_row
+  plot dir.'/regime_map.tsv' using 3:(strcol(8) eq "none" ? at($4) : 1/0) with points pt 6 ps 2 lc rgb "grey" title "none", \
+       '' using 3:(strcol(8) eq "intermittent" ? at($4) : 1/0) with points pt 9 ps 2 lc rgb "orange" title "intermittent", \
+       '' using 3:(strcol(8) eq "continuous" ? at($4) : 1/0) with points pt 7 ps 2 lc rgb "red" title "continuous"
+  unset logscale y; set offsets 0, 0, 0, 0; set ytics autofreq
 
   # fig. 6.4: the mean flux against u* for each <eps> (the flux's time mean after the transient)
   set output dir.'/flux_vs_u_star.'.ext

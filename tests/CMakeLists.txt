@@ -155,6 +155,10 @@ set_tests_properties(run_keys PROPERTIES LABELS unit)
 add_test(NAME intermittent_bursts.plan
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/bursts_plan_test.sh $<TARGET_FILE:intermittent_bursts>)
 set_tests_properties(intermittent_bursts.plan PROPERTIES LABELS unit)
+# intermittent_bursts' analysis and figures on archived paper runs, one of them without any flux.
+add_test(NAME intermittent_bursts.figures
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/bursts_figures_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(intermittent_bursts.figures PROPERTIES LABELS unit)
 # A preset's kept runs archived beside its results and restored into a store (a tiny 2D plan, run).
 add_test(NAME case_runner.archive_runs
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/archive_runs_test.sh ${CMAKE_BINARY_DIR})
