@@ -5,8 +5,12 @@ set datafile separator "\t"
 set datafile commentschars "#"
 set termoption noenhanced
 
-# the runs with a tracer (bursts.tsv: label, u*, ratio, <eps>, e, q, active fraction, regime, ...)
-labels = system("awk -F'\t' '!/^#/ && $4 > 0 {print $1}' ".dir."/bursts.tsv | tr '\n' ' '")
+# the runs of the series figure (bursts.tsv: label, u*, ratio, <eps>, e, q, active fraction,
+# regime, ...): those at the settings of figs. 6.1-6.3 and 6.5 (<eps> = 0.03 and 0.05, e = 0.65,
+# the first seed), or every run with a tracer when the plan has none there (a custom one); every
+# run's series is in series/<label>.tsv
+labels = system("awk -F'\t' '!/^#/ && ($4 == 0.03 || $4 == 0.05) && $5 == 0.65 && $1 ~ /_seed1$/ {print $1}' ".dir."/bursts.tsv | tr '\n' ' '")
+if (words(labels) == 0) labels = system("awk -F'\t' '!/^#/ && $4 > 0 {print $1}' ".dir."/bursts.tsv | tr '\n' ' '")
 n = words(labels)
 level = system("awk '/^# a burst/ {for (i = 1; i <= NF; ++i) if ($i == \"(q\") {print $(i + 2); exit}}' ".dir."/bursts.tsv")
 about(l) = system("awk -F'\t' '$1 == \"".l."\" {printf \"u* = %.3f m/s (u*/u*_t = %.2f), <eps> = %g, e = %g: %s, %.0f%% of the time\", $2, $3, $4, $5, $8, 100*$7}' ".dir."/bursts.tsv")
