@@ -7,13 +7,8 @@
 #   tests/cases/archive_runs_test.sh <build-dir>
 set -uo pipefail
 build=$(realpath "${1:?usage: $0 <build-dir>}")
-root=$(cd "$(dirname "$0")/../.." && pwd)
 program=$build/bin/jump_metastability_2d
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-cd "$root" || exit 1
-status=0
-fail() { echo "FAIL: $*"; status=1; }
+source "$(dirname "$0")/preamble.sh"
 # Two runs, one stage: the sweep at two theta, nothing placed from its results.
 options=(--param "sweep=[0.1,0.2]" "series=[]" "grain_check=[]" "bed_height_check=[]" "perturbed_of_theta_c=[]"
          "settling_of_theta_c=[]" transient_s=0.2 --set scene.duration_s=0.4)

@@ -7,12 +7,7 @@
 #   tests/cases/bursts_figures_test.sh <build-dir>
 set -uo pipefail
 build=${1:?usage: $0 <build-dir>}
-root=$(cd "$(dirname "$0")/../.." && pwd)
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-cd "$root" || exit 1
-status=0
-fail() { echo "FAIL: $*"; status=1; }
+source "$(dirname "$0")/preamble.sh"
 bash cases/common/archive_runs.sh restore intermittent_bursts paper "$build" --run-store "$scratch/store" || fail "restore"
 grids='[{name="quiet",ratio=[0.75],dissipation=[0],duration_s=5},{name="map",ratio=[0.90,0.95],dissipation=[0.005]}]'
 "$build/bin/intermittent_bursts" --preset paper --run-store "$scratch/store" --bed-store "$scratch/beds" --out "$scratch/out" \

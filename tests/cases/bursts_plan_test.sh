@@ -8,12 +8,7 @@
 #   tests/cases/bursts_plan_test.sh <intermittent_bursts binary>
 set -uo pipefail
 program=${1:?usage: $0 <intermittent_bursts binary>}
-root=$(cd "$(dirname "$0")/../.." && pwd)
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-cd "$root" || exit 1
-status=0
-fail() { echo "FAIL: $*"; status=1; }
+source "$(dirname "$0")/preamble.sh"
 # file_of <grids> <label>: the run-store file of the run <label> under --param grid=<grids>
 file_of() {
   "$program" --preset paper --out "$scratch/out" --run-store "$scratch/store" --list-runs --param "grid=$1" |
