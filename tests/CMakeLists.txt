@@ -159,6 +159,9 @@ set_tests_properties(intermittent_bursts.plan PROPERTIES LABELS unit)
 add_test(NAME intermittent_bursts.figures
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/bursts_figures_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(intermittent_bursts.figures PROPERTIES LABELS unit)
+# A case's speed-accuracy trade with settings side by side (cases/common/trade.sh), on a stand-in program.
+add_test(NAME trade.parallel_settings COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/trade_parallel_test.sh)
+set_tests_properties(trade.parallel_settings PROPERTIES LABELS unit TIMEOUT 120)
 # A preset's kept runs archived beside its results and restored into a store (a tiny 2D plan, run).
 add_test(NAME case_runner.archive_runs
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cases/archive_runs_test.sh ${CMAKE_BINARY_DIR})

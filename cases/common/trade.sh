@@ -10,8 +10,11 @@
 #   about     comment lines for the table's head (what the base setting is, the units of q)
 #   extra     optional: further result keys shown as columns after the fluxes (e.g. max_overlap_D)
 #   settings  "name|knob|value|arguments" per setting
+#   parallel  optional: how many settings run at once (default 1), for a trade whose settings
+#             have one run each: each setting's program is then given one worker of its own
+#             (its `common` says --workers 1), and the settings side by side fill the cores
 # Resumable: a setting whose results.tsv exists is not run again; interrupted runs continue from
-# their checkpoints in the run store.
+# their checkpoints in the run store. SIGINT or SIGTERM reaches every setting running.
 # Usage: cases/common/trade.sh <case> [build-dir] [table]
 set -euo pipefail
 case_name=${1:?usage: trade.sh <case> [build-dir] [table]}
@@ -25,18 +28,40 @@ extra=${extra:-}
 out=$build/cases/$case_name/trade
 case_bin=$build/bin/$case_name
 mkdir -p "$out"
+parallel=${parallel:-1}
+[[ $parallel =~ ^[1-9][0-9]*$ ]] || { echo "trade: parallel = '$parallel' in $conf: must be a whole number from 1" >&2; exit 2; }
+pids=() names=() interrupted=0 failed=0
+trap 'interrupted=1; kill -TERM "${pids[@]}" 2>/dev/null || true' INT TERM
+# finish_one: waits for whichever setting ends first and reports how it ended (a signal to this
+# script ends a wait early: it waits on until the settings have written their checkpoints)
+finish_one() {
+  local rc ended="" k name
+  while [[ -z ${ended:-} ]]; do
+    rc=0
+    wait -n -p ended "${pids[@]}" || rc=$?
+  done
+  for k in "${!pids[@]}"; do [[ ${pids[k]} == "$ended" ]] && name=${names[k]} && unset 'pids[k]' 'names[k]'; done
+  pids=("${pids[@]}") names=("${names[@]}")
+  # 3: the case stopped with its checkpoints (a signal, --stop-after-steps; core/exit_codes.hpp)
+  if ((rc == 3)); then echo "trade: $name interrupted, its runs checkpointed: run the trade again to continue" >&2; interrupted=1
+  elif ((rc != 0)); then echo "trade: $name failed (exit $rc), see $out/$name.log" >&2; failed=1
+  else echo "trade: $name done"; fi
+}
 for s in "${settings[@]}"; do
   IFS='|' read -r name knob value args <<<"$s"
   if [[ -f $out/$name/results.tsv ]]; then echo "trade: $name done before, kept"; continue; fi
+  ((interrupted == 0)) || break
   echo "trade: running $name ($args)"
   # shellcheck disable=SC2086
-  rc=0
   "$case_bin" $common --out "$out/$name" --bed-store "$build/beds" --run-store "$build/runs" \
-    --param "sweep=$thetas" $args >"$out/$name.log" 2>&1 || rc=$?
-  # 3: the case stopped with its checkpoints (a signal, --stop-after-steps; core/exit_codes.hpp)
-  if ((rc == 3)); then echo "trade: $name interrupted, its runs checkpointed: run the trade again to continue" >&2; exit 3; fi
-  if ((rc != 0)); then echo "trade: $name failed (exit $rc), see $out/$name.log" >&2; exit 1; fi
+    --param "sweep=$thetas" $args >"$out/$name.log" 2>&1 &
+  pids+=($!) names+=("$name")
+  if ((${#pids[@]} >= parallel)); then finish_one; fi
 done
+while ((${#pids[@]} > 0)); do finish_one; done
+trap - INT TERM
+((interrupted == 0)) || exit 3
+((failed == 0)) || exit 1
 mkdir -p "$(dirname "$table")"
 tmp=$table.partial
 {
