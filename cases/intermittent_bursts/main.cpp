@@ -36,7 +36,6 @@
 
 using namespace saltation;
 using namespace saltation::cases;
-namespace fs = std::filesystem;
 
 namespace {
 
