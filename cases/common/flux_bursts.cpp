@@ -12,10 +12,6 @@
 namespace saltation::cases {
 namespace fs = std::filesystem;
 
-double kg_per_m_s(double q_dimensionless, const Material& m) {
-  return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
-}
-
 FluxBurstTables::FluxBurstTables(const CaseContext& c)
     : c_(c),
       definition_{c.number("burst_level"), c.number("burst_min_duration_s"), c.number("burst_min_gap_s")},

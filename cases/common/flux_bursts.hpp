@@ -20,9 +20,6 @@
 
 namespace saltation::cases {
 
-// The dimensionless flux q~ in kg/(m s): q~ rho_p sqrt((rho_p/rho_f - 1) g D) D (the Shields scale).
-double kg_per_m_s(double q_dimensionless, const Material& m);
-
 struct FluxBursts {
   BurstStatistics bursts;
   double q = 0.0, q_error = 0.0;  // time mean after the transient and its block standard error, kg/(m s)

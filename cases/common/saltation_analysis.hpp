@@ -68,6 +68,12 @@ inline JumpBracket bracket_jump(const std::vector<PlannedRun>& runs, const std::
   return b;
 }
 
+// A flux in kg/(m s) from the dimensionless q~ a run's series holds: the inverse of
+// wind/flux.hpp's dimensionless_flux, q = q~ rho_p sqrt((rho_p/rho_f - 1) g D) D.
+inline double kg_per_m_s(double q_dimensionless, const Material& m) {
+  return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
+}
+
 // The saturated flux of a run (wind/flux.hpp: block means after the transient); zero for a run
 // whose saltation stopped: it has no stationary state to average.
 inline SaturatedFlux run_saturated_flux(const PlannedRun& r, double transient_s) {

@@ -57,11 +57,6 @@ std::vector<PlannedRun> plan(const CaseContext& c, const std::vector<PlannedRun>
   return runs;
 }
 
-// The flux of a run in kg/(m s), from the dimensionless q~ the series holds.
-double kg_per_m_s(double q_dimensionless, const Material& m) {
-  return q_dimensionless * m.grain_density * std::sqrt(m.shields_scale() * m.diameter_mean_m * m.diameter_mean_m);
-}
-
 std::map<std::string, double> analyse(const CaseContext& c, const std::vector<PlannedRun>& runs) {
   std::map<std::string, double> values;
   const Material& m = c.material();
